@@ -141,3 +141,34 @@ def test_missing_options_file(run_svph):
     r = run_svph("no-such-file.opts", check=False)
     assert r.returncode != 0 and r.returncode < 128
     assert "no-such-file.opts" in r.stderr
+
+
+SWITCHES = [
+    ("fcentroidal", ["-svph_fcentroidal", "0.005"]),
+    ("fcellpressure", ["-svph_fcellpressure", "0.5"]),
+    ("xsvph", ["-svph_xsvph"]),
+    ("facesum", ["-svph_density_update", "facesum"]),
+    ("integrate", ["-svph_density_update", "integrate"]),
+    ("spheral-norm", ["-svph_rk_normalization", "spheral"]),
+    ("no-rk", ["-svph_linear_consistent", "0"]),
+    ("sph-voronoisum", ["-svph_method_type", "sph", "-svph_sph_density", "voronoisum"]),
+]
+
+
+@pytest.mark.parametrize("name,args", SWITCHES, ids=[s[0] for s in SWITCHES])
+def test_appendix_a_switches(run_svph, name, args):
+    """Every method.md Appendix-A switch runs classic Sod to t = 0.2, keeps energy and mass to
+    round-off with the compatible integrator, and stays a usable Sod solution (L1(rho) < 1e-2 at 400)."""
+    r = run_svph("sod-1d.opts", *args).report
+    c = r["conservation"]
+    assert c["mass_rel"] <= 1e-12 and c["momentum_abs"] <= 1e-12 and c["energy_rel"] <= 1e-12, c
+    assert abs(r["t_final"] - 0.2) < 1e-14
+    assert l1(r) < 1e-2, (name, l1(r))
+
+
+def test_fcentroidal_moves_generators(run_svph):
+    """The centroidal filter changes the answer (it is wired in), and not by much at 0.005."""
+    base = l1(run_svph("sod-1d.opts", "-svph_problem_n", 200).report)
+    relax = l1(run_svph("sod-1d.opts", "-svph_problem_n", 200, "-svph_fcentroidal", "0.005").report)
+    assert relax != base
+    assert abs(relax - base) < 0.5 * base
