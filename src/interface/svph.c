@@ -543,6 +543,7 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(PetscFree(s->work));
   PetscCall(PetscFree(s->nbr));
   PetscCall(PetscFree(s->json));
+  PetscCall(PetscFree(s->clip));
   PetscCall(PetscViewerDestroy(&s->particles_viewer));
   PetscCall(PetscHeaderDestroy(svph));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -118,6 +118,7 @@ typedef struct {
   PetscInt   nface, nface_alloc;
   PetscInt  *fa, *fb;     /* a: local generator; b: generator (local or ghost) or -1 for an open face */
   PetscReal *fA, *fx;     /* area vector oriented from a to b, face point */
+  PetscInt  *ftag;        /* for b = -1 in 2D/3D: the side of the clip polygon the face lies on; else -1 */
   DM         plex;        /* cells -> faces (-> vertices), rebuilt with each tessellation */
   PetscInt  *cellgen;     /* [ncell] local particle of each plex cell */
   PetscInt  *cone, ncone, cone_alloc; /* plex cones of the last build, for topology reuse */
@@ -125,7 +126,32 @@ typedef struct {
   PetscReal *key;                     /* scratch: sort keys */
   PetscInt  *iscratch, iscratch_alloc; /* scratch of a build (face ids, cones), kept across steps */
   PetscReal *rscratch, rscratch_alloc;
+  /* 2D: each local cell as a CCW cycle of vertices (the plex holds the same topology) */
+  PetscInt   nvert, vert_alloc;
+  PetscReal *vx;                   /* [nvert*dim] vertex coordinates (the plex coordinates too) */
+  PetscInt  *cvoff;                /* [ncell+1] offsets into cvert */
+  PetscInt  *cvert, cvert_alloc;   /* vertex cycle of each local cell, counter-clockwise */
+  PetscInt   nedge;                /* plex edges (every edge of a local cell, periodic duplicates too) */
+  void      *vor;                  /* the CGAL tessellator (src/tess/voronoi2d.cxx), kept across steps */
+  PetscReal  clip_tol;             /* distance below which a vertex counts as on a clip side */
 } SVPHTess;
+
+/* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
+   Input: n generators x[2n], the first nl local; a convex clip polygon (nclip vertices, CCW).
+   Output (owned by the tessellator, valid until the next compute): for each local cell c its edges,
+   counter-clockwise, cedge[cstart[c] .. cstart[c+1]); edge e runs ev[2e] -> ev[2e+1], which is
+   counter-clockwise for cell ea[e] (a local generator); eb[e] is the generator on the other side
+   (local, with ea < eb, or ghost), or -1 - s for an edge on clip side s. Vertex coordinates vx[2 nvert]. */
+typedef struct {
+  PetscInt         ncell, nvert, nedge;
+  const PetscInt  *cstart, *cedge, *ev, *ea, *eb;
+  const PetscReal *vx;
+  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
+} SVPHVoronoi2DCells;
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCreate(void **);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ uniform-bin neighbour search */
 typedef struct {
@@ -210,6 +236,8 @@ struct _p_SVPH {
   /* domain: box [lo, hi] with a boundary kind per side; the tessellation box */
   PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM];
   SVPHBoundaryType bc[SVPH_MAX_DIM][2];
+  PetscInt         nclip; /* 2D: convex clip polygon, CCW (default: the tessellation box), set by the problem */
+  PetscReal       *clip;  /* [2 nclip] */
 
   /* PETSc objects */
   DM  swarm, celldm;
@@ -267,6 +295,8 @@ PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, Pe
 
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessBuild_2D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHSetClipPolygon(SVPH, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHTessDestroy(SVPHTess *);
 
 PETSC_EXTERN PetscErrorCode SVPHInteractionsReserve(SVPHInteractions *, PetscInt, PetscInt);
