@@ -68,6 +68,7 @@ PETSC_EXTERN PetscErrorCode SVPHGetDimension(SVPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SVPHReportView(SVPH, PetscViewer);
 PETSC_EXTERN PetscErrorCode SVPHReportGetJSON(SVPH, const char **);
 PETSC_EXTERN PetscErrorCode SVPHParticlesView(SVPH, PetscViewer);
+PETSC_EXTERN PetscErrorCode SVPHVoronoiViewVTU(SVPH, const char[]);
 
 /* Registries (PetscFunctionList), one per family */
 typedef struct _n_SVPHKernel    *SVPHKernel;

@@ -9,8 +9,8 @@ PetscErrorCode SVPHTessReserveFaces(SVPHTess *t, PetscInt n)
   PetscFunctionBeginUser;
   if (n <= t->nface_alloc) PetscFunctionReturn(PETSC_SUCCESS);
   n = PetscMax(n, 2 * t->nface_alloc);
-  PetscCall(PetscFree4(t->fa, t->fb, t->fA, t->fx));
-  PetscCall(PetscMalloc4(n, &t->fa, n, &t->fb, n * t->dim, &t->fA, n * t->dim, &t->fx));
+  PetscCall(PetscFree5(t->fa, t->fb, t->fA, t->fx, t->ftag));
+  PetscCall(PetscMalloc5(n, &t->fa, n, &t->fb, n * t->dim, &t->fA, n * t->dim, &t->fx, n, &t->ftag));
   t->nface_alloc = n;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -46,6 +46,42 @@ PetscErrorCode SVPHTessReserveCells(SVPHTess *t, PetscInt ncell, PetscInt ngen)
     PetscCall(PetscMalloc3(ncell, &t->vol, ncell * t->dim, &t->cen, ncell, &t->cellgen));
     t->ncell = ncell;
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The vertex coordinates of the plex (vertices are the points [vStart, vStart + nvert)): the
+   coordinate section is laid out with a new topology, the vector reused with an unchanged one. */
+PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *t, PetscInt dim, PetscInt vStart, PetscInt nvert, const PetscReal vx[], PetscBool reuse)
+{
+  Vec          coords = NULL;
+  PetscScalar *a;
+
+  PetscFunctionBeginUser;
+  if (!reuse) {
+    PetscSection cs;
+    PetscCall(DMSetCoordinateDim(t->plex, dim));
+    PetscCall(DMGetCoordinateSection(t->plex, &cs));
+    PetscCall(PetscSectionSetNumFields(cs, 1));
+    PetscCall(PetscSectionSetFieldComponents(cs, 0, dim));
+    PetscCall(PetscSectionSetChart(cs, vStart, vStart + nvert));
+    for (PetscInt v = vStart; v < vStart + nvert; v++) {
+      PetscCall(PetscSectionSetDof(cs, v, dim));
+      PetscCall(PetscSectionSetFieldDof(cs, v, 0, dim));
+    }
+    PetscCall(PetscSectionSetUp(cs));
+  }
+  if (reuse) PetscCall(DMGetCoordinatesLocal(t->plex, &coords));
+  if (coords) PetscCall(PetscObjectReference((PetscObject)coords));
+  else {
+    PetscCall(VecCreateSeq(PETSC_COMM_SELF, nvert * dim, &coords));
+    PetscCall(VecSetBlockSize(coords, dim));
+    PetscCall(PetscObjectSetName((PetscObject)coords, "coordinates"));
+  }
+  PetscCall(VecGetArrayWrite(coords, &a));
+  for (PetscInt k = 0; k < nvert * dim; k++) a[k] = vx[k];
+  PetscCall(VecRestoreArrayWrite(coords, &a));
+  PetscCall(DMSetCoordinatesLocal(t->plex, coords)); /* also invalidates any cached global coordinates */
+  PetscCall(VecDestroy(&coords));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -85,19 +121,6 @@ PetscErrorCode SVPHTessPlexFromCones(SVPH svph, PetscInt dim, PetscInt ncell, Pe
     PetscCall(DMCreateLabel(t->plex, "celltype"));
     for (PetscInt c = 0; c < ncell; c++) PetscCall(DMPlexSetCellType(t->plex, c, dim == 1 ? DM_POLYTOPE_SEGMENT : DM_POLYTOPE_UNKNOWN));
     for (PetscInt v = 0; v < nvert; v++) PetscCall(DMPlexSetCellType(t->plex, ncell + v, DM_POLYTOPE_POINT));
-    {
-      PetscSection cs;
-      PetscCall(DMSetCoordinateDim(t->plex, dim));
-      PetscCall(DMGetCoordinateSection(t->plex, &cs));
-      PetscCall(PetscSectionSetNumFields(cs, 1));
-      PetscCall(PetscSectionSetFieldComponents(cs, 0, dim));
-      PetscCall(PetscSectionSetChart(cs, ncell, ncell + nvert));
-      for (PetscInt v = ncell; v < ncell + nvert; v++) {
-        PetscCall(PetscSectionSetDof(cs, v, dim));
-        PetscCall(PetscSectionSetFieldDof(cs, v, 0, dim));
-      }
-      PetscCall(PetscSectionSetUp(cs));
-    }
     if (ncell * conesize > t->cone_alloc) {
       PetscCall(PetscFree(t->cone));
       PetscCall(PetscMalloc1(2 * ncell * conesize, &t->cone));
@@ -106,22 +129,7 @@ PetscErrorCode SVPHTessPlexFromCones(SVPH svph, PetscInt dim, PetscInt ncell, Pe
     PetscCall(PetscArraycpy(t->cone, cone, ncell * conesize));
     t->ncone = ncell * conesize;
   }
-  {
-    Vec          coords = NULL;
-    PetscScalar *a;
-    if (reuse) PetscCall(DMGetCoordinatesLocal(t->plex, &coords));
-    if (coords) PetscCall(PetscObjectReference((PetscObject)coords));
-    else {
-      PetscCall(VecCreateSeq(PETSC_COMM_SELF, nvert * dim, &coords));
-      PetscCall(VecSetBlockSize(coords, dim));
-      PetscCall(PetscObjectSetName((PetscObject)coords, "coordinates"));
-    }
-    PetscCall(VecGetArrayWrite(coords, &a));
-    for (PetscInt k = 0; k < nvert * dim; k++) a[k] = vx[k];
-    PetscCall(VecRestoreArrayWrite(coords, &a));
-    PetscCall(DMSetCoordinatesLocal(t->plex, coords)); /* also invalidates any cached global coordinates */
-    PetscCall(VecDestroy(&coords));
-  }
+  PetscCall(SVPHTessPlexSetCoordinates(t, dim, ncell, nvert, vx, reuse));
   PetscCall(PetscLogEventEnd(SVPH_VorPlex, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -142,8 +150,15 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
   case 1:
     PetscCall(SVPHTessBuild_1D(svph));
     break;
+  case 2:
+#if defined(SVPH_HAVE_CGAL)
+    PetscCall(SVPHTessBuild_2D(svph));
+#else
+    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The 2D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)");
+#endif
+    break;
   default:
-    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The %" PetscInt_FMT "D Voronoi tessellation is not available yet (1D only in this build)", svph->dim);
+    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The %" PetscInt_FMT "D Voronoi tessellation is not available yet (1D and 2D in this build)", svph->dim);
   }
   for (PetscInt c = 0; c < svph->tess.ncell; c++) svph->p->vol[c] = svph->tess.vol[c];
   PetscCall(PetscLogEventEnd(SVPH_VorBuild, 0, 0, 0, 0));
@@ -154,8 +169,14 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscFree3(t->vol, t->cen, t->cellgen));
-  PetscCall(PetscFree4(t->fa, t->fb, t->fA, t->fx));
+  PetscCall(PetscFree5(t->fa, t->fb, t->fA, t->fx, t->ftag));
   PetscCall(PetscFree(t->cone));
+  PetscCall(PetscFree(t->vx));
+  PetscCall(PetscFree(t->cvoff));
+  PetscCall(PetscFree(t->cvert));
+#if defined(SVPH_HAVE_CGAL)
+  if (t->vor) PetscCall(SVPHVoronoi2DDestroy(&t->vor));
+#endif
   PetscCall(PetscFree2(t->perm, t->key));
   PetscCall(PetscFree(t->iscratch));
   PetscCall(PetscFree(t->rscratch));

@@ -4,9 +4,6 @@
    sits at the middle of its cell; the face is clipped to the tessellation box. */
 #include <svph/private/svphimpl.h>
 
-PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
-PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
-PETSC_EXTERN PetscErrorCode SVPHTessReserveScratch(SVPHTess *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexFromCones(SVPH, PetscInt, PetscInt, PetscInt, PetscInt, const PetscInt[], const PetscReal[]);
 
 PetscErrorCode SVPHTessBuild_1D(SVPH svph)
@@ -110,6 +107,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
     t->fb[t->nface] = t->fb[f];
     t->fA[t->nface] = t->fA[f];
     t->fx[t->nface] = t->fx[f];
+    t->ftag[t->nface] = -1;
     t->nface++;
   }
   PetscFunctionReturn(PETSC_SUCCESS);

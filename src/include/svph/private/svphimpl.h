@@ -134,6 +134,7 @@ typedef struct {
   PetscInt   nedge;                /* plex edges (every edge of a local cell, periodic duplicates too) */
   void      *vor;                  /* the CGAL tessellator (src/tess/voronoi2d.cxx), kept across steps */
   PetscReal  clip_tol;             /* distance below which a vertex counts as on a clip side */
+  PetscInt   nmerged;              /* Voronoi edges collapsed by the degeneracy rule in the last build */
 } SVPHTess;
 
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
@@ -267,6 +268,12 @@ struct _p_SVPH {
   char           report_json[PETSC_MAX_PATH_LEN];
   PetscViewer    particles_viewer;
   PetscViewerFormat particles_format;
+  /* -svph_voronoi_vtu series (src/io/vorview.c): PREFIX_NNNNNN.vtu files and PREFIX.pvd */
+  char       vtu_prefix[PETSC_MAX_PATH_LEN];
+  PetscInt   vtu_interval;                       /* steps between files; 0: the first and the final only */
+  PetscInt   vtu_nwritten, vtu_alloc;
+  PetscReal *vtu_time;                           /* [vtu_nwritten] time and step of each file written */
+  PetscInt  *vtu_step;
   PetscBool      setupcalled;
 };
 
@@ -296,6 +303,10 @@ PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, Pe
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_2D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveScratch(SVPHTess *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHSetClipPolygon(SVPH, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHTessDestroy(SVPHTess *);
 

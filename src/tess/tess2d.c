@@ -1,0 +1,218 @@
+/* tess2d.c - the 2D Voronoi dual (method.md 3.1-3.3, 3.5; toolchain.md 3): the CGAL cells of
+   src/tess/voronoi2d.cxx turned into the face list, our cell geometry and a DMPlex
+   (cells -> edges -> vertices, built in bulk, cell types set by hand).
+
+   Geometry, from the clipped polygons (never from PETSc's FVM routines, which fail on > 4-gons):
+     V_c = 1/2 sum_k (p_k - x_c) x (p_{k+1} - x_c),
+     centroid = x_c + sum_k (p_k + p_{k+1} - 2 x_c) w_k / (6 V_c),  w_k = (p_k - x_c) x (p_{k+1} - x_c),
+   relative to the generator x_c for round-off; each edge's area vector S_f = (dy, -dx) of its
+   end points p_tail -> p_head (counter-clockwise for cell a(f), so S_f points from a to b), computed
+   once and used with both signs, and the face point is the edge midpoint (method.md 3.3).
+   A periodic face appears twice (once per cell, against the other's image); the copy kept is the
+   one whose cell has the smaller global id (method.md 3.5), as in 1D. */
+#include <svph/private/svphimpl.h>
+
+/* Keep the face between local a and the periodic image b of a local particle? */
+static PetscBool PeriodicKeep(SVPHParticles p, PetscInt a, PetscInt b)
+{
+  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->gid[a], gb = p->gid[p->src[k]];
+  if (ga != gb) return (PetscBool)(ga < gb);
+  for (PetscInt d = 0; d < dim; d++) /* a cell against its own image: keep the one upward */
+    if (p->off[k * dim + d] != 0.0) return (PetscBool)(p->off[k * dim + d] > 0.0);
+  return PETSC_TRUE;
+}
+
+static PetscErrorCode Reserve2D(SVPHTess *t, PetscInt ncell, PetscInt nvert, PetscInt ncv)
+{
+  PetscFunctionBeginUser;
+  if (2 * nvert > t->vert_alloc) {
+    PetscCall(PetscFree(t->vx));
+    t->vert_alloc = 4 * nvert;
+    PetscCall(PetscMalloc1(t->vert_alloc, &t->vx));
+  }
+  if (ncv + ncell + 1 > t->cvert_alloc) {
+    PetscCall(PetscFree(t->cvoff));
+    PetscCall(PetscFree(t->cvert));
+    t->cvert_alloc = 2 * (ncv + ncell + 1);
+    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvoff));
+    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvert));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The plex: points [0, nc) cells, [nc, nc + nv) vertices, [nc + nv, nc + nv + ne) edges. Cones are
+   written straight into the plex's cone arrays (one pass, no per-point calls); a topology equal to
+   the previous one (compared on the cell cycles and edges) reuses the plex and only moves vertices. */
+static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
+{
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nc = vc->ncell, nv = vc->nvert, ne = vc->nedge, ncv = vc->cstart[nc];
+  const PetscInt nsig = 3 + (nc + 1) + ncv + 3 * ne;
+  PetscInt      *sig;
+  PetscBool      reuse = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(SVPH_VorPlex, 0, 0, 0, 0));
+  PetscCall(SVPHTessReserveScratch(t, nsig, 0));
+  sig    = t->iscratch;
+  sig[0] = nc;
+  sig[1] = nv;
+  sig[2] = ne;
+  PetscCall(PetscArraycpy(sig + 3, vc->cstart, nc + 1));
+  PetscCall(PetscArraycpy(sig + 4 + nc, vc->cedge, ncv));
+  PetscCall(PetscArraycpy(sig + 4 + nc + ncv, vc->ev, 2 * ne));
+  PetscCall(PetscArraycpy(sig + 4 + nc + ncv + 2 * ne, vc->ea, ne));
+  if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
+  if (!reuse) {
+    DM           dm;
+    PetscSection cs;
+    PetscInt    *cones, *ornt, off;
+    PetscCall(DMDestroy(&t->plex));
+    PetscCall(DMPlexCreate(PETSC_COMM_SELF, &t->plex));
+    dm = t->plex;
+    PetscCall(PetscObjectSetName((PetscObject)dm, "Voronoi dual"));
+    PetscCall(PetscObjectSetOptionsPrefix((PetscObject)dm, "vor_"));
+    PetscCall(DMSetDimension(dm, 2));
+    PetscCall(DMPlexSetChart(dm, 0, nc + nv + ne));
+    for (PetscInt c = 0; c < nc; c++) PetscCall(DMPlexSetConeSize(dm, c, vc->cstart[c + 1] - vc->cstart[c]));
+    for (PetscInt e = 0; e < ne; e++) PetscCall(DMPlexSetConeSize(dm, nc + nv + e, 2));
+    PetscCall(DMSetUp(dm));
+    PetscCall(DMPlexGetConeSection(dm, &cs));
+    PetscCall(DMPlexGetCones(dm, &cones));
+    PetscCall(DMPlexGetConeOrientations(dm, &ornt));
+    for (PetscInt c = 0; c < nc; c++) {
+      PetscCall(PetscSectionGetOffset(cs, c, &off));
+      for (PetscInt q = vc->cstart[c]; q < vc->cstart[c + 1]; q++, off++) {
+        const PetscInt e = vc->cedge[q];
+        cones[off]       = nc + nv + e;
+        ornt[off]        = vc->ea[e] == c ? 0 : -1; /* the edge runs backwards in the other cell */
+      }
+    }
+    for (PetscInt e = 0; e < ne; e++) {
+      PetscCall(PetscSectionGetOffset(cs, nc + nv + e, &off));
+      cones[off]     = nc + vc->ev[2 * e];
+      cones[off + 1] = nc + vc->ev[2 * e + 1];
+      ornt[off] = ornt[off + 1] = 0;
+    }
+    PetscCall(DMPlexSymmetrize(dm));
+    PetscCall(DMPlexStratify(dm));
+    PetscCall(DMCreateLabel(dm, "celltype")); /* first, so that no lazy computation runs (toolchain.md 3) */
+    for (PetscInt c = 0; c < nc; c++) {
+      const PetscInt k = vc->cstart[c + 1] - vc->cstart[c];
+      PetscCall(DMPlexSetCellType(dm, c, k == 3 ? DM_POLYTOPE_TRIANGLE : k == 4 ? DM_POLYTOPE_QUADRILATERAL : DM_POLYTOPE_UNKNOWN));
+    }
+    for (PetscInt v = nc; v < nc + nv; v++) PetscCall(DMPlexSetCellType(dm, v, DM_POLYTOPE_POINT));
+    for (PetscInt e = nc + nv; e < nc + nv + ne; e++) PetscCall(DMPlexSetCellType(dm, e, DM_POLYTOPE_SEGMENT));
+    if (nsig > t->cone_alloc) {
+      PetscCall(PetscFree(t->cone));
+      t->cone_alloc = 2 * nsig;
+      PetscCall(PetscMalloc1(t->cone_alloc, &t->cone));
+    }
+    PetscCall(PetscArraycpy(t->cone, sig, nsig));
+    t->ncone = nsig;
+  }
+  PetscCall(SVPHTessPlexSetCoordinates(t, 2, nc, nv, vc->vx, reuse));
+  PetscCall(PetscLogEventEnd(SVPH_VorPlex, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHTessBuild_2D - the clipped 2D Voronoi cells of the local particles (CGAL), their faces,
+   volumes, centroids and the DMPlex dual
+
+   Notes:
+   The clip polygon is the problem's (SVPHSetClipPolygon()) or the tessellation box. Every local
+   particle must lie inside it; the error names the particle otherwise.
+
+   Level: developer
+@*/
+PetscErrorCode SVPHTessBuild_2D(SVPH svph)
+{
+  SVPHParticles      p  = svph->p;
+  SVPHTess          *t  = &svph->tess;
+  const PetscInt     nl = p->nlocal, n = p->nlocal + p->nghost;
+  PetscReal          box[8];
+  const PetscReal   *clip;
+  PetscInt           nclip;
+  PetscReal          lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL};
+  SVPHVoronoi2DCells vc;
+
+  PetscFunctionBeginUser;
+  PetscCheck(nl >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Nothing to tessellate: no local particles");
+  if (svph->nclip) {
+    nclip = svph->nclip;
+    clip  = svph->clip;
+  } else {
+    box[0] = svph->box_lo[0], box[1] = svph->box_lo[1], box[2] = svph->box_hi[0], box[3] = svph->box_lo[1];
+    box[4] = svph->box_hi[0], box[5] = svph->box_hi[1], box[6] = svph->box_lo[0], box[7] = svph->box_hi[1];
+    nclip = 4;
+    clip  = box;
+  }
+  for (PetscInt k = 0; k < nclip; k++)
+    for (PetscInt d = 0; d < 2; d++) {
+      lo[d] = PetscMin(lo[d], clip[2 * k + d]);
+      hi[d] = PetscMax(hi[d], clip[2 * k + d]);
+    }
+  t->clip_tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(PetscSqr(hi[0] - lo[0]) + PetscSqr(hi[1] - lo[1]));
+  for (PetscInt i = 0; i < nl; i++) { /* locals inside the clip polygon */
+    for (PetscInt s = 0; s < nclip; s++) {
+      const PetscReal *a = &clip[2 * s], *b = &clip[2 * ((s + 1) % nclip)], *x = &p->x[2 * i];
+      const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], dist = (ex * (x[1] - a[1]) - ey * (x[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey);
+      PetscCheck(dist >= -t->clip_tol, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->gid[i], (double)x[0], (double)x[1], (double)-dist, s, (double)a[0], (double)a[1], (double)b[0], (double)b[1]);
+    }
+  }
+#if defined(SVPH_HAVE_CGAL)
+  if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
+  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->gid, nclip, clip, t->clip_tol, &vc));
+#else
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");
+#endif
+  t->nmerged = vc.nmerged;
+  PetscCall(SVPHTessReserveCells(t, nl, n));
+  PetscCall(SVPHTessReserveFaces(t, vc.nedge));
+  PetscCall(Reserve2D(t, nl, vc.nvert, vc.cstart[nl]));
+  t->nvert = vc.nvert;
+  t->nedge = vc.nedge;
+  PetscCall(PetscArraycpy(t->vx, vc.vx, 2 * vc.nvert));
+  /* faces */
+  t->nface = 0;
+  for (PetscInt e = 0; e < vc.nedge; e++) {
+    const PetscInt   a = vc.ea[e], b = vc.eb[e], f = t->nface;
+    const PetscReal *p0 = &vc.vx[2 * vc.ev[2 * e]], *p1 = &vc.vx[2 * vc.ev[2 * e + 1]];
+    if (b >= nl && p->periodic[b - nl] && !PeriodicKeep(p, a, b)) continue;
+    t->fa[f]           = a;
+    t->fb[f]           = b >= 0 ? b : -1;
+    t->ftag[f]         = b >= 0 ? -1 : -1 - b;
+    t->fA[2 * f]       = p1[1] - p0[1];
+    t->fA[2 * f + 1]   = -(p1[0] - p0[0]);
+    t->fx[2 * f]       = 0.5 * (p0[0] + p1[0]);
+    t->fx[2 * f + 1]   = 0.5 * (p0[1] + p1[1]);
+    t->nface++;
+  }
+  /* cells: vertex cycles, volume and centroid */
+  for (PetscInt c = 0; c < nl; c++) {
+    const PetscReal *xc = &p->x[2 * c];
+    PetscReal        A = 0.0, C[2] = {0.0, 0.0};
+    t->cvoff[c] = vc.cstart[c];
+    for (PetscInt q = vc.cstart[c]; q < vc.cstart[c + 1]; q++) {
+      const PetscInt e = vc.cedge[q];
+      t->cvert[q]      = vc.ea[e] == c ? vc.ev[2 * e] : vc.ev[2 * e + 1];
+    }
+    for (PetscInt q = vc.cstart[c]; q < vc.cstart[c + 1]; q++) {
+      const PetscInt   qn = q + 1 < vc.cstart[c + 1] ? q + 1 : vc.cstart[c];
+      const PetscReal *u = &vc.vx[2 * t->cvert[q]], *w = &vc.vx[2 * t->cvert[qn]];
+      const PetscReal  ux = u[0] - xc[0], uy = u[1] - xc[1], wx = w[0] - xc[0], wy = w[1] - xc[1], cr = ux * wy - uy * wx;
+      A += cr;
+      C[0] += (ux + wx) * cr;
+      C[1] += (uy + wy) * cr;
+    }
+    PetscCheck(A > 0.0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Particle %" PetscInt_FMT " at (%.17g, %.17g) has a Voronoi cell of area %g", p->gid[c], (double)xc[0], (double)xc[1], (double)(0.5 * A));
+    t->vol[c]         = 0.5 * A;
+    t->cen[2 * c]     = xc[0] + C[0] / (3.0 * A);
+    t->cen[2 * c + 1] = xc[1] + C[1] / (3.0 * A);
+    t->cellgen[c]     = c;
+  }
+  t->cvoff[nl] = vc.cstart[nl];
+  PetscCall(Plex2D(svph, &vc));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

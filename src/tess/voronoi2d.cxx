@@ -1,0 +1,432 @@
+/* voronoi2d.cxx - the 2D Voronoi cells of the local generators, clipped to a convex polygon (the
+   talk's "constrained Voronoi diagram"; method.md 3.1-3.3, toolchain.md 3). The only C++ of svph:
+   CGAL's Delaunay triangulation with exact predicates gives the topology; everything else is plain
+   arrays handed back through a C API (src/include/svph/private/svphimpl.h), and every CGAL or
+   standard-library exception becomes a PETSc error.
+
+   Construction
+   1. The generators (local particles, then ghosts) and four far "frame" points are triangulated; the
+      frame makes every real cell bounded and collinear generator sets two-dimensional.
+   2. A Voronoi vertex is the circumcentre of a Delaunay face, computed from the face's three
+      points taken in lexicographic order, so that its bits do not depend on the input order.
+   3. Degeneracy rule (co-circular points, e.g. lattices): a Voronoi edge shorter than
+      SVPH_VOR_MERGE times the distance of its two generators is collapsed: its two Voronoi vertices
+      are one (union-find over the Delaunay faces) and the two generators are not neighbours. The
+      merged vertex is the circumcentre of the three lexicographically smallest generators of the
+      merged faces: the same point for any triangulation of a co-circular set.
+   4. A cell is the cycle of its (merged) Voronoi vertices around its generator, counter-clockwise,
+      clipped side by side by the convex polygon (Sutherland-Hodgman with an on-the-line band of
+      width tol, so that mirror faces lying on a wall up to round-off are not cut into slivers).
+      A clip point is keyed by (generator pair, side) and computed from the edge's end points in
+      lexicographic order, so both cells of a face get bit-identical vertices.
+   5. Vertices and edges are numbered once: an edge shared by two local cells is created by the
+      lower-numbered cell and found again by the higher one. Each cell starts at its
+      lexicographically smallest vertex. */
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+
+#include <algorithm>
+#include <array>
+#include <exception>
+#include <unordered_map>
+#include <vector>
+
+#include <svph/private/svphimpl.h>
+
+namespace {
+
+typedef CGAL::Exact_predicates_inexact_constructions_kernel        K;
+typedef CGAL::Triangulation_vertex_base_with_info_2<PetscInt, K>   Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<PetscInt, K>     Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb>               Tds;
+typedef CGAL::Delaunay_triangulation_2<K, Tds>                     DT;
+typedef K::Point_2                                                 Point;
+
+const double SVPH_VOR_MERGE = 1e-12; /* relative length below which a Voronoi edge is collapsed */
+const PetscInt FRAME        = -1000000000; /* info of the four frame points: FRAME ... FRAME - 3 */
+
+struct Pt {
+  double x, y;
+};
+inline bool LexLess(const Pt &a, const Pt &b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+/* circumcentre of three points, taken in lexicographic order (order-independent bits) */
+Pt Circumcentre(Pt a, Pt b, Pt c)
+{
+  if (LexLess(b, a)) std::swap(a, b);
+  if (LexLess(c, b)) std::swap(b, c);
+  if (LexLess(b, a)) std::swap(a, b);
+  const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
+  const double d = 2.0 * (bx * cy - by * cx), b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+  return Pt{a.x + (cy * b2 - by * c2) / d, a.y + (bx * c2 - cx * b2) / d};
+}
+
+/* a polygon vertex during clipping: coordinates, key, label of the edge leaving it */
+struct PV {
+  Pt       p;
+  int      kind;    /* 0: Voronoi vertex (a = merged face); 1: clip point (a, b generator pair, c side); 2: corner (a, b sides) */
+  PetscInt a, b, c;
+  PetscInt label;   /* generator across the outgoing edge, or -1 - side for a clip edge */
+};
+
+struct KeyHash {
+  size_t operator()(const std::array<PetscInt, 4> &k) const
+  {
+    size_t h = 1469598103934665603ull;
+    for (PetscInt v : k) h = (h ^ (size_t)v) * 1099511628211ull;
+    return h;
+  }
+};
+
+struct Vor2D {
+  DT                                     dt;
+  std::vector<std::pair<Point, PetscInt>> pts;
+  std::vector<DT::Face_handle>           faces;
+  std::vector<Pt>                        cc;      /* per face: circumcentre, then the merged-group point */
+  std::vector<PetscInt>                  parent;  /* union-find over faces */
+  std::vector<PetscInt>                  vid;     /* per merged face: vertex id, or -1 */
+  std::vector<PV>                        poly, tmp;
+  std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
+  /* output */
+  std::vector<PetscInt>  cstart, cedge, ev, ea, eb;
+  std::vector<PetscReal> vx;
+  PetscInt               nmerged = 0;
+
+  PetscInt Find(PetscInt f)
+  {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  }
+};
+
+inline double SideDistance(const PetscReal *c, PetscInt nclip, PetscInt s, const Pt &p)
+{
+  const PetscReal *a = &c[2 * s], *b = &c[2 * ((s + 1) % nclip)];
+  const double     ex = b[0] - a[0], ey = b[1] - a[1];
+  return (ex * (p.y - a[1]) - ey * (p.x - a[0])) / std::sqrt(ex * ex + ey * ey);
+}
+
+/* intersection of the segment pq with the line of side s, from the lexicographically ordered ends */
+Pt ClipPoint(const PetscReal *c, PetscInt nclip, PetscInt s, Pt p, Pt q)
+{
+  if (LexLess(q, p)) std::swap(p, q);
+  const double dp = SideDistance(c, nclip, s, p), dq = SideDistance(c, nclip, s, q);
+  const double t  = dp / (dp - dq);
+  return Pt{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
+}
+
+/* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
+void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, double tol)
+{
+  for (PetscInt s = 0; s < nclip; s++) {
+    const size_t n   = V.poly.size();
+    bool         any = false;
+    for (size_t k = 0; k < n && !any; k++) any = SideDistance(clip, nclip, s, V.poly[k].p) < -tol;
+    if (!any) continue;
+    V.tmp.clear();
+    for (size_t k = 0; k < n; k++) {
+      const PV    &A = V.poly[k], &B = V.poly[(k + 1) % n];
+      const double dA = SideDistance(clip, nclip, s, A.p), dB = SideDistance(clip, nclip, s, B.p);
+      const bool   Aout = dA < -tol, Bout = dB < -tol, Aon = !Aout && dA <= tol, Bon = !Bout && dB <= tol;
+      if (!Aout) {
+        PV out = A;
+        if (Bout) {
+          if (Aon) out.label = -1 - s;
+          else {
+            V.tmp.push_back(out);
+            out = PV{ClipPoint(clip, nclip, s, A.p, B.p), 1, 0, 0, s, -1 - s};
+            if (A.label >= 0) {
+              out.a = PetscMin(i, A.label);
+              out.b = PetscMax(i, A.label);
+            } else { /* a clip edge cut by another side: a corner of the two sides */
+              out.kind = 2;
+              out.a    = PetscMin(-1 - A.label, s);
+              out.b    = PetscMax(-1 - A.label, s);
+              out.c    = 0;
+            }
+          }
+        }
+        V.tmp.push_back(out);
+      } else if (!Bout && !Bon) {
+        PV in{ClipPoint(clip, nclip, s, A.p, B.p), 1, 0, 0, s, A.label};
+        if (A.label >= 0) {
+          in.a = PetscMin(i, A.label);
+          in.b = PetscMax(i, A.label);
+        } else {
+          in.kind = 2;
+          in.a    = PetscMin(-1 - A.label, s);
+          in.b    = PetscMax(-1 - A.label, s);
+          in.c    = 0;
+        }
+        V.tmp.push_back(in);
+      }
+    }
+    /* a corner between adjacent sides is the clip polygon's own vertex, exactly */
+    for (PV &v : V.tmp)
+      if (v.kind == 2) {
+        const PetscInt s1 = v.a, s2 = v.b;
+        if (s2 == s1 + 1 || (s1 == 0 && s2 == nclip - 1)) {
+          const PetscInt k = (s2 == s1 + 1) ? s2 : 0;
+          v.p              = Pt{clip[2 * k], clip[2 * k + 1]};
+        }
+      }
+    V.poly.swap(V.tmp);
+    if (V.poly.empty()) return;
+  }
+}
+
+PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *out)
+{
+  PetscFunctionBeginUser;
+  /* 1. triangulate generators + frame */
+  double lo[2] = {clip[0], clip[1]}, hi[2] = {clip[0], clip[1]};
+  for (PetscInt k = 0; k < nclip; k++)
+    for (int d = 0; d < 2; d++) {
+      lo[d] = std::min(lo[d], (double)clip[2 * k + d]);
+      hi[d] = std::max(hi[d], (double)clip[2 * k + d]);
+    }
+  for (PetscInt i = 0; i < n; i++)
+    for (int d = 0; d < 2; d++) {
+      lo[d] = std::min(lo[d], (double)x[2 * i + d]);
+      hi[d] = std::max(hi[d], (double)x[2 * i + d]);
+    }
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 8.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1.0;
+  V.pts.resize(n + 4);
+  for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
+  V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);
+  V.pts[n + 1] = std::make_pair(Point(cx + R, cy - R), FRAME - 1);
+  V.pts[n + 2] = std::make_pair(Point(cx + R, cy + R), FRAME - 2);
+  V.pts[n + 3] = std::make_pair(Point(cx - R, cy + R), FRAME - 3);
+  V.dt.clear();
+  PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
+  V.dt.insert(V.pts.begin(), V.pts.end());
+  PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
+  if ((PetscInt)V.dt.number_of_vertices() != n + 4) { /* duplicates: name the first pair */
+    std::vector<char> seen(n, 0);
+    for (auto v = V.dt.finite_vertices_begin(); v != V.dt.finite_vertices_end(); ++v)
+      if (v->info() >= 0) seen[v->info()] = 1;
+    for (PetscInt i = 0; i < n; i++)
+      if (!seen[i]) {
+        const PetscInt j = V.dt.nearest_vertex(Point(x[2 * i], x[2 * i + 1]))->info();
+        if (j >= 0)
+          SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Duplicate generator positions: particle %" PetscInt_FMT " and particle %" PetscInt_FMT " (global ids%s) both at (%.17g, %.17g)", gid[i], gid[j], (i >= nl || j >= nl) ? "; one of them a boundary image" : "", (double)x[2 * i], (double)x[2 * i + 1]);
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle %" PetscInt_FMT " at (%.17g, %.17g) coincides with the tessellation frame (domain far too large?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
+      }
+  }
+  /* 2. faces and circumcentres */
+  const PetscInt nf = (PetscInt)V.dt.number_of_faces();
+  V.faces.resize(nf);
+  V.cc.resize(nf);
+  V.parent.resize(nf);
+  {
+    PetscInt k = 0;
+    for (auto f = V.dt.finite_faces_begin(); f != V.dt.finite_faces_end(); ++f, ++k) {
+      f->info()   = k;
+      V.faces[k]  = f;
+      V.parent[k] = k;
+      const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+      V.cc[k]        = Circumcentre(Pt{a.x(), a.y()}, Pt{b.x(), b.y()}, Pt{c.x(), c.y()});
+    }
+  }
+  /* 3. degeneracy rule: collapse the short Voronoi edges around local generators */
+  V.nmerged = 0;
+  std::vector<PetscInt> merged; /* faces whose group has more than one member */
+  for (PetscInt f = 0; f < nf; f++) {
+    DT::Face_handle fh = V.faces[f];
+    for (int e = 0; e < 3; e++) {
+      DT::Face_handle gh = fh->neighbor(e);
+      if (V.dt.is_infinite(gh)) continue;
+      const PetscInt g = gh->info();
+      if (g < f) continue;
+      const PetscInt i = fh->vertex(DT::cw(e))->info(), j = fh->vertex(DT::ccw(e))->info();
+      if (!((i >= 0 && i < nl) || (j >= 0 && j < nl))) continue;
+      const Point &pi = fh->vertex(DT::cw(e))->point(), &pj = fh->vertex(DT::ccw(e))->point();
+      const double L = std::hypot(V.cc[f].x - V.cc[g].x, V.cc[f].y - V.cc[g].y), D = std::hypot(pi.x() - pj.x(), pi.y() - pj.y());
+      if (L <= SVPH_VOR_MERGE * D) {
+        const PetscInt rf = V.Find(f), rg = V.Find(g);
+        V.nmerged++;
+        merged.push_back(f);
+        merged.push_back(g);
+        if (rf != rg) V.parent[std::max(rf, rg)] = std::min(rf, rg);
+      }
+    }
+  }
+  if (!merged.empty()) { /* the point of a merged group: circumcentre of its 3 smallest generators */
+    std::unordered_map<PetscInt, std::vector<Pt>> gen;
+    for (PetscInt f : merged) {
+      std::vector<Pt> &g = gen[V.Find(f)];
+      for (int k = 0; k < 3; k++) {
+        const Point &q = V.faces[f]->vertex(k)->point();
+        g.push_back(Pt{q.x(), q.y()});
+      }
+    }
+    for (auto &kv : gen) {
+      std::vector<Pt> &g = kv.second;
+      std::sort(g.begin(), g.end(), LexLess);
+      g.erase(std::unique(g.begin(), g.end(), [](const Pt &a, const Pt &b) { return a.x == b.x && a.y == b.y; }), g.end());
+      V.cc[kv.first] = Circumcentre(g[0], g[1], g[2]);
+    }
+  }
+  /* 4-5. cells */
+  V.vid.assign(nf, -1);
+  V.special.clear();
+  V.cstart.assign(1, 0);
+  V.cedge.clear();
+  V.ev.clear();
+  V.ea.clear();
+  V.eb.clear();
+  V.vx.clear();
+  auto vertex_id = [&](const PV &v) -> PetscInt {
+    PetscInt *slot;
+    if (v.kind == 0) slot = &V.vid[v.a];
+    else {
+      auto it = V.special.emplace(std::array<PetscInt, 4>{(PetscInt)v.kind, v.a, v.b, v.c}, -1).first;
+      slot    = &it->second;
+    }
+    if (*slot < 0) {
+      *slot = (PetscInt)(V.vx.size() / 2);
+      V.vx.push_back(v.p.x);
+      V.vx.push_back(v.p.y);
+    }
+    return *slot;
+  };
+  std::vector<DT::Vertex_handle> local(nl);
+  for (auto v = V.dt.finite_vertices_begin(); v != V.dt.finite_vertices_end(); ++v)
+    if (v->info() >= 0 && v->info() < nl) local[v->info()] = v;
+  std::vector<PetscInt> cvid;
+  for (PetscInt i = 0; i < nl; i++) {
+    DT::Vertex_handle vh = local[i];
+    /* the merged Voronoi vertices around i, counter-clockwise, and the neighbour across each edge */
+    V.poly.clear();
+    DT::Face_circulator fc = V.dt.incident_faces(vh), done = fc;
+    do {
+      DT::Face_handle  f   = fc;
+      const int        k   = f->index(vh);
+      const PetscInt   nbr = f->vertex(DT::cw(k))->info(); /* shared with the next face counter-clockwise */
+      const PetscInt   r   = V.Find(f->info());
+      if (!V.poly.empty() && V.poly.back().a == r) V.poly.back().label = nbr;
+      else V.poly.push_back(PV{V.cc[r], 0, r, 0, 0, nbr});
+    } while (++fc != done);
+    while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
+    PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
+    ClipCell(V, i, clip, nclip, tol);
+    PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g): its Voronoi cell is empty after clipping to the domain (outside it?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
+    /* start at the lexicographically smallest vertex */
+    size_t s0 = 0;
+    for (size_t k = 1; k < V.poly.size(); k++)
+      if (LexLess(V.poly[k].p, V.poly[s0].p)) s0 = k;
+    std::rotate(V.poly.begin(), V.poly.begin() + s0, V.poly.end());
+    const size_t m = V.poly.size();
+    cvid.resize(m);
+    for (size_t k = 0; k < m; k++) cvid[k] = vertex_id(V.poly[k]);
+    for (size_t k = 0; k < m; k++) {
+      const PetscInt j = V.poly[k].label;
+      PetscInt       e = -1;
+      PetscCheck(j > FRAME, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The clipped cell of particle %" PetscInt_FMT " at (%g, %g) borders the tessellation frame", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
+      if (j >= 0 && j < nl && j < i) { /* created by cell j: find it */
+        for (PetscInt q = V.cstart[j]; q < V.cstart[j + 1] && e < 0; q++) {
+          const PetscInt ee = V.cedge[q];
+          if (V.ea[ee] == j && V.eb[ee] == i) e = ee;
+        }
+        PetscCheck(e >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi face between particles %" PetscInt_FMT " and %" PetscInt_FMT " is seen by one cell only", gid[j], gid[i]);
+      } else {
+        e = (PetscInt)V.ea.size();
+        V.ev.push_back(cvid[k]);
+        V.ev.push_back(cvid[(k + 1) % m]);
+        V.ea.push_back(i);
+        V.eb.push_back(j);
+      }
+      V.cedge.push_back(e);
+    }
+    V.cstart.push_back((PetscInt)V.cedge.size());
+  }
+  out->ncell   = nl;
+  out->nvert   = (PetscInt)(V.vx.size() / 2);
+  out->nedge   = (PetscInt)V.ea.size();
+  out->cstart  = V.cstart.data();
+  out->cedge   = V.cedge.data();
+  out->ev      = V.ev.data();
+  out->ea      = V.ea.data();
+  out->eb      = V.eb.data();
+  out->vx      = V.vx.data();
+  out->nmerged = V.nmerged;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} /* namespace */
+
+PetscErrorCode SVPHVoronoi2DCreate(void **ctx)
+{
+  PetscFunctionBeginUser;
+  try {
+    *ctx = new Vor2D();
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_MEM, "Cannot create the 2D tessellator: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SVPHVoronoi2DDestroy(void **ctx)
+{
+  PetscFunctionBeginUser;
+  delete static_cast<Vor2D *>(*ctx);
+  *ctx = nullptr;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHVoronoi2DCompute - the Voronoi cells of the first nl of n generators, clipped to a convex polygon
+
+   Input Parameters:
++  ctx - the tessellator (SVPHVoronoi2DCreate()), its storage kept across calls
+.  n, nl - generators and how many of them (the first) are local
+.  x - positions, 2 n
+.  gid - global ids (for error messages)
+.  nclip, clip - the convex clip polygon, counter-clockwise
+-  tol - distance within which a vertex counts as on a clip side
+
+   Output Parameter:
+.  cells - cycles, edges and vertices (see SVPHVoronoi2DCells), valid until the next call
+
+   Level: developer
+@*/
+PetscErrorCode SVPHVoronoi2DCompute(void *ctx, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *cells)
+{
+  PetscFunctionBeginUser;
+  try {
+    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, cells));
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "2D Voronoi tessellation (CGAL) failed: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The bare triangulation of n points (plus the frame), for the tessellation benchmark. */
+PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *ctx, PetscInt n, const PetscReal x[])
+{
+  Vor2D &V = *static_cast<Vor2D *>(ctx);
+
+  PetscFunctionBeginUser;
+  try {
+    double lo[2] = {x[0], x[1]}, hi[2] = {x[0], x[1]};
+    for (PetscInt i = 0; i < n; i++)
+      for (int d = 0; d < 2; d++) {
+        lo[d] = std::min(lo[d], (double)x[2 * i + d]);
+        hi[d] = std::max(hi[d], (double)x[2 * i + d]);
+      }
+    const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 8.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1.0;
+    V.pts.resize(n + 4);
+    for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
+    V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);
+    V.pts[n + 1] = std::make_pair(Point(cx + R, cy - R), FRAME - 1);
+    V.pts[n + 2] = std::make_pair(Point(cx + R, cy + R), FRAME - 2);
+    V.pts[n + 3] = std::make_pair(Point(cx - R, cy + R), FRAME - 3);
+    V.dt.clear();
+    V.dt.insert(V.pts.begin(), V.pts.end());
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "Delaunay triangulation (CGAL) failed: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
