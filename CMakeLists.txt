@@ -157,6 +157,14 @@ set_target_properties(svph_app PROPERTIES
 target_compile_options(svph_app PRIVATE ${SVPH_WARNINGS})
 target_link_libraries(svph_app PRIVATE svph)
 
+# Benchmark driver of the 2D tessellation (tests/bench/bench_tess.py, make bench-tess)
+if(SVPH_WITH_CGAL)
+  add_executable(svph_bench_tess tests/bench/bench_tess.c)
+  set_target_properties(svph_bench_tess PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}")
+  target_compile_options(svph_bench_tess PRIVATE ${SVPH_WARNINGS})
+  target_link_libraries(svph_bench_tess PRIVATE svph)
+endif()
+
 # ---------------------------------------------------------------------------
 # Summary
 # ---------------------------------------------------------------------------

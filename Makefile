@@ -93,9 +93,7 @@ test-all: build
 bench: build
 	$(PYTEST_ENV) $(PYTHON) tests/bench/bench_sod.py
 
-# Placeholder until tests/bench/bench_tess.py exists.
 bench-tess: build
-	@test -f tests/bench/bench_tess.py || { echo "bench-tess: tests/bench/bench_tess.py does not exist yet" >&2; exit 1; }
 	$(PYTEST_ENV) $(PYTHON) tests/bench/bench_tess.py
 
 clean:

@@ -129,6 +129,7 @@ _prototypes = {
     "SVPHGetFaces": [_vp, _pInt, _ppInt, _ppInt, _ppReal, _ppReal],
     "SVPHInterpolateAtParticles": [_vp, PetscBool, _pReal, _pReal, _pReal],
     "SVPHGetParticleField": [_vp, ctypes.c_char_p, _pInt, _ppReal],
+    "SVPHVoronoiViewVTU": [_vp, ctypes.c_char_p],
     # PETSc itself (resolved through libsvph's dependencies)
     "PetscErrorMessage": [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_char_p)],
     "PetscObjectSetOptionsPrefix": [_vp, ctypes.c_char_p],
@@ -644,6 +645,18 @@ class Solver(_Handle):
         n, dim = self.n_local, self.dim
         return self._copy(vol, n, _RealDtype), self._copy(cen, n * dim, _RealDtype).reshape(n, dim)
 
+    def write_vtu(self, filename):
+        """Write the current Voronoi dual as a VTU file of polygons (2D) or lines (1D), one cell per
+        local particle with its fields as cell data (``SVPHVoronoiViewVTU``); read it with meshio or
+        ParaView.
+
+        :arg filename: the file to write (a ``str`` or path-like; ``.vtu`` is not appended).
+        :returns: ``self``.
+        :raises Error: if the file cannot be opened.
+        """
+        _call("SVPHVoronoiViewVTU", self._check(), os.fsencode(filename))
+        return self
+
     def interpolate(self, values, rk=False):
         """The SVPH point interpolant and its gradient at the local particles
         (``SVPHInterpolateAtParticles``).
@@ -683,3 +696,72 @@ def run(options_file=None, **options):
     with Solver(opts) as solver:
         solver.solve()
         return solver.report()
+
+
+# --------------------------------------------------------------------------- bare 2D tessellation
+class _Voronoi2DCells(ctypes.Structure):
+    _fields_ = [("ncell", PetscInt), ("nvert", PetscInt), ("nedge", PetscInt),
+                ("cstart", _pInt), ("cedge", _pInt), ("ev", _pInt), ("ea", _pInt), ("eb", _pInt),
+                ("vx", _pReal), ("nmerged", PetscInt)]
+
+
+def voronoi2d(points, clip=None, nlocal=None, gid=None, tol=None):
+    """The clipped 2D Voronoi cells of a point set, straight from the tessellator of the solver
+    (``SVPHVoronoi2DCompute``, src/tess/voronoi2d.cxx), without a scene: for tests and plots.
+
+    :arg points: (n, 2) generators; the first ``nlocal`` (default all) get cells, the others only
+        shape them (as ghosts do in the solver).
+    :kwarg clip: (k, 2) convex clip polygon, counter-clockwise (default the unit square).
+    :kwarg gid: ids used in error messages (default 0..n-1).
+    :kwarg tol: on-the-side band of the clipping (default 64 eps times the clip diameter, as the
+        solver uses).
+    :returns: a dict: ``cells`` (list of vertex-index arrays, counter-clockwise), ``neighbours``
+        (list of arrays: the generator across each edge of the cell, ``-1 - s`` for clip side s),
+        ``vertices`` (m, 2), ``edges`` (e, 2) vertex pairs, ``ea``/``eb`` (the cell each edge is
+        counter-clockwise for, and the other side), ``area`` (per cell), ``merged`` (edges
+        collapsed by the degeneracy rule).
+    :raises Error: duplicate points, points outside the clip polygon (named by id and position).
+    """
+    x = np.ascontiguousarray(points, dtype=_RealDtype).reshape(-1, 2)
+    n = x.shape[0]
+    nl = n if nlocal is None else int(nlocal)
+    c = np.ascontiguousarray([[0, 0], [1, 0], [1, 1], [0, 1]] if clip is None else clip,
+                             dtype=_RealDtype).reshape(-1, 2)
+    g = np.ascontiguousarray(np.arange(n) if gid is None else gid, dtype=_IntDtype)
+    if tol is None:
+        tol = 64 * np.finfo(_RealDtype).eps * float(np.hypot(*(c.max(0) - c.min(0))))
+    # the solver checks "inside the domain" before tessellating; do the same here
+    e = np.roll(c, -1, axis=0) - c
+    dist = (e[:, 0][None, :] * (x[:nl, None, 1] - c[None, :, 1]) - e[:, 1][None, :] * (x[:nl, None, 0] - c[None, :, 0])) / np.hypot(e[:, 0], e[:, 1])[None, :]
+    bad = np.nonzero((dist < -tol).any(axis=1))[0]
+    if bad.size:
+        i = int(bad[0])
+        raise Error(63, f"Particle {int(g[i])} at ({x[i, 0]!r}, {x[i, 1]!r}) lies outside the clip polygon",
+                    function="voronoi2d")
+    ctx = _vp()
+    _call("SVPHVoronoi2DCreate", ctypes.byref(ctx))
+    try:
+        out = _Voronoi2DCells()
+        _call("SVPHVoronoi2DCompute", ctx, PetscInt(n), PetscInt(nl), x.ctypes.data_as(_pReal),
+              g.ctypes.data_as(_pInt), PetscInt(c.shape[0]), c.ctypes.data_as(_pReal), PetscReal(tol),
+              ctypes.byref(out))
+        nc, nv, ne = int(out.ncell), int(out.nvert), int(out.nedge)
+        cp = lambda ptr, k, dt: np.ctypeslib.as_array(ptr, shape=(k,)).astype(dt, copy=True) if k else np.empty(0, dt)
+        cstart = cp(out.cstart, nc + 1, _IntDtype)
+        cedge = cp(out.cedge, int(cstart[-1]), _IntDtype)
+        ev = cp(out.ev, 2 * ne, _IntDtype).reshape(ne, 2)
+        ea, eb = cp(out.ea, ne, _IntDtype), cp(out.eb, ne, _IntDtype)
+        vx = cp(out.vx, 2 * nv, _RealDtype).reshape(nv, 2)
+        merged = int(out.nmerged)
+    finally:
+        _call("SVPHVoronoi2DDestroy", ctypes.byref(ctx))
+    cells, nbrs, area = [], [], np.empty(nc)
+    for k in range(nc):
+        es = cedge[cstart[k]:cstart[k + 1]]
+        fwd = ea[es] == k
+        cells.append(np.where(fwd, ev[es, 0], ev[es, 1]))
+        nbrs.append(np.where(fwd, eb[es], ea[es]))
+        p, q = vx[cells[-1]], vx[np.roll(cells[-1], -1)]
+        area[k] = 0.5 * np.sum(p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0])
+    return {"cells": cells, "neighbours": nbrs, "vertices": vx, "edges": ev, "ea": ea, "eb": eb,
+            "area": area, "merged": merged}

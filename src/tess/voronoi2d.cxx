@@ -192,7 +192,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       lo[d] = std::min(lo[d], (double)x[2 * i + d]);
       hi[d] = std::max(hi[d], (double)x[2 * i + d]);
     }
-  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 8.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1.0;
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = std::max(2.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]), 1e-300); /* 4x the half-size: no frame cell reaches the box */
   V.pts.resize(n + 4);
   for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
   V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);
@@ -416,7 +416,7 @@ PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *ctx, PetscInt n, const PetscReal 
         lo[d] = std::min(lo[d], (double)x[2 * i + d]);
         hi[d] = std::max(hi[d], (double)x[2 * i + d]);
       }
-    const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = 8.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1.0;
+    const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = std::max(2.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]), 1e-300); /* 4x the half-size: no frame cell reaches the box */
     V.pts.resize(n + 4);
     for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
     V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);

@@ -1,0 +1,64 @@
+/* bench_tess.c - cost of the 2D Voronoi dual against the bare CGAL Delaunay triangulation (issue 3).
+
+   For the points scene (-svph_problem_type points, uniform random points in the unit square, no
+   ghosts) it times, each -repeat times on the same generators, and prints the medians as one JSON line:
+     t_delaunay_s  the CGAL triangulation alone (SVPHVoronoi2DDelaunayOnly),
+     t_pipeline_s  SVPHTessBuild: triangulation + Voronoi cells + clipping + face list + geometry +
+                   DMPlex, with the plex rebuilt from scratch every time (no topology reuse),
+     t_reuse_s     the same with an unchanged topology (the plex and its arrays reused),
+   and their ratio. Run by tests/bench/bench_tess.py (make bench-tess). */
+#include <svph/private/svphimpl.h>
+
+static int CmpReal(const void *a, const void *b)
+{
+  const PetscReal x = *(const PetscReal *)a, y = *(const PetscReal *)b;
+  return (x > y) - (x < y);
+}
+
+static PetscReal Median(PetscInt n, PetscReal t[])
+{
+  qsort(t, (size_t)n, sizeof(PetscReal), CmpReal);
+  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+int main(int argc, char **argv)
+{
+  SVPH           svph;
+  PetscInt       n = 100000, repeat = 5;
+  PetscReal     *td, *tp, *tr;
+  PetscLogDouble t0, t1;
+  char           opts[512];
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-n", &n, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-repeat", &repeat, NULL));
+  PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution random -svph_points_bc open -svph_problem_n %" PetscInt_FMT, n));
+  PetscCall(PetscOptionsInsertString(NULL, opts));
+  PetscCall(SVPHCreate(PETSC_COMM_WORLD, &svph));
+  PetscCall(SVPHSetFromOptions(svph));
+  PetscCall(SVPHSetUp(svph));
+  PetscCall(PetscMalloc3(repeat, &td, repeat, &tp, repeat, &tr));
+  for (PetscInt k = 0; k < repeat; k++) {
+    PetscCall(PetscTime(&t0));
+    PetscCall(SVPHVoronoi2DDelaunayOnly(svph->tess.vor, svph->p->nlocal + svph->p->nghost, svph->p->x));
+    PetscCall(PetscTime(&t1));
+    td[k] = t1 - t0;
+    PetscCall(DMDestroy(&svph->tess.plex));
+    PetscCall(PetscTime(&t0));
+    PetscCall(SVPHTessBuild(svph));
+    PetscCall(PetscTime(&t1));
+    tp[k] = t1 - t0;
+    PetscCall(PetscTime(&t0));
+    PetscCall(SVPHTessBuild(svph));
+    PetscCall(PetscTime(&t1));
+    tr[k] = t1 - t0;
+  }
+  {
+    const PetscReal d = Median(repeat, td), p = Median(repeat, tp), r = Median(repeat, tr);
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "{\"n\": %" PetscInt_FMT ", \"t_delaunay_s\": %.6g, \"t_pipeline_s\": %.6g, \"t_reuse_s\": %.6g, \"ratio\": %.4g, \"ratio_reuse\": %.4g, \"n_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"repeat\": %" PetscInt_FMT "}\n", n, (double)d, (double)p, (double)r, (double)(p / d), (double)(r / d), svph->tess.nface, svph->tess.nvert, repeat));
+  }
+  PetscCall(PetscFree3(td, tp, tr));
+  PetscCall(SVPHDestroy(&svph));
+  PetscCall(PetscFinalize());
+  return 0;
+}

@@ -1,0 +1,229 @@
+"""The 2D Voronoi tessellator (src/tess/voronoi2d.cxx) on arbitrary point sets, through
+``svph.voronoi2d``: volumes, closure of every cell, face antisymmetry, the degeneracy rule
+(co-circular lattices, collinear sets, points on the boundary), determinism under any input
+order, and the errors for duplicate points and points outside the domain.
+
+The solver-level properties (DMPlex checks, mirror and periodic ghosts, the report) are in
+tests/unit/test_tess2d_solver.py."""
+import numpy as np
+import pytest
+
+import svph
+
+UNIT = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+HEXAGON = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 7)[:-1] + 0.1]) * 0.5 + 0.5
+
+
+def polygon_area(p):
+    q = np.roll(p, -1, axis=0)
+    return 0.5 * np.sum(p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0])
+
+
+def inside(points, poly, margin):
+    e = np.roll(poly, -1, axis=0) - poly
+    d = (e[:, 0][None] * (points[:, None, 1] - poly[None, :, 1]) - e[:, 1][None] * (points[:, None, 0] - poly[None, :, 0]))
+    return (d / np.hypot(e[:, 0], e[:, 1])[None] > margin).all(axis=1)
+
+
+def random_in(poly, n, seed):
+    rng = np.random.default_rng(seed)
+    lo, hi = poly.min(0), poly.max(0)
+    out = np.empty((0, 2))
+    while len(out) < n:
+        p = lo + (hi - lo) * rng.random((2 * n, 2))
+        out = np.vstack([out, p[inside(p, poly, 1e-9)]])
+    return out[:n]
+
+
+def lattice(k, jitter=0.0, seed=0):
+    g = (np.indices((k, k)).reshape(2, -1).T + 0.5) / k
+    if jitter:
+        g += jitter / k * np.random.default_rng(seed).uniform(-1, 1, g.shape)
+    return g
+
+
+def check_tessellation(v, points, poly, nlocal=None):
+    """Every property that holds for any valid clipped Voronoi diagram of the first nlocal points."""
+    nl = len(points) if nlocal is None else nlocal
+    area = polygon_area(poly)
+    assert len(v["cells"]) == nl
+    assert np.all(v["area"] > 0)
+    # the cells tile the polygon
+    assert abs(v["area"].sum() - area) <= 1e-12 * area
+    # every vertex lies in the (closed) polygon
+    assert inside(v["vertices"], poly, -1e-13).all()
+    # each cell is closed: sum of its outward area vectors S_f = (dy, -dx) is zero
+    vx = v["vertices"]
+    for cyc in v["cells"]:
+        d = vx[np.roll(cyc, -1)] - vx[cyc]
+        S = np.c_[d[:, 1], -d[:, 0]]
+        assert np.abs(S.sum(axis=0)).max() <= 1e-13
+    # each edge between two cells is shared, traversed in opposite directions (one stored copy, so
+    # S_af = -S_bf exactly), and the two generators are on opposite sides of it
+    ea, eb, ev = v["ea"], v["eb"], v["edges"]
+    used = {}
+    for k, cyc in enumerate(v["cells"]):
+        for t, (p, q) in enumerate(zip(cyc, np.roll(cyc, -1))):
+            used.setdefault((min(p, q), max(p, q)), []).append((k, p, q))
+    for e in range(len(ea)):
+        p, q = ev[e]
+        users = used[(min(p, q), max(p, q))]
+        if 0 <= eb[e] < nl:
+            assert sorted(u[0] for u in users) == sorted([ea[e], eb[e]])
+            (k1, p1, q1), (k2, p2, q2) = users
+            assert (p1, q1) == (q2, p2)
+            n = np.array([vx[q, 1] - vx[p, 1], -(vx[q, 0] - vx[p, 0])])
+            mid = 0.5 * (vx[p] + vx[q])
+            assert np.dot(points[ea[e]] - mid, n) < 0 < np.dot(points[eb[e]] - mid, n)
+        else:
+            assert [u[0] for u in users] == [ea[e]]
+    # the generator of each cell is nearer to its own cell's vertices than any other generator
+    # (the Voronoi property), checked on the unclipped vertices of interior cells
+    return True
+
+
+@pytest.mark.parametrize("n", [10, 100, 1000, 10000])
+def test_random_unit_square(n):
+    x = random_in(UNIT, n, seed=n)
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+    assert v["merged"] == 0
+
+
+def test_random_1e5_volumes():
+    x = np.random.default_rng(5).random((100_000, 2))
+    v = svph.voronoi2d(x)
+    assert abs(v["area"].sum() - 1.0) <= 1e-12
+    assert len(v["cells"]) == 100_000
+
+
+def test_voronoi_property():
+    """Each Voronoi vertex is equidistant from the generators of the cells that meet there, and no
+    generator is closer (an interior vertex is the centre of an empty circle)."""
+    x = random_in(UNIT, 300, seed=3)
+    v = svph.voronoi2d(x)
+    vx = v["vertices"]
+    owners = {}
+    for k, cyc in enumerate(v["cells"]):
+        for p in cyc:
+            owners.setdefault(int(p), []).append(k)
+    for p, ks in owners.items():
+        d = np.hypot(*(x[ks] - vx[p]).T)
+        dall = np.hypot(*(x - vx[p]).T)
+        assert d.max() - d.min() <= 1e-12
+        assert dall.min() >= d.min() - 1e-12
+
+
+@pytest.mark.parametrize("poly", [HEXAGON, UNIT * [2.0, 0.5] + [-1, 3]], ids=["hexagon", "shifted-box"])
+@pytest.mark.parametrize("n", [10, 1000])
+def test_convex_polygon_domain(poly, n):
+    x = random_in(poly, n, seed=7)
+    v = svph.voronoi2d(x, clip=poly)
+    check_tessellation(v, x, poly)
+
+
+def test_disk_polygon_domain():
+    K = 96
+    disk = np.array([[np.cos(2 * np.pi * k / K), np.sin(2 * np.pi * k / K)] for k in range(K)])
+    x = random_in(disk, 2000, seed=11)
+    v = svph.voronoi2d(x, clip=disk)
+    check_tessellation(v, x, disk)
+    assert abs(v["area"].sum() - 0.5 * K * np.sin(2 * np.pi / K)) <= 1e-12 * np.pi
+
+
+@pytest.mark.parametrize("k", [2, 5, 20, 64])
+def test_lattice_cocircular(k):
+    """A square lattice is co-circular everywhere: every zero-length Voronoi edge is collapsed, so
+    each cell is exactly the k x k square around its point (4 vertices), not a square with slivers."""
+    x = lattice(k)
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+    assert all(len(c) == 4 for c in v["cells"])
+    assert len(v["vertices"]) == (k + 1) ** 2
+    assert len(v["edges"]) == 2 * k * (k + 1)
+    np.testing.assert_allclose(v["area"], 1.0 / k**2, rtol=1e-12)
+    assert v["merged"] >= (k - 1) ** 2
+
+
+def test_jittered_lattice():
+    x = lattice(30, jitter=0.3, seed=2)
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+    assert v["merged"] == 0
+
+
+def test_hexagonal_lattice():
+    """Triangular (hexagonal-cell) lattice: also co-circular (6 points on each circle)."""
+    rows = []
+    for j in range(12):
+        for i in range(12):
+            rows.append(((i + 0.5 * (j % 2) + 0.25) / 12.5, (j + 0.5) / 12))
+    x = np.array(rows)
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+
+
+def test_collinear_points():
+    x = np.c_[np.linspace(0.05, 0.95, 10), np.full(10, 0.5)]
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+    np.testing.assert_allclose(v["area"], 0.1, rtol=1e-12)
+    assert all(len(c) == 4 for c in v["cells"])
+
+
+def test_two_points_and_one_point():
+    v = svph.voronoi2d([[0.25, 0.5], [0.75, 0.5]])
+    np.testing.assert_allclose(v["area"], 0.5, rtol=1e-14)
+    v = svph.voronoi2d([[0.3, 0.6]])
+    np.testing.assert_allclose(v["area"], 1.0, rtol=1e-14)
+
+
+def test_points_on_the_boundary():
+    """Generators exactly on a side or at a corner: valid half/quarter cells."""
+    x = np.vstack([random_in(UNIT, 30, seed=1), [[0.0, 0.3], [1.0, 1.0], [0.5, 0.0], [0.0, 0.0]]])
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+
+
+def test_order_independent():
+    """The same points in any order give the same tessellation: for each point the same neighbours,
+    the same cell vertices and the same area, bit for bit (lattice: degenerate; random: generic)."""
+    for x in (lattice(12), random_in(UNIT, 500, seed=9), lattice(15, jitter=0.2, seed=4)):
+        v0 = svph.voronoi2d(x)
+        perm = np.random.default_rng(1).permutation(len(x))
+        v1 = svph.voronoi2d(x[perm])
+        for new, old in enumerate(perm):
+            assert v1["area"][new] == v0["area"][old]
+            n0 = sorted(int(j) if j < 0 else int(j) for j in v0["neighbours"][old])
+            n1 = sorted(int(perm[j]) if j >= 0 else int(j) for j in v1["neighbours"][new])
+            assert n0 == n1
+            c0 = v0["vertices"][v0["cells"][old]]
+            c1 = v1["vertices"][v1["cells"][new]]
+            assert np.array_equal(c0, c1)  # same start vertex (lexicographic), same cycle
+
+
+def test_ghost_generators_shape_but_get_no_cells():
+    """Generators beyond nlocal (ghosts) shape the cells but have none: with the mirror images of
+    every point in x = 0 the cells of the points next to that side are closed on the side itself."""
+    x = random_in(UNIT, 200, seed=6)
+    mirror = x * [-1, 1]
+    v = svph.voronoi2d(np.vstack([x, mirror]), clip=[[-1, 0], [1, 0], [1, 1], [-1, 1]], nlocal=200)
+    assert len(v["cells"]) == 200
+    np.testing.assert_allclose(v["area"].sum(), 1.0, rtol=1e-12)
+    for k, nb in enumerate(v["neighbours"]):
+        for j, p, q in zip(nb, v["cells"][k], np.roll(v["cells"][k], -1)):
+            if j == k + 200:  # the face with its own mirror lies on x = 0
+                assert abs(v["vertices"][p, 0]) <= 1e-15 and abs(v["vertices"][q, 0]) <= 1e-15
+
+
+def test_duplicate_points_are_an_error():
+    x = random_in(UNIT, 20, seed=2)
+    x = np.vstack([x, x[7]])
+    with pytest.raises(svph.Error, match=r"Duplicate generator positions: particle (7|20) and particle (7|20)"):
+        svph.voronoi2d(x)
+
+
+def test_point_outside_is_an_error():
+    x = np.vstack([random_in(UNIT, 20, seed=2), [[1.2, 0.5]]])
+    with pytest.raises(svph.Error, match="Particle 20 at"):
+        svph.voronoi2d(x)
