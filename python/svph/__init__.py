@@ -620,7 +620,8 @@ class Solver(_Handle):
               face;
             * ``"area"`` (nf, dim): the area vector, oriented from ``a`` to ``b`` (in 1D ``±1``);
               a face shared by two local cells is listed once and used with both signs;
-            * ``"point"`` (nf, dim): the face point.
+            * ``"point"`` (nf, dim): the face point;
+            * ``"tag"`` (nf,): for an open face the side of the clip polygon it lies on, else -1.
         """
         nf = PetscInt()
         fa, fb, fA, fx = _pInt(), _pInt(), _pReal(), _pReal()
@@ -632,7 +633,36 @@ class Solver(_Handle):
             "b": self._copy(fb, nf, _IntDtype),
             "area": self._copy(fA, nf * dim, _RealDtype).reshape(nf, dim),
             "point": self._copy(fx, nf * dim, _RealDtype).reshape(nf, dim),
+            "tag": self._tags(nf),
         }
+
+    def _tags(self, nf):
+        tag = _pInt()
+        _call("SVPHGetFaceTags", self._check(), ctypes.byref(tag))
+        return self._copy(tag, nf, _IntDtype)
+
+    def cell_polygons(self):
+        """A copy of the 2D Voronoi cells of the local particles (``SVPHGetCellPolygons``).
+
+        :returns: ``(vertices, cells)``: the (m, 2) vertex coordinates (the DMPlex vertices of
+            :attr:`tessellation`, in order) and a list with, per local particle, the array of its
+            cell's vertex numbers, counter-clockwise.
+        """
+        nv, vx, off, cv = PetscInt(), _pReal(), _pInt(), _pInt()
+        _call("SVPHGetCellPolygons", self._check(), ctypes.byref(nv), ctypes.byref(vx), ctypes.byref(off), ctypes.byref(cv))
+        n = self.n_local
+        offs = self._copy(off, n + 1, _IntDtype)
+        verts = self._copy(cv, int(offs[-1]), _IntDtype)
+        return (self._copy(vx, 2 * int(nv.value), _RealDtype).reshape(-1, 2),
+                [verts[offs[c]:offs[c + 1]] for c in range(n)])
+
+    def tessellation_stats(self):
+        """Counts of the current tessellation (``SVPHGetTessellationStats``): a dict with
+        ``n_faces``, ``n_open_faces``, ``n_merged_edges`` and ``volume`` (sum of the cell volumes)."""
+        nf, no, nm, vol = PetscInt(), PetscInt(), PetscInt(), PetscReal()
+        _call("SVPHGetTessellationStats", self._check(), ctypes.byref(nf), ctypes.byref(no), ctypes.byref(nm), ctypes.byref(vol))
+        return {"n_faces": int(nf.value), "n_open_faces": int(no.value), "n_merged_edges": int(nm.value),
+                "volume": float(vol.value)}
 
     def cell_geometry(self):
         """Copies of the Voronoi cell volumes and centroids of the local particles

@@ -144,6 +144,12 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   for (PetscInt d = 0; d < dim; d++) PetscCall(Append(&buf, &len, &cap, "%s%.10g", d ? ", " : "", (double)svph->Ib[d]));
   PetscCall(Append(&buf, &len, &cap, "], \"mass\": %.17g, \"energy\": %.17g, \"energy0\": %.17g}", (double)M, (double)E, (double)svph->E0));
   PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT, svph->hclamp, svph->retries));
+  if (svph->tess.ncell) { /* the final tessellation (SVPH tessellates every step; SPH for scoring) */
+    PetscInt  nf, no, nm;
+    PetscReal V;
+    PetscCall(SVPHGetTessellationStats(svph, &nf, &no, &nm, &V));
+    PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"volume\": %.17g}", svph->tess.ncell, nf, no, dim == 1 ? nf : svph->tess.nvert, nm, (double)V));
+  }
   {
     char frag[2048];
     if (svph->problem->ops.params) {

@@ -142,7 +142,8 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
 
    Notes:
    The reach (kappa * max h, with a margin, plus one cell) covers every kernel support and one layer
-   of Voronoi neighbours. Fields are filled by SVPHGhostsRefresh().
+   of Voronoi neighbours. Fields are filled by SVPHGhostsRefresh(). A particle exactly on a wall gets
+   no image there (it would coincide with itself): its cell is clipped by the wall instead.
 
    Level: developer
 @*/
@@ -160,8 +161,8 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph)
     const PetscReal lo = svph->lo[d], hi = svph->hi[d], L = hi - lo;
     for (PetscInt j = 0; j < n0; j++) {
       const PetscReal xd = p->x[j * dim + d];
-      if (svph->bc[d][0] == SVPH_BC_WALL && xd - lo < R) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
-      if (svph->bc[d][1] == SVPH_BC_WALL && hi - xd < R) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
+      if (svph->bc[d][0] == SVPH_BC_WALL && xd - lo < R && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
+      if (svph->bc[d][1] == SVPH_BC_WALL && hi - xd < R && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
       if (svph->bc[d][0] == SVPH_BC_PERIODIC) {
         if (hi - xd < R) PetscCall(GhostAppend(p, j, d, 1, -L, PETSC_TRUE));
         if (xd - lo < R) PetscCall(GhostAppend(p, j, d, 1, L, PETSC_TRUE));

@@ -224,3 +224,84 @@ PetscErrorCode SVPHSetClipPolygon(SVPH svph, PetscInt n, const PetscReal xy[])
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
+
+/*@C
+   SVPHGetFaceTags - for each face of SVPHGetFaces(): the side of the clip polygon an open (clipped)
+   face lies on, -1 for faces between two generators and in 1D
+
+   Not Collective
+
+   Output Parameter:
+.  tag - the tags, owned by the solver, valid until the next tessellation
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetFaceTags(SVPH svph, const PetscInt **tag)
+{
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  *tag = svph->tess.ftag;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetCellPolygons - the 2D Voronoi cells of the local particles as polygons
+
+   Not Collective
+
+   Output Parameters:
++  nvert - number of vertices
+.  vx - vertex coordinates, 2 nvert
+.  cvoff - offsets: the vertices of cell c are cvert[cvoff[c] .. cvoff[c+1]), counter-clockwise
+-  cvert - vertex numbers
+
+   Notes:
+   The arrays are owned by the solver and valid until the next tessellation. The vertices are the
+   DMPlex vertices of SVPHGetTessellation(), in the same order (plex point = number of cells + vertex).
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetCellPolygons(SVPH svph, PetscInt *nvert, const PetscReal **vx, const PetscInt **cvoff, const PetscInt **cvert)
+{
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  PetscCheck(svph->dim == 2, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "Cell polygons exist in 2D (this run is %" PetscInt_FMT "D)", svph->dim);
+  *nvert = svph->tess.nvert;
+  *vx    = svph->tess.vx;
+  *cvoff = svph->tess.cvoff;
+  *cvert = svph->tess.cvert;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetTessellationStats - counts of the current tessellation
+
+   Not Collective
+
+   Output Parameters:
++  nface - faces in the face list (each shared face once)
+.  nopen - of which open (clipped to the domain boundary, no generator on the other side)
+.  nmerged - Voronoi edges collapsed by the degeneracy rule (2D; 0 in 1D)
+-  volume - sum of the local cell volumes
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetTessellationStats(SVPH svph, PetscInt *nface, PetscInt *nopen, PetscInt *nmerged, PetscReal *volume)
+{
+  const SVPHTess *t = &svph->tess;
+  PetscInt        no = 0;
+  PetscReal       V  = 0.0;
+
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  for (PetscInt f = 0; f < t->nface; f++) no += t->fb[f] < 0;
+  for (PetscInt c = 0; c < t->ncell; c++) V += t->vol[c];
+  if (nface) *nface = t->nface;
+  if (nopen) *nopen = no;
+  if (nmerged) *nmerged = t->nmerged;
+  if (volume) *volume = V;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
