@@ -731,7 +731,7 @@ def run(options_file=None, **options):
 # --------------------------------------------------------------------------- bare 2D tessellation
 class _Voronoi2DCells(ctypes.Structure):
     _fields_ = [("ncell", PetscInt), ("nvert", PetscInt), ("nedge", PetscInt),
-                ("cstart", _pInt), ("cedge", _pInt), ("ev", _pInt), ("ea", _pInt), ("eb", _pInt),
+                ("cstart", _pInt), ("cslot", _pInt), ("cedge", _pInt), ("ev", _pInt), ("ea", _pInt), ("eb", _pInt),
                 ("vx", _pReal), ("nmerged", PetscInt)]
 
 
@@ -778,6 +778,7 @@ def voronoi2d(points, clip=None, nlocal=None, gid=None, tol=None):
         nc, nv, ne = int(out.ncell), int(out.nvert), int(out.nedge)
         cp = lambda ptr, k, dt: np.ctypeslib.as_array(ptr, shape=(k,)).astype(dt, copy=True) if k else np.empty(0, dt)
         cstart = cp(out.cstart, nc + 1, _IntDtype)
+        cslot = cp(out.cslot, nc, _IntDtype)
         cedge = cp(out.cedge, int(cstart[-1]), _IntDtype)
         ev = cp(out.ev, 2 * ne, _IntDtype).reshape(ne, 2)
         ea, eb = cp(out.ea, ne, _IntDtype), cp(out.eb, ne, _IntDtype)
@@ -787,7 +788,7 @@ def voronoi2d(points, clip=None, nlocal=None, gid=None, tol=None):
         _call("SVPHVoronoi2DDestroy", ctypes.byref(ctx))
     cells, nbrs, area = [], [], np.empty(nc)
     for k in range(nc):
-        es = cedge[cstart[k]:cstart[k + 1]]
+        es = cedge[cstart[cslot[k]]:cstart[cslot[k] + 1]]
         fwd = ea[es] == k
         cells.append(np.where(fwd, ev[es, 0], ev[es, 1]))
         nbrs.append(np.where(fwd, eb[es], ea[es]))

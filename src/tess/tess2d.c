@@ -47,21 +47,22 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
 {
   SVPHTess      *t  = &svph->tess;
   const PetscInt nc = vc->ncell, nv = vc->nvert, ne = vc->nedge, ncv = vc->cstart[nc];
-  const PetscInt nsig = 3 + (nc + 1) + ncv + 3 * ne;
+  const PetscInt nsig = 3 + (nc + 1) + nc + ncv + 3 * ne;
   PetscInt      *sig;
   PetscBool      reuse = PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_VorPlex, 0, 0, 0, 0));
-  PetscCall(SVPHTessReserveScratch(t, nsig, 0));
+  PetscCall(SVPHTessReserveScratch(t, nsig + nc, 0));
   sig    = t->iscratch;
   sig[0] = nc;
   sig[1] = nv;
   sig[2] = ne;
   PetscCall(PetscArraycpy(sig + 3, vc->cstart, nc + 1));
-  PetscCall(PetscArraycpy(sig + 4 + nc, vc->cedge, ncv));
-  PetscCall(PetscArraycpy(sig + 4 + nc + ncv, vc->ev, 2 * ne));
-  PetscCall(PetscArraycpy(sig + 4 + nc + ncv + 2 * ne, vc->ea, ne));
+  PetscCall(PetscArraycpy(sig + 4 + nc, vc->cslot, nc));
+  PetscCall(PetscArraycpy(sig + 4 + 2 * nc, vc->cedge, ncv));
+  PetscCall(PetscArraycpy(sig + 4 + 2 * nc + ncv, vc->ev, 2 * ne));
+  PetscCall(PetscArraycpy(sig + 4 + 2 * nc + ncv + 2 * ne, vc->ea, ne));
   if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
   if (!reuse) {
     DM           dm;
@@ -74,7 +75,7 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
     PetscCall(PetscObjectSetOptionsPrefix((PetscObject)dm, "vor_"));
     PetscCall(DMSetDimension(dm, 2));
     PetscCall(DMPlexSetChart(dm, 0, nc + nv + ne));
-    for (PetscInt c = 0; c < nc; c++) PetscCall(DMPlexSetConeSize(dm, c, vc->cstart[c + 1] - vc->cstart[c]));
+    for (PetscInt c = 0; c < nc; c++) PetscCall(DMPlexSetConeSize(dm, c, vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]]));
     for (PetscInt e = 0; e < ne; e++) PetscCall(DMPlexSetConeSize(dm, nc + nv + e, 2));
     PetscCall(DMSetUp(dm));
     PetscCall(DMPlexGetConeSection(dm, &cs));
@@ -82,7 +83,7 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
     PetscCall(DMPlexGetConeOrientations(dm, &ornt));
     for (PetscInt c = 0; c < nc; c++) {
       PetscCall(PetscSectionGetOffset(cs, c, &off));
-      for (PetscInt q = vc->cstart[c]; q < vc->cstart[c + 1]; q++, off++) {
+      for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++, off++) {
         const PetscInt e = vc->cedge[q];
         cones[off]       = nc + nv + e;
         ornt[off]        = vc->ea[e] == c ? 0 : -1; /* the edge runs backwards in the other cell */
@@ -97,12 +98,35 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
     PetscCall(DMPlexSymmetrize(dm));
     PetscCall(DMPlexStratify(dm));
     PetscCall(DMCreateLabel(dm, "celltype")); /* first, so that no lazy computation runs (toolchain.md 3) */
-    for (PetscInt c = 0; c < nc; c++) {
-      const PetscInt k = vc->cstart[c + 1] - vc->cstart[c];
-      PetscCall(DMPlexSetCellType(dm, c, k == 3 ? DM_POLYTOPE_TRIANGLE : k == 4 ? DM_POLYTOPE_QUADRILATERAL : DM_POLYTOPE_UNKNOWN));
+    { /* cell types in bulk: one stratum per type (vertices and edges are contiguous ranges) */
+      DMLabel         label;
+      IS              is;
+      PetscInt       *ids = t->iscratch + nsig, cnt[3] = {0, 0, 0};
+      const PetscInt  types[3] = {DM_POLYTOPE_TRIANGLE, DM_POLYTOPE_QUADRILATERAL, DM_POLYTOPE_UNKNOWN};
+      PetscCall(DMPlexGetCellTypeLabel(dm, &label));
+      for (PetscInt c = 0; c < nc; c++) {
+        const PetscInt k = vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]];
+        cnt[k == 3 ? 0 : k == 4 ? 1 : 2]++;
+      }
+      for (PetscInt y = 0, o = 0; y < 3; y++) {
+        PetscInt m = 0;
+        for (PetscInt c = 0; c < nc && cnt[y]; c++) {
+          const PetscInt k = vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]];
+          if ((k == 3 ? 0 : k == 4 ? 1 : 2) == y) ids[o + m++] = c;
+        }
+        if (!m) continue;
+        PetscCall(ISCreateGeneral(PETSC_COMM_SELF, m, ids + o, PETSC_USE_POINTER, &is));
+        PetscCall(DMLabelSetStratumIS(label, types[y], is));
+        PetscCall(ISDestroy(&is));
+        o += m;
+      }
+      PetscCall(ISCreateStride(PETSC_COMM_SELF, nv, nc, 1, &is));
+      PetscCall(DMLabelSetStratumIS(label, DM_POLYTOPE_POINT, is));
+      PetscCall(ISDestroy(&is));
+      PetscCall(ISCreateStride(PETSC_COMM_SELF, ne, nc + nv, 1, &is));
+      PetscCall(DMLabelSetStratumIS(label, DM_POLYTOPE_SEGMENT, is));
+      PetscCall(ISDestroy(&is));
     }
-    for (PetscInt v = nc; v < nc + nv; v++) PetscCall(DMPlexSetCellType(dm, v, DM_POLYTOPE_POINT));
-    for (PetscInt e = nc + nv; e < nc + nv + ne; e++) PetscCall(DMPlexSetCellType(dm, e, DM_POLYTOPE_SEGMENT));
     if (nsig > t->cone_alloc) {
       PetscCall(PetscFree(t->cone));
       t->cone_alloc = 2 * nsig;
@@ -193,13 +217,15 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   for (PetscInt c = 0; c < nl; c++) {
     const PetscReal *xc = &p->x[2 * c];
     PetscReal        A = 0.0, C[2] = {0.0, 0.0};
-    t->cvoff[c] = vc.cstart[c];
-    for (PetscInt q = vc.cstart[c]; q < vc.cstart[c + 1]; q++) {
-      const PetscInt e = vc.cedge[q];
-      t->cvert[q]      = vc.ea[e] == c ? vc.ev[2 * e] : vc.ev[2 * e + 1];
+    const PetscInt k0 = vc.cstart[vc.cslot[c]], m = vc.cstart[vc.cslot[c] + 1] - k0, o = c ? t->cvoff[c] : 0;
+    t->cvoff[c]       = o;
+    t->cvoff[c + 1]   = o + m;
+    for (PetscInt q = 0; q < m; q++) {
+      const PetscInt e = vc.cedge[k0 + q];
+      t->cvert[o + q]  = vc.ea[e] == c ? vc.ev[2 * e] : vc.ev[2 * e + 1];
     }
-    for (PetscInt q = vc.cstart[c]; q < vc.cstart[c + 1]; q++) {
-      const PetscInt   qn = q + 1 < vc.cstart[c + 1] ? q + 1 : vc.cstart[c];
+    for (PetscInt q = o; q < o + m; q++) {
+      const PetscInt   qn = q + 1 < o + m ? q + 1 : o;
       const PetscReal *u = &vc.vx[2 * t->cvert[q]], *w = &vc.vx[2 * t->cvert[qn]];
       const PetscReal  ux = u[0] - xc[0], uy = u[1] - xc[1], wx = w[0] - xc[0], wy = w[1] - xc[1], cr = ux * wy - uy * wx;
       A += cr;
@@ -212,7 +238,6 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     t->cen[2 * c + 1] = xc[1] + C[1] / (3.0 * A);
     t->cellgen[c]     = c;
   }
-  t->cvoff[nl] = vc.cstart[nl];
   PetscCall(Plex2D(svph, &vc));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

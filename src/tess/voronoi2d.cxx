@@ -20,8 +20,8 @@
       A clip point is keyed by (generator pair, side) and computed from the edge's end points in
       lexicographic order, so both cells of a face get bit-identical vertices.
    5. Vertices and edges are numbered once: an edge shared by two local cells is created by the
-      lower-numbered cell and found again by the higher one. Each cell starts at its
-      lexicographically smallest vertex. */
+      cell built first and found again by the other. Cells are built in the triangulation's
+      storage order (spatially coherent), and each starts at its lexicographically smallest vertex. */
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -90,7 +90,7 @@ struct Vor2D {
   std::vector<PV>                        poly, tmp;
   std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
   /* output */
-  std::vector<PetscInt>  cstart, cedge, ev, ea, eb;
+  std::vector<PetscInt>  cstart, cslot, cedge, ev, ea, eb;
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
 
@@ -292,12 +292,14 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     }
     return *slot;
   };
-  std::vector<DT::Vertex_handle> local(nl);
-  for (auto v = V.dt.finite_vertices_begin(); v != V.dt.finite_vertices_end(); ++v)
-    if (v->info() >= 0 && v->info() < nl) local[v->info()] = v;
+  /* cells in the triangulation's storage order (CGAL inserts along a Hilbert curve), which keeps
+     the face and cell accesses local whatever the order of the particles */
+  V.cslot.assign(nl, -1);
+  PetscInt nslot = 0;
   std::vector<PetscInt> cvid;
-  for (PetscInt i = 0; i < nl; i++) {
-    DT::Vertex_handle vh = local[i];
+  for (auto vh = V.dt.finite_vertices_begin(); vh != V.dt.finite_vertices_end(); ++vh) {
+    const PetscInt i = vh->info();
+    if (i < 0 || i >= nl) continue;
     /* the merged Voronoi vertices around i, counter-clockwise, and the neighbour across each edge */
     V.poly.clear();
     DT::Face_circulator fc = V.dt.incident_faces(vh), done = fc;
@@ -325,8 +327,8 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       const PetscInt j = V.poly[k].label;
       PetscInt       e = -1;
       PetscCheck(j > FRAME, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The clipped cell of particle %" PetscInt_FMT " at (%g, %g) borders the tessellation frame", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
-      if (j >= 0 && j < nl && j < i) { /* created by cell j: find it */
-        for (PetscInt q = V.cstart[j]; q < V.cstart[j + 1] && e < 0; q++) {
+      if (j >= 0 && j < nl && V.cslot[j] >= 0) { /* created by cell j: find it */
+        for (PetscInt q = V.cstart[V.cslot[j]]; q < V.cstart[V.cslot[j] + 1] && e < 0; q++) {
           const PetscInt ee = V.cedge[q];
           if (V.ea[ee] == j && V.eb[ee] == i) e = ee;
         }
@@ -341,8 +343,11 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       V.cedge.push_back(e);
     }
     V.cstart.push_back((PetscInt)V.cedge.size());
+    V.cslot[i] = nslot++;
   }
+  PetscCheck(nslot == nl, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " of %" PetscInt_FMT " local cells built", nslot, nl);
   out->ncell   = nl;
+  out->cslot   = V.cslot.data();
   out->nvert   = (PetscInt)(V.vx.size() / 2);
   out->nedge   = (PetscInt)V.ea.size();
   out->cstart  = V.cstart.data();

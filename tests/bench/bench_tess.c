@@ -27,12 +27,13 @@ int main(int argc, char **argv)
   PetscInt       n = 100000, repeat = 5;
   PetscReal     *td, *tp, *tr;
   PetscLogDouble t0, t1;
-  char           opts[512];
+  char           opts[512], dist[64] = "random";
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-n", &n, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-repeat", &repeat, NULL));
-  PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution random -svph_points_bc open -svph_problem_n %" PetscInt_FMT, n));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-distribution", dist, sizeof(dist), NULL));
+  PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution %s -svph_points_bc open -svph_problem_n %" PetscInt_FMT, dist, n));
   PetscCall(PetscOptionsInsertString(NULL, opts));
   PetscCall(SVPHCreate(PETSC_COMM_WORLD, &svph));
   PetscCall(SVPHSetFromOptions(svph));

@@ -139,13 +139,14 @@ typedef struct {
 
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
    Input: n generators x[2n], the first nl local; a convex clip polygon (nclip vertices, CCW).
-   Output (owned by the tessellator, valid until the next compute): for each local cell c its edges,
-   counter-clockwise, cedge[cstart[c] .. cstart[c+1]); edge e runs ev[2e] -> ev[2e+1], which is
-   counter-clockwise for cell ea[e] (a local generator); eb[e] is the generator on the other side
-   (local, with ea < eb, or ghost), or -1 - s for an edge on clip side s. Vertex coordinates vx[2 nvert]. */
+   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
+   k = cslot[c], its edges counter-clockwise, cedge[cstart[k] .. cstart[k+1]); edge e runs
+   ev[2e] -> ev[2e+1], which is counter-clockwise for cell ea[e] (a local generator); eb[e] is the
+   generator on the other side (local or ghost), or -1 - s for an edge on clip side s. Vertex
+   coordinates vx[2 nvert]. Cells are stored in a spatially coherent order (cslot). */
 typedef struct {
   PetscInt         ncell, nvert, nedge;
-  const PetscInt  *cstart, *cedge, *ev, *ea, *eb;
+  const PetscInt  *cstart, *cslot, *cedge, *ev, *ea, *eb;
   const PetscReal *vx;
   PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
 } SVPHVoronoi2DCells;
