@@ -213,13 +213,16 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     t->fx[2 * f + 1]   = 0.5 * (p0[1] + p1[1]);
     t->nface++;
   }
-  /* cells: vertex cycles, volume and centroid */
-  for (PetscInt c = 0; c < nl; c++) {
+  /* cells: vertex cycles (in particle order), volume and centroid, visited in the tessellator's
+     spatially coherent order */
+  t->cvoff[0] = 0;
+  for (PetscInt c = 0; c < nl; c++) t->cvoff[c + 1] = t->cvoff[c] + vc.cstart[vc.cslot[c] + 1] - vc.cstart[vc.cslot[c]];
+  PetscCall(SVPHTessReserveScratch(t, nl, 0));
+  for (PetscInt c = 0; c < nl; c++) t->iscratch[vc.cslot[c]] = c;
+  for (PetscInt k = 0; k < nl; k++) {
+    const PetscInt   c = t->iscratch[k], k0 = vc.cstart[k], o = t->cvoff[c], m = t->cvoff[c + 1] - o;
     const PetscReal *xc = &p->x[2 * c];
     PetscReal        A = 0.0, C[2] = {0.0, 0.0};
-    const PetscInt k0 = vc.cstart[vc.cslot[c]], m = vc.cstart[vc.cslot[c] + 1] - k0, o = c ? t->cvoff[c] : 0;
-    t->cvoff[c]       = o;
-    t->cvoff[c + 1]   = o + m;
     for (PetscInt q = 0; q < m; q++) {
       const PetscInt e = vc.cedge[k0 + q];
       t->cvert[o + q]  = vc.ea[e] == c ? vc.ev[2 * e] : vc.ev[2 * e + 1];

@@ -243,8 +243,8 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       const PetscInt i = fh->vertex(DT::cw(e))->info(), j = fh->vertex(DT::ccw(e))->info();
       if (!((i >= 0 && i < nl) || (j >= 0 && j < nl))) continue;
       const Point &pi = fh->vertex(DT::cw(e))->point(), &pj = fh->vertex(DT::ccw(e))->point();
-      const double L = std::hypot(V.cc[f].x - V.cc[g].x, V.cc[f].y - V.cc[g].y), D = std::hypot(pi.x() - pj.x(), pi.y() - pj.y());
-      if (L <= SVPH_VOR_MERGE * D) {
+      const double lx = V.cc[f].x - V.cc[g].x, ly = V.cc[f].y - V.cc[g].y, dx = pi.x() - pj.x(), dy = pi.y() - pj.y();
+      if (lx * lx + ly * ly <= SVPH_VOR_MERGE * SVPH_VOR_MERGE * (dx * dx + dy * dy)) {
         const PetscInt rf = V.Find(f), rg = V.Find(g);
         V.nmerged++;
         merged.push_back(f);
