@@ -213,6 +213,7 @@ def _capi(name, restype, *argtypes):
 # object releases it when it is garbage collected (or .destroy()ed).
 _PyPetscTS_New = _capi("PyPetscTS_New", ctypes.py_object, ctypes.c_void_p)
 _PyPetscDM_New = _capi("PyPetscDM_New", ctypes.py_object, ctypes.c_void_p)
+_PyPetscVec_New = _capi("PyPetscVec_New", ctypes.py_object, ctypes.c_void_p)
 _PyPetscComm_Get = _capi("PyPetscComm_Get", MPI_Comm, ctypes.py_object)
 
 
@@ -655,6 +656,16 @@ class Solver(_Handle):
         verts = self._copy(cv, int(offs[-1]), _IntDtype)
         return (self._copy(vx, 2 * int(nv.value), _RealDtype).reshape(-1, 2),
                 [verts[offs[c]:offs[c + 1]] for c in range(n)])
+
+    def geometry(self):
+        """The geometry of the current Voronoi dual as petsc4py Vecs on the DMPlex
+        (``SVPHGetGeometry``): ``(cellgeom, facegeom)``, with ``1 + dim`` values per cell (volume,
+        centroid) and ``2 dim`` per plex face (area vector, face point). ``vec.getDM()`` is a clone
+        of :attr:`tessellation` whose local section gives the point-to-offset map. The Vecs point
+        into the solver's current tessellation: use them before the next step."""
+        cg, fg = _vp(), _vp()
+        _call("SVPHGetGeometry", self._check(), ctypes.byref(cg), ctypes.byref(fg))
+        return _PyPetscVec_New(cg), _PyPetscVec_New(fg)
 
     def tessellation_stats(self):
         """Counts of the current tessellation (``SVPHGetTessellationStats``): a dict with

@@ -96,6 +96,7 @@ PETSC_EXTERN PetscErrorCode SVPHGetLocalSize(SVPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SVPHGetCellGeometry(SVPH, const PetscReal **, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHGetFaces(SVPH, PetscInt *, const PetscInt **, const PetscInt **, const PetscReal **, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHGetFaceTags(SVPH, const PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHGetGeometry(SVPH, Vec *, Vec *);
 PETSC_EXTERN PetscErrorCode SVPHGetCellPolygons(SVPH, PetscInt *, const PetscReal **, const PetscInt **, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHGetTessellationStats(SVPH, PetscInt *, PetscInt *, PetscInt *, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHInterpolateAtParticles(SVPH, PetscBool, const PetscReal[], PetscReal[], PetscReal[]);

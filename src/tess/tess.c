@@ -9,8 +9,8 @@ PetscErrorCode SVPHTessReserveFaces(SVPHTess *t, PetscInt n)
   PetscFunctionBeginUser;
   if (n <= t->nface_alloc) PetscFunctionReturn(PETSC_SUCCESS);
   n = PetscMax(n, 2 * t->nface_alloc);
-  PetscCall(PetscFree5(t->fa, t->fb, t->fA, t->fx, t->ftag));
-  PetscCall(PetscMalloc5(n, &t->fa, n, &t->fb, n * t->dim, &t->fA, n * t->dim, &t->fx, n, &t->ftag));
+  PetscCall(PetscFree6(t->fa, t->fb, t->fA, t->fx, t->ftag, t->fpoint));
+  PetscCall(PetscMalloc6(n, &t->fa, n, &t->fb, n * t->dim, &t->fA, n * t->dim, &t->fx, n, &t->ftag, n, &t->fpoint));
   t->nface_alloc = n;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -146,6 +146,8 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_VorBuild, 0, 0, 0, 0));
   svph->tess.dim = svph->dim;
+  PetscCall(VecDestroy(&svph->tess.cellgeom));
+  PetscCall(VecDestroy(&svph->tess.facegeom));
   switch (svph->dim) {
   case 1:
     PetscCall(SVPHTessBuild_1D(svph));
@@ -169,7 +171,9 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscFree3(t->vol, t->cen, t->cellgen));
-  PetscCall(PetscFree5(t->fa, t->fb, t->fA, t->fx, t->ftag));
+  PetscCall(PetscFree6(t->fa, t->fb, t->fA, t->fx, t->ftag, t->fpoint));
+  PetscCall(VecDestroy(&t->cellgeom));
+  PetscCall(VecDestroy(&t->facegeom));
   PetscCall(PetscFree(t->cone));
   PetscCall(PetscFree(t->vx));
   PetscCall(PetscFree(t->cvoff));
@@ -303,5 +307,114 @@ PetscErrorCode SVPHGetTessellationStats(SVPH svph, PetscInt *nface, PetscInt *no
   if (nopen) *nopen = no;
   if (nmerged) *nmerged = t->nmerged;
   if (volume) *volume = V;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* A Vec of bs values per point of [pStart, pEnd) of the plex, laid out by a PetscSection on a clone
+   of the plex (VecGetDM() gives it, DMGetLocalSection() the layout). */
+static PetscErrorCode GeometryVec(DM plex, PetscInt pStart, PetscInt pEnd, PetscInt bs, const char name[], Vec *v)
+{
+  DM           dm;
+  PetscSection s;
+
+  PetscFunctionBeginUser;
+  PetscCall(DMClone(plex, &dm));
+  PetscCall(PetscSectionCreate(PETSC_COMM_SELF, &s));
+  PetscCall(PetscSectionSetChart(s, pStart, pEnd));
+  for (PetscInt p = pStart; p < pEnd; p++) PetscCall(PetscSectionSetDof(s, p, bs));
+  PetscCall(PetscSectionSetUp(s));
+  PetscCall(DMSetLocalSection(dm, s));
+  PetscCall(PetscSectionDestroy(&s));
+  PetscCall(DMCreateLocalVector(dm, v));
+  PetscCall(VecSetBlockSize(*v, bs));
+  PetscCall(PetscObjectSetName((PetscObject)*v, name));
+  PetscCall(DMDestroy(&dm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetGeometry - the geometry of the current Voronoi dual as Vecs on the DMPlex
+
+   Not Collective
+
+   Output Parameters:
++  cellgeom - per plex cell (local particle) its volume and centroid: 1 + dim values
+-  facegeom - per face of SVPHGetFaces() (a plex vertex in 1D, a plex edge in 2D) its area vector
+              and face point: 2 dim values; plex faces that are periodic copies (not in the face
+              list) hold their own geometry too
+
+   Notes:
+   Each Vec is laid out by a PetscSection on a clone of the plex: VecGetDM() and
+   DMGetLocalSection() give the point -> offset map. The solver keeps the geometry in its own arrays
+   (the hot loops read those); the Vecs are built on the first call after a tessellation, owned by
+   the solver and valid until the next tessellation: do not destroy them (take a reference to keep).
+
+   Level: intermediate
+
+.seealso: `SVPHGetTessellation()`, `SVPHGetFaces()`, `SVPHGetCellGeometry()`
+@*/
+PetscErrorCode SVPHGetGeometry(SVPH svph, Vec *cellgeom, Vec *facegeom)
+{
+  SVPHTess      *t = &svph->tess;
+  const PetscInt dim = svph->dim;
+
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCheck(svph->setupcalled && t->plex, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  if (!t->cellgeom) {
+    PetscScalar *a;
+    PetscCall(GeometryVec(t->plex, 0, t->ncell, 1 + dim, "cell geometry (volume, centroid)", &t->cellgeom));
+    PetscCall(VecGetArrayWrite(t->cellgeom, &a));
+    for (PetscInt c = 0; c < t->ncell; c++) {
+      a[c * (1 + dim)] = t->vol[c];
+      for (PetscInt d = 0; d < dim; d++) a[c * (1 + dim) + 1 + d] = t->cen[c * dim + d];
+    }
+    PetscCall(VecRestoreArrayWrite(t->cellgeom, &a));
+  }
+  if (!t->facegeom) {
+    PetscInt     fStart, fEnd;
+    PetscScalar *a;
+    PetscCall(DMPlexGetHeightStratum(t->plex, 1, &fStart, &fEnd));
+    PetscCall(GeometryVec(t->plex, fStart, fEnd, 2 * dim, "face geometry (area vector, face point)", &t->facegeom));
+    PetscCall(VecGetArrayWrite(t->facegeom, &a));
+    if (dim == 2) { /* every plex edge, periodic copies included, from its end points */
+      PetscInt nc = t->ncell;
+      for (PetscInt e = fStart; e < fEnd; e++) {
+        const PetscInt *cone, *supp;
+        PetscInt        ns;
+        PetscReal       p0[2], p1[2], sg = 1.0;
+        PetscCall(DMPlexGetCone(t->plex, e, &cone));
+        PetscCall(DMPlexGetSupportSize(t->plex, e, &ns));
+        PetscCall(DMPlexGetSupport(t->plex, e, &supp));
+        for (PetscInt d = 0; d < 2; d++) {
+          p0[d] = t->vx[2 * (cone[0] - nc) + d];
+          p1[d] = t->vx[2 * (cone[1] - nc) + d];
+        }
+        if (ns >= 1) { /* oriented counter-clockwise for its first cell, as the face list is */
+          const PetscInt *cc, *co;
+          PetscInt        n;
+          PetscCall(DMPlexGetConeSize(t->plex, supp[0], &n));
+          PetscCall(DMPlexGetCone(t->plex, supp[0], &cc));
+          PetscCall(DMPlexGetConeOrientation(t->plex, supp[0], &co));
+          for (PetscInt k = 0; k < n; k++)
+            if (cc[k] == e && co[k] < 0) sg = -1.0;
+        }
+        a[(e - fStart) * 4 + 0] = sg * (p1[1] - p0[1]);
+        a[(e - fStart) * 4 + 1] = -sg * (p1[0] - p0[0]);
+        a[(e - fStart) * 4 + 2] = 0.5 * (p0[0] + p1[0]);
+        a[(e - fStart) * 4 + 3] = 0.5 * (p0[1] + p1[1]);
+      }
+    } else PetscCall(PetscArrayzero(a, 2 * dim * (fEnd - fStart)));
+    for (PetscInt f = 0; f < t->nface; f++) { /* the face list's own numbers win (bit-identical) */
+      const PetscInt o = (t->fpoint[f] - fStart) * 2 * dim;
+      for (PetscInt d = 0; d < dim; d++) {
+        a[o + d]       = t->fA[f * dim + d];
+        a[o + dim + d] = t->fx[f * dim + d];
+      }
+    }
+    PetscCall(VecRestoreArrayWrite(t->facegeom, &a));
+  }
+  if (cellgeom) *cellgeom = t->cellgeom;
+  if (facegeom) *facegeom = t->facegeom;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -107,7 +107,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
     t->fb[t->nface] = t->fb[f];
     t->fA[t->nface] = t->fA[f];
     t->fx[t->nface] = t->fx[f];
-    t->ftag[t->nface] = -1;
+    t->ftag[t->nface]   = -1;
+    t->fpoint[t->nface] = nl + f; /* the plex vertex of this face */
     t->nface++;
   }
   PetscFunctionReturn(PETSC_SUCCESS);

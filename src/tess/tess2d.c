@@ -207,6 +207,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     t->fa[f]           = a;
     t->fb[f]           = b >= 0 ? b : -1;
     t->ftag[f]         = b >= 0 ? -1 : -1 - b;
+    t->fpoint[f]       = nl + vc.nvert + e; /* the plex edge */
     t->fA[2 * f]       = p1[1] - p0[1];
     t->fA[2 * f + 1]   = -(p1[0] - p0[0]);
     t->fx[2 * f]       = 0.5 * (p0[0] + p1[0]);

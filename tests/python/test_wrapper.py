@@ -179,9 +179,10 @@ def test_fields_and_geometry():
         vol, cen = s.cell_geometry()
         assert vol.shape == (n,) and cen.shape == (n, 1)
         f = s.faces()
-        assert set(f) == {"a", "b", "area", "point"}
+        assert set(f) == {"a", "b", "area", "point", "tag"}
         nf = len(f["a"])
         assert f["b"].shape == (nf,) and f["area"].shape == (nf, 1) and f["point"].shape == (nf, 1)
+        assert np.all(f["tag"] == -1)  # 1D: no clip-polygon sides
         assert f["a"].dtype == np.dtype(PETSc.IntType)
 
 

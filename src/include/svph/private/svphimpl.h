@@ -119,6 +119,8 @@ typedef struct {
   PetscInt  *fa, *fb;     /* a: local generator; b: generator (local or ghost) or -1 for an open face */
   PetscReal *fA, *fx;     /* area vector oriented from a to b, face point */
   PetscInt  *ftag;        /* for b = -1 in 2D/3D: the side of the clip polygon the face lies on; else -1 */
+  PetscInt  *fpoint;      /* the plex point of each face (a vertex in 1D, an edge in 2D) */
+  Vec        cellgeom, facegeom; /* SVPHGetGeometry(): built on demand, dropped by each tessellation */
   DM         plex;        /* cells -> faces (-> vertices), rebuilt with each tessellation */
   PetscInt  *cellgen;     /* [ncell] local particle of each plex cell */
   PetscInt  *cone, ncone, cone_alloc; /* plex cones of the last build, for topology reuse */
@@ -327,6 +329,7 @@ PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
 
 PETSC_EXTERN PetscErrorCode TSCreate_SVPH(TS);
 PETSC_EXTERN PetscErrorCode SVPHReportBuild(SVPH);
+PETSC_INTERN PetscErrorCode SVPHVoronoiVTUSeries(SVPH, PetscBool); /* src/io/vorview.c: the -svph_voronoi_vtu series */
 
 /* The real particle that takes the reaction of an interaction with generator b: b itself if local, the
    source of a periodic image, or -1 (wall image, open face). */

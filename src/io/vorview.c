@@ -1,0 +1,344 @@
+/* vorview.c - the Voronoi dual as an XML VTK UnstructuredGrid (.vtu): VTK_POLYGON cells in 2D, VTK_LINE
+   cells in 1D, one cell per local particle with its fields as cell data, inline base64 binary; and the
+   -svph_voronoi_vtu series (PREFIX_NNNNNN.vtu plus the ParaView collection PREFIX.pvd). Our own writer
+   because PETSc's VTK and HDF5/XDMF viewers mislabel polygons (toolchain.md 4). */
+#include <svph/private/svphimpl.h>
+#include <stdint.h>
+
+
+/* ------------------------------------------------------------------ base64 (RFC 4648) of little-endian data */
+typedef struct {
+  MPI_Comm      comm;
+  FILE         *fp;
+  PetscBool     swap; /* big-endian host: reverse the bytes of every element */
+  unsigned char carry[3];
+  int           ncarry;
+  size_t        nout;
+  char          out[4100];
+} B64;
+
+static const char b64_alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+static PetscErrorCode B64Flush(B64 *b)
+{
+  PetscFunctionBeginUser;
+  b->out[b->nout] = 0;
+  if (b->nout) PetscCall(PetscFPrintf(b->comm, b->fp, "%s", b->out));
+  b->nout = 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void B64Quad(B64 *b, int n) /* encode the n (1..3) carried bytes as 4 characters */
+{
+  const unsigned char *c = b->carry;
+  const unsigned int   w = ((unsigned int)c[0] << 16) | ((unsigned int)(n > 1 ? c[1] : 0) << 8) | (unsigned int)(n > 2 ? c[2] : 0);
+  b->out[b->nout++]      = b64_alphabet[(w >> 18) & 63];
+  b->out[b->nout++]      = b64_alphabet[(w >> 12) & 63];
+  b->out[b->nout++]      = n > 1 ? b64_alphabet[(w >> 6) & 63] : '=';
+  b->out[b->nout++]      = n > 2 ? b64_alphabet[w & 63] : '=';
+}
+
+static PetscErrorCode B64Bytes(B64 *b, const unsigned char *s, size_t n)
+{
+  PetscFunctionBeginUser;
+  for (size_t i = 0; i < n; i++) {
+    b->carry[b->ncarry++] = s[i];
+    if (b->ncarry == 3) {
+      B64Quad(b, 3);
+      b->ncarry = 0;
+      if (b->nout >= 4096) PetscCall(B64Flush(b));
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* n elements of elsize bytes each, written little-endian */
+static PetscErrorCode B64Elements(B64 *b, const void *data, size_t n, size_t elsize)
+{
+  const unsigned char *s = (const unsigned char *)data;
+
+  PetscFunctionBeginUser;
+  if (!b->swap) PetscCall(B64Bytes(b, s, n * elsize));
+  else {
+    for (size_t i = 0; i < n; i++)
+      for (size_t k = elsize; k-- > 0;) PetscCall(B64Bytes(b, &s[i * elsize + k], 1));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode B64End(B64 *b)
+{
+  PetscFunctionBeginUser;
+  if (b->ncarry) B64Quad(b, b->ncarry);
+  b->ncarry = 0;
+  PetscCall(B64Flush(b));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* One DataArray in format="binary": base64 of [UInt64 byte count][n elements], one stream (VTK's
+   uncompressed inline layout, header_type="UInt64" in the VTKFile element). */
+static PetscErrorCode WriteDataArray(B64 *b, const char type[], const char name[], PetscInt ncomp, const void *data, size_t n, size_t elsize)
+{
+  const uint64_t nbytes = (uint64_t)(n * elsize);
+
+  PetscFunctionBeginUser;
+  if (ncomp > 1) PetscCall(PetscFPrintf(b->comm, b->fp, "        <DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%" PetscInt_FMT "\" format=\"binary\">\n          ", type, name, ncomp));
+  else PetscCall(PetscFPrintf(b->comm, b->fp, "        <DataArray type=\"%s\" Name=\"%s\" format=\"binary\">\n          ", type, name));
+  PetscCall(B64Elements(b, &nbytes, 1, sizeof(nbytes)));
+  PetscCall(B64Elements(b, data, n, elsize));
+  PetscCall(B64End(b));
+  PetscCall(PetscFPrintf(b->comm, b->fp, "\n        </DataArray>\n"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHVoronoiViewVTU - writes the current Voronoi dual of the local particles as an XML VTK
+   UnstructuredGrid file (.vtu) that ParaView, VisIt and meshio read
+
+   Collective (rank 0 writes; svph runs on one rank in this version)
+
+   Input Parameters:
++  svph - the solver, set up (`SVPHSetUp()`)
+-  filename - the file to write (the extension .vtu is not added)
+
+   Options Database Keys:
++  -svph_voronoi_vtu PREFIX - write PREFIX_NNNNNN.vtu (NNNNNN the step) at the start of `SVPHSolve()`, every
+                              -svph_voronoi_vtu_interval steps and at the end, listed with their times in PREFIX.pvd
+-  -svph_voronoi_vtu_interval <0> - steps between files (0: only the first and the final state)
+
+   Notes:
+   One cell per local particle: in 2D the cell's counter-clockwise vertex cycle as a VTK_POLYGON (type 7,
+   points with z = 0), in 1D the interval centroid -/+ volume/2 as a VTK_LINE (type 3, y = z = 0). The cells
+   are grouped by vertex count (stable within a group), so that meshio reads them as few "polygon" blocks;
+   the cell data "particle_id" maps a cell back to its particle. Cell data: "volume" (the tessellation's
+   volume, area or length), "density", "pressure", "specific_energy", "mass", "velocity" and "position"
+   (3 components, zero-padded), "particle_id" (Int64, the global id) and "material" (Int32); the field data
+   "TimeValue" holds the time.
+
+   Format: VTKFile version 1.0, byte_order LittleEndian, header_type UInt64; every array inline in
+   format="binary" (base64 of a UInt64 byte count followed by the raw little-endian array, one stream), so
+   the file holds the doubles exactly. Points and real fields are Float64, connectivity and offsets Int64,
+   types UInt8.
+
+   A method that does not tessellate at every state update (SPH with the kernel-sum density) gets a
+   tessellation of the current particles here; the particle volumes used by the method are left unchanged.
+
+   Level: beginner
+
+.seealso: `SVPHSolve()`, `SVPHParticlesView()`, `SVPHGetCellGeometry()`
+@*/
+PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
+{
+  MPI_Comm       comm;
+  PetscMPIInt    size;
+  SVPHParticles  p;
+  SVPHTess      *t;
+  PetscInt       dim, nc, np, nconn, *order = NULL;
+  PetscReal      time = 0.0, *rwork = NULL;
+  int64_t       *iwork  = NULL;
+  int32_t       *i32    = NULL;
+  unsigned char *types  = NULL;
+  B64            b;
+
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscValidCharPointer(filename, 2);
+  comm = PetscObjectComm((PetscObject)svph);
+  PetscCheck(svph->setupcalled && svph->p, comm, PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() before SVPHVoronoiViewVTU()");
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCheck(size == 1, comm, PETSC_ERR_SUP, "SVPHVoronoiViewVTU() writes one rank's cells (%d ranks)", (int)size);
+  dim = svph->dim;
+  PetscCheck(dim == 1 || dim == 2, comm, PETSC_ERR_SUP, "SVPHVoronoiViewVTU(): %" PetscInt_FMT "D cells (polyhedra) are not written yet", dim);
+  PetscCall(PetscLogEventBegin(SVPH_Output, 0, 0, 0, 0));
+  p = svph->p;
+  t = &svph->tess;
+  if (!svph->method->needs_tess) { /* tessellate for the picture only: keep the method's volumes */
+    PetscReal *keep;
+    PetscCall(PetscMalloc1(p->nlocal, &keep));
+    PetscCall(PetscArraycpy(keep, p->vol, p->nlocal));
+    PetscCall(SVPHTessBuild(svph));
+    PetscCall(PetscArraycpy(p->vol, keep, p->nlocal));
+    PetscCall(PetscFree(keep));
+  }
+  nc = t->ncell;
+  PetscCheck(t->vol && nc == p->nlocal, comm, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): the tessellation has %" PetscInt_FMT " cells for %" PetscInt_FMT " local particles", nc, p->nlocal);
+  PetscCheck(dim == 1 || t->cvoff, comm, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): the 2D tessellation has no vertex cycles");
+  if (svph->ts) PetscCall(TSGetTime(svph->ts, &time));
+
+  /* cell order: grouped by vertex count, stable (a counting sort) */
+  PetscCall(PetscMalloc1(nc, &order));
+  if (dim == 1) {
+    for (PetscInt c = 0; c < nc; c++) order[c] = c;
+    np    = 2 * nc;
+    nconn = 2 * nc;
+  } else {
+    PetscInt maxv = 0, *count;
+    for (PetscInt c = 0; c < nc; c++) maxv = PetscMax(maxv, t->cvoff[c + 1] - t->cvoff[c]);
+    PetscCall(PetscCalloc1(maxv + 2, &count));
+    for (PetscInt c = 0; c < nc; c++) count[t->cvoff[c + 1] - t->cvoff[c] + 1]++;
+    for (PetscInt k = 1; k <= maxv + 1; k++) count[k] += count[k - 1];
+    for (PetscInt c = 0; c < nc; c++) order[count[t->cvoff[c + 1] - t->cvoff[c]]++] = c;
+    PetscCall(PetscFree(count));
+    np    = t->nvert;
+    nconn = t->cvoff[nc];
+  }
+  PetscCall(PetscMalloc4(3 * PetscMax(np, nc), &rwork, PetscMax(nconn, nc), &iwork, nc, &i32, nc, &types));
+
+  PetscCall(PetscFOpen(comm, filename, "w", &b.fp));
+  {
+    const uint16_t one = 1;
+    b.comm   = comm;
+    b.swap   = (PetscBool)(*(const unsigned char *)&one != 1);
+    b.ncarry = 0;
+    b.nout   = 0;
+  }
+  PetscCall(PetscFPrintf(comm, b.fp, "<?xml version=\"1.0\"?>\n<!-- svph: Voronoi dual of %s (%s), step %" PetscInt_FMT ", t = %.17g -->\n", svph->problem->type, svph->method->type, svph->steps, (double)time));
+  PetscCall(PetscFPrintf(comm, b.fp, "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n"));
+  PetscCall(PetscFPrintf(comm, b.fp, "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray>\n    </FieldData>\n", (double)time));
+  PetscCall(PetscFPrintf(comm, b.fp, "    <Piece NumberOfPoints=\"%" PetscInt_FMT "\" NumberOfCells=\"%" PetscInt_FMT "\">\n      <Points>\n", np, nc));
+
+  /* points */
+  if (dim == 1) {
+    for (PetscInt k = 0; k < nc; k++) {
+      const PetscInt c = order[k];
+      rwork[6 * k + 0] = t->cen[c] - 0.5 * t->vol[c];
+      rwork[6 * k + 3] = t->cen[c] + 0.5 * t->vol[c];
+      rwork[6 * k + 1] = rwork[6 * k + 2] = rwork[6 * k + 4] = rwork[6 * k + 5] = 0.0;
+    }
+  } else {
+    for (PetscInt v = 0; v < np; v++) {
+      rwork[3 * v + 0] = t->vx[2 * v];
+      rwork[3 * v + 1] = t->vx[2 * v + 1];
+      rwork[3 * v + 2] = 0.0;
+    }
+  }
+  PetscCall(WriteDataArray(&b, "Float64", "Points", 3, rwork, 3 * (size_t)np, sizeof(PetscReal)));
+  PetscCall(PetscFPrintf(comm, b.fp, "      </Points>\n      <Cells>\n"));
+
+  /* cells: connectivity, offsets, types */
+  if (dim == 1) {
+    for (PetscInt k = 0; k < 2 * nc; k++) iwork[k] = (int64_t)k;
+  } else {
+    PetscInt m = 0;
+    for (PetscInt k = 0; k < nc; k++) {
+      const PetscInt c = order[k];
+      for (PetscInt j = t->cvoff[c]; j < t->cvoff[c + 1]; j++) {
+        PetscCheck(t->cvert[j] >= 0 && t->cvert[j] < np, comm, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): cell %" PetscInt_FMT " has vertex %" PetscInt_FMT " outside [0, %" PetscInt_FMT ")", c, t->cvert[j], np);
+        iwork[m++] = (int64_t)t->cvert[j];
+      }
+    }
+  }
+  PetscCall(WriteDataArray(&b, "Int64", "connectivity", 1, iwork, (size_t)nconn, sizeof(int64_t)));
+  {
+    int64_t off = 0;
+    for (PetscInt k = 0; k < nc; k++) {
+      off += dim == 1 ? 2 : t->cvoff[order[k] + 1] - t->cvoff[order[k]];
+      iwork[k] = off;
+      types[k] = dim == 1 ? 3 : 7; /* VTK_LINE, VTK_POLYGON */
+    }
+  }
+  PetscCall(WriteDataArray(&b, "Int64", "offsets", 1, iwork, (size_t)nc, sizeof(int64_t)));
+  PetscCall(WriteDataArray(&b, "UInt8", "types", 1, types, (size_t)nc, 1));
+  PetscCall(PetscFPrintf(comm, b.fp, "      </Cells>\n      <CellData Scalars=\"density\" Vectors=\"velocity\">\n"));
+
+  /* cell data */
+  {
+    const char      *sn[] = {"volume", "density", "pressure", "specific_energy", "mass"};
+    const PetscReal *sa[] = {t->vol, p->rho, p->P, p->u, p->m};
+    for (size_t f = 0; f < sizeof(sn) / sizeof(sn[0]); f++) {
+      for (PetscInt k = 0; k < nc; k++) rwork[k] = sa[f][order[k]];
+      PetscCall(WriteDataArray(&b, "Float64", sn[f], 1, rwork, (size_t)nc, sizeof(PetscReal)));
+    }
+  }
+  {
+    const char      *vn[] = {"velocity", "position"};
+    const PetscReal *va[] = {p->v, p->x};
+    for (size_t f = 0; f < 2; f++) {
+      for (PetscInt k = 0; k < nc; k++)
+        for (PetscInt d = 0; d < 3; d++) rwork[3 * k + d] = d < dim ? va[f][order[k] * dim + d] : 0.0;
+      PetscCall(WriteDataArray(&b, "Float64", vn[f], 3, rwork, 3 * (size_t)nc, sizeof(PetscReal)));
+    }
+  }
+  for (PetscInt k = 0; k < nc; k++) iwork[k] = (int64_t)p->gid[order[k]];
+  PetscCall(WriteDataArray(&b, "Int64", "particle_id", 1, iwork, (size_t)nc, sizeof(int64_t)));
+  for (PetscInt k = 0; k < nc; k++) i32[k] = (int32_t)p->mat[order[k]];
+  PetscCall(WriteDataArray(&b, "Int32", "material", 1, i32, (size_t)nc, sizeof(int32_t)));
+  PetscCall(PetscFPrintf(comm, b.fp, "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n"));
+  PetscCall(PetscFClose(comm, b.fp));
+  PetscCall(PetscFree4(rwork, iwork, i32, types));
+  PetscCall(PetscFree(order));
+  PetscCall(PetscLogEventEnd(SVPH_Output, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The ParaView collection PREFIX.pvd of every file written so far (rewritten whole, valid if the run stops) */
+static PetscErrorCode WritePVD(SVPH svph)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)svph);
+  const char *base;
+  char        name[PETSC_MAX_PATH_LEN + 8];
+  FILE       *fp;
+
+  PetscFunctionBeginUser;
+  base = strrchr(svph->vtu_prefix, '/');
+  base = base ? base + 1 : svph->vtu_prefix; /* file names relative to the .pvd */
+  PetscCall(PetscSNPrintf(name, sizeof(name), "%s.pvd", svph->vtu_prefix));
+  PetscCall(PetscFOpen(comm, name, "w", &fp));
+  PetscCall(PetscFPrintf(comm, fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n"));
+  for (PetscInt k = 0; k < svph->vtu_nwritten; k++) PetscCall(PetscFPrintf(comm, fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s_%06" PetscInt_FMT ".vtu\"/>\n", (double)svph->vtu_time[k], base, svph->vtu_step[k]));
+  PetscCall(PetscFPrintf(comm, fp, "  </Collection>\n</VTKFile>\n"));
+  PetscCall(PetscFClose(comm, fp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHVoronoiVTUSeries - the -svph_voronoi_vtu hook: writes PREFIX_NNNNNN.vtu for the current step and
+   rewrites PREFIX.pvd, if a prefix is set and (final, or the step is a multiple of the interval)
+
+   Collective
+
+   Input Parameters:
++  svph - the solver
+-  force - write whatever the interval (the first and the final state)
+
+   Notes:
+   A step already written is not written again (the final state of a run whose last step is a multiple of
+   the interval).
+
+   Level: developer
+
+.seealso: `SVPHVoronoiViewVTU()`
+@*/
+PetscErrorCode SVPHVoronoiVTUSeries(SVPH svph, PetscBool force)
+{
+  const PetscInt n = svph->vtu_nwritten;
+  char           name[PETSC_MAX_PATH_LEN + 32];
+  PetscReal      time = 0.0;
+
+  PetscFunctionBeginUser;
+  if (!svph->vtu_prefix[0]) PetscFunctionReturn(PETSC_SUCCESS);
+  if (!force && (svph->vtu_interval <= 0 || svph->steps % svph->vtu_interval)) PetscFunctionReturn(PETSC_SUCCESS);
+  if (n > 0 && svph->vtu_step[n - 1] == svph->steps) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(TSGetTime(svph->ts, &time));
+  PetscCall(PetscSNPrintf(name, sizeof(name), "%s_%06" PetscInt_FMT ".vtu", svph->vtu_prefix, svph->steps));
+  PetscCall(SVPHVoronoiViewVTU(svph, name));
+  if (n == svph->vtu_alloc) {
+    const PetscInt na = PetscMax(16, 2 * n);
+    PetscReal     *tt;
+    PetscInt      *ss;
+    PetscCall(PetscMalloc2(na, &tt, na, &ss));
+    if (n) {
+      PetscCall(PetscArraycpy(tt, svph->vtu_time, n));
+      PetscCall(PetscArraycpy(ss, svph->vtu_step, n));
+    }
+    PetscCall(PetscFree2(svph->vtu_time, svph->vtu_step));
+    svph->vtu_time  = tt;
+    svph->vtu_step  = ss;
+    svph->vtu_alloc = na;
+  }
+  svph->vtu_time[n]  = time;
+  svph->vtu_step[n]  = svph->steps;
+  svph->vtu_nwritten = n + 1;
+  PetscCall(WritePVD(svph));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
