@@ -45,6 +45,7 @@ typedef const char *SVPHMethodType;
 typedef const char *SVPHProblemType;
 #define SVPHPROBLEMRIEMANN "riemann"
 #define SVPHPROBLEMNOH     "noh"
+#define SVPHPROBLEMPOINTS  "points"
 
 /* The compatible predictor-corrector, registered as a TS type */
 #define TSSVPH "svph"

@@ -118,7 +118,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
     PetscCall(SVPHViscosityDestroy(&svph->visc));
     PetscCall(SVPHViscosityCreate(type, &svph->visc));
   }
-  PetscCall(PetscOptionsInt("-svph_problem_n", "Total number of particles of a 1D scene (>= 2)", "SVPHSetFromOptions", svph->n_global, &svph->n_global, NULL));
+  PetscCall(PetscOptionsInt("-svph_problem_n", "Total number of particles of the scene (>= 2; a 2D lattice takes a perfect square)", "SVPHSetFromOptions", svph->n_global, &svph->n_global, NULL));
   PetscCheck(svph->n_global >= 2, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_problem_n %" PetscInt_FMT ": a scene needs at least 2 particles", svph->n_global);
   if (svph->problem->ops.setfromoptions) PetscCall(svph->problem->ops.setfromoptions(svph->problem, svph, PetscOptionsObject));
   if (svph->eos->ops.setfromoptions) PetscCall(svph->eos->ops.setfromoptions(svph->eos, PetscOptionsObject));

@@ -11,6 +11,7 @@ PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SVPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Riemann(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Noh(SVPHProblem);
+PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Points(SVPHProblem);
 
 /* Built-ins; called once from SVPHInitializePackage() */
 PetscErrorCode SVPHRegisterAll_Private(void)
@@ -24,6 +25,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODSPH, SVPHMethodCreate_SPH));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMRIEMANN, SVPHProblemCreate_Riemann));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMNOH, SVPHProblemCreate_Noh));
+  PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMPOINTS, SVPHProblemCreate_Points));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

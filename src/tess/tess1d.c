@@ -24,6 +24,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
     perm[i] = i;
     key[i]  = p->x[i];
   }
+  for (PetscInt i = 0; i < nl; i++) PetscCheck(p->x[i] >= svph->box_lo[0] && p->x[i] <= svph->box_hi[0], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at x = %.17g lies outside the tessellation box [%g, %g]", p->gid[i], (double)p->x[i], (double)svph->box_lo[0], (double)svph->box_hi[0]);
   PetscCall(PetscSortRealWithPermutation(n, key, perm));
   for (PetscInt k = 0; k + 1 < n; k++) {
     const PetscInt i = perm[k], j = perm[k + 1];

@@ -1,0 +1,631 @@
+/* points.c - a uniform ideal gas (rho0, v0, P0) on a chosen point set in 1D or 2D: a box, a convex
+   polygon or a disk (the regular K-gon inscribed in the circle); lattice, jittered, random or the
+   talk's quantised random points (method.md 10.1). The exact solution is the uniform state. It serves
+   the tessellation and interpolation tests, benchmarks and "a uniform state at rest stays at rest". */
+#include <svph/private/svphimpl.h>
+#include <petsc/private/hashsetij.h>
+
+typedef enum { POINTS_BOX, POINTS_POLYGON, POINTS_DISK } PointsDomain;
+static const char *const PointsDomains[] = {"box", "polygon", "disk", "PointsDomain", "POINTS_", NULL};
+typedef enum { POINTS_LATTICE, POINTS_JITTERED, POINTS_RANDOM, POINTS_QUANTISED } PointsDistribution;
+static const char *const PointsDistributions[] = {"lattice", "jittered", "random", "quantised", "PointsDistribution", "POINTS_", NULL};
+
+#define POINTS_MAX_VERT 1024 /* vertices of -svph_points_polygon */
+
+typedef struct {
+  PetscInt           dim;
+  PointsDomain       domain;
+  PointsDistribution dist;
+  PetscReal          blo[2], bhi[2];    /* -svph_points_lo/hi */
+  PetscReal          lo[2], hi[2];      /* the box, or the bounding box of the polygon */
+  PetscInt           nvert;             /* polygon and disk: the vertices, counter-clockwise */
+  PetscBool          poly_user;         /* the vertices came from -svph_points_polygon */
+  PetscReal         *poly;
+  PetscReal          center[2], radius; /* disk */
+  PetscInt           sides;
+  PetscReal          area, area_err;    /* area (length in 1D); disk: (area - pi R^2) / (pi R^2) */
+  SVPHBoundaryType   bcall, bc[2];
+  const char        *bcopt[2];          /* the option that set bc[d], for the error messages */
+  PetscInt           nx, ny, n;         /* lattice size; number of points made */
+  PetscReal          jitter;
+  PetscInt           seed;
+  PetscReal          rho0, p0, v0[2], eps0;
+} Problem_Points;
+
+/* Signed distance from x to the polygon (> 0 inside), or to the box */
+static PetscReal PointsInsideDistance(const Problem_Points *pt, const PetscReal x[])
+{
+  PetscReal dmin = PETSC_MAX_REAL;
+
+  for (PetscInt d = 0; d < pt->dim; d++) dmin = PetscMin(dmin, PetscMin(x[d] - pt->lo[d], pt->hi[d] - x[d]));
+  if (pt->domain != POINTS_BOX) {
+    for (PetscInt k = 0; k < pt->nvert; k++) {
+      const PetscReal *a = &pt->poly[2 * k], *b = &pt->poly[2 * ((k + 1) % pt->nvert)];
+      const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], len = PetscSqrtReal(ex * ex + ey * ey);
+      dmin = PetscMin(dmin, (ex * (x[1] - a[1]) - ey * (x[0] - a[0])) / len);
+    }
+  }
+  return dmin;
+}
+
+/* Strictly inside: farther than 1e-12 times the domain size from the boundary */
+static PetscBool PointsInside(const Problem_Points *pt, const PetscReal x[])
+{
+  PetscReal size = 0.0;
+
+  for (PetscInt d = 0; d < pt->dim; d++) size = PetscMax(size, pt->hi[d] - pt->lo[d]);
+  return (PetscBool)(PointsInsideDistance(pt, x) > 1e-12 * size);
+}
+
+/* A point that repeats the position of another among the n points x[n dim], or -1: sort by x, then
+   each run of equal x by y (O(n log n)) */
+static PetscErrorCode PointsFindDuplicate(PetscInt dim, PetscInt n, const PetscReal x[], PetscInt *dup)
+{
+  PetscInt  *perm, *idx;
+  PetscReal *key, *y;
+
+  PetscFunctionBeginUser;
+  *dup = -1;
+  PetscCall(PetscMalloc4(n, &perm, n, &idx, n, &key, n, &y));
+  for (PetscInt i = 0; i < n; i++) {
+    perm[i] = i;
+    key[i]  = x[i * dim];
+  }
+  PetscCall(PetscSortRealWithPermutation(n, key, perm));
+  for (PetscInt a = 0, b; a < n && *dup < 0; a = b) {
+    for (b = a + 1; b < n && x[perm[b] * dim] == x[perm[a] * dim]; b++) { }
+    if (b - a < 2) continue;
+    if (dim == 1) {
+      *dup = perm[a + 1];
+      break;
+    }
+    for (PetscInt k = 0; k < b - a; k++) {
+      idx[k] = k;
+      y[k]   = x[perm[a + k] * dim + 1];
+    }
+    PetscCall(PetscSortRealWithPermutation(b - a, y, idx));
+    for (PetscInt k = 0; k + 1 < b - a; k++)
+      if (y[idx[k]] == y[idx[k + 1]]) {
+        *dup = perm[a + idx[k + 1]];
+        break;
+      }
+  }
+  PetscCall(PetscFree4(perm, idx, key, y));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph, PetscOptionItems *PetscOptionsObject)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+  PetscInt        nlo = 2, nhi = 2, nv0 = 2, ncen = 2, npoly = 2 * POINTS_MAX_VERT;
+  PetscBool       loset = PETSC_FALSE, hiset = PETSC_FALSE, v0set = PETSC_FALSE, censet = PETSC_FALSE, polyset = PETSC_FALSE, nxset = PETSC_FALSE, nyset = PETSC_FALSE, nset = PETSC_FALSE, set;
+  PetscReal       polybuf[2 * POINTS_MAX_VERT], lo[2], hi[2], v0[2], cen[2]; /* on the stack: PetscOptionsHeadEnd() may return early */
+
+  PetscFunctionBeginUser;
+  polybuf[0] = 0.0;
+  for (PetscInt k = 0; k < 2 * pt->nvert && pt->poly_user; k++) polybuf[k] = pt->poly[k];
+  for (PetscInt d = 0; d < 2; d++) {
+    lo[d]  = pt->blo[d];
+    hi[d]  = pt->bhi[d];
+    v0[d]  = pt->v0[d];
+    cen[d] = pt->center[d];
+  }
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
+  PetscOptionsHeadBegin(PetscOptionsObject, "Points: a uniform gas on a point set");
+  PetscCall(PetscOptionsInt("-svph_points_dim", "Space dimension: 1 or 2", "", pt->dim, &pt->dim, NULL));
+  PetscCall(PetscOptionsEnum("-svph_points_domain", "Domain: box, polygon (convex, 2D) or disk (the regular K-gon inscribed in a circle, 2D)", "", PointsDomains, (PetscEnum)pt->domain, (PetscEnum *)&pt->domain, NULL));
+  switch (pt->domain) {
+  case POINTS_BOX:
+    PetscCall(PetscOptionsRealArray("-svph_points_lo", "Lower corner of the box, dim values (default 0)", "", lo, &nlo, &loset));
+    PetscCall(PetscOptionsRealArray("-svph_points_hi", "Upper corner of the box, dim values (default 1)", "", hi, &nhi, &hiset));
+    break;
+  case POINTS_POLYGON:
+    PetscCall(PetscOptionsRealArray("-svph_points_polygon", "Vertices x0,y0,x1,y1,... of a strictly convex polygon (at least 3, either orientation)", "", polybuf, &npoly, &polyset));
+    break;
+  case POINTS_DISK:
+    PetscCall(PetscOptionsRealArray("-svph_points_disk_center", "Centre x,y of the disk", "", cen, &ncen, &censet));
+    PetscCall(PetscOptionsReal("-svph_points_disk_radius", "Radius R of the disk (the polygon's circumradius)", "", pt->radius, &pt->radius, NULL));
+    PetscCall(PetscOptionsInt("-svph_points_disk_sides", "Sides K of the regular polygon approximating the disk (vertices at angles 2 pi k/K)", "", pt->sides, &pt->sides, NULL));
+    break;
+  }
+  PetscCall(PetscOptionsEnum("-svph_points_bc", "Boundary of every side: open (cells clipped at the domain, no images), wall or periodic (box only)", "", SVPHBoundaryTypes, (PetscEnum)pt->bcall, (PetscEnum *)&pt->bcall, NULL));
+  pt->bc[0] = pt->bc[1] = pt->bcall;
+  pt->bcopt[0] = pt->bcopt[1] = "-svph_points_bc";
+  PetscCall(PetscOptionsEnum("-svph_points_bc_x", "Boundary of the two x sides (overrides -svph_points_bc)", "", SVPHBoundaryTypes, (PetscEnum)pt->bc[0], (PetscEnum *)&pt->bc[0], &set));
+  if (set) pt->bcopt[0] = "-svph_points_bc_x";
+  if (pt->dim == 2) {
+    PetscCall(PetscOptionsEnum("-svph_points_bc_y", "Boundary of the two y sides (overrides -svph_points_bc)", "", SVPHBoundaryTypes, (PetscEnum)pt->bc[1], (PetscEnum *)&pt->bc[1], &set));
+    if (set) pt->bcopt[1] = "-svph_points_bc_y";
+  }
+  PetscCall(PetscOptionsEnum("-svph_points_distribution", "Points: lattice (cell-centred), jittered lattice, random (uniform) or quantised (random on a 2^16 x 2^16 grid, method.md 10.1)", "", PointsDistributions, (PetscEnum)pt->dist, (PetscEnum *)&pt->dist, NULL));
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) {
+    PetscCall(PetscOptionsInt("-svph_points_nx", "Lattice points along x (default sqrt(-svph_problem_n) if that is given and a perfect square, else 20)", "", pt->nx, &pt->nx, &nxset));
+    PetscCall(PetscOptionsInt("-svph_points_ny", "Lattice points along y (default as -svph_points_nx)", "", pt->ny, &pt->ny, &nyset));
+  }
+  if (pt->dist == POINTS_JITTERED) PetscCall(PetscOptionsReal("-svph_points_jitter", "Lattice displacement per axis: this fraction of the spacing times U(-1,1), in [0, 0.5)", "", pt->jitter, &pt->jitter, NULL));
+  if (pt->dist != POINTS_LATTICE) PetscCall(PetscOptionsInt("-svph_points_seed", "Seed of the random points (PetscRandom rander48)", "", pt->seed, &pt->seed, NULL));
+  PetscCall(PetscOptionsReal("-svph_points_rho0", "Density rho0 (> 0)", "", pt->rho0, &pt->rho0, NULL));
+  PetscCall(PetscOptionsReal("-svph_points_p0", "Pressure P0 (>= 0)", "", pt->p0, &pt->p0, NULL));
+  PetscCall(PetscOptionsRealArray("-svph_points_v0", "Velocity v0, dim values (default 0)", "", v0, &nv0, &v0set));
+  PetscOptionsHeadEnd();
+
+  PetscCheck(pt->dim == 1 || pt->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_dim %" PetscInt_FMT ": the points problem is 1D or 2D", pt->dim);
+  PetscCheck(pt->domain == POINTS_BOX || pt->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_points_domain %s needs -svph_points_dim 2 (got %" PetscInt_FMT ")", PointsDomains[pt->domain], pt->dim);
+  PetscCheck(pt->rho0 > 0.0 && PetscIsNormalReal(pt->rho0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_rho0 %g must be > 0", (double)pt->rho0);
+  PetscCheck(pt->p0 >= 0.0 && !PetscIsInfOrNanReal(pt->p0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_p0 %g must be >= 0", (double)pt->p0);
+  PetscCheck(!v0set || nv0 == pt->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_v0 needs %" PetscInt_FMT " values (the dimension), got %" PetscInt_FMT, pt->dim, nv0);
+  for (PetscInt d = 0; d < 2; d++) pt->v0[d] = d < pt->dim ? v0[d] : 0.0;
+
+  switch (pt->domain) {
+  case POINTS_BOX:
+    PetscCheck(!loset || nlo == pt->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_lo needs %" PetscInt_FMT " values (the dimension), got %" PetscInt_FMT, pt->dim, nlo);
+    PetscCheck(!hiset || nhi == pt->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_hi needs %" PetscInt_FMT " values (the dimension), got %" PetscInt_FMT, pt->dim, nhi);
+    pt->area = 1.0;
+    for (PetscInt d = 0; d < pt->dim; d++) {
+      PetscCheck(lo[d] < hi[d] && PetscIsNormalReal(hi[d] - lo[d]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_lo %g must be below -svph_points_hi %g on axis %" PetscInt_FMT, (double)lo[d], (double)hi[d], d);
+      pt->lo[d] = pt->blo[d] = lo[d];
+      pt->hi[d] = pt->bhi[d] = hi[d];
+      pt->area *= hi[d] - lo[d];
+    }
+    break;
+  case POINTS_POLYGON:
+    PetscCheck(polyset || pt->poly_user, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "-svph_points_domain polygon needs -svph_points_polygon x0,y0,x1,y1,...");
+    if (polyset) {
+      PetscCheck(npoly < 2 * POINTS_MAX_VERT, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_polygon: at most %d vertices", POINTS_MAX_VERT - 1);
+      PetscCheck(npoly % 2 == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_polygon has %" PetscInt_FMT " numbers: it needs an even count (x,y pairs)", npoly);
+      PetscCheck(npoly >= 6, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_polygon has %" PetscInt_FMT " vertices: it needs at least 3", npoly / 2);
+      PetscCall(PetscFree(pt->poly));
+      PetscCall(PetscMalloc1(npoly, &pt->poly));
+      pt->nvert     = npoly / 2;
+      pt->poly_user = PETSC_TRUE;
+      for (PetscInt k = 0; k < npoly; k++) {
+        PetscCheck(!PetscIsInfOrNanReal(polybuf[k]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_polygon: coordinate %" PetscInt_FMT " is not finite", k);
+        pt->poly[k] = polybuf[k];
+      }
+    }
+    break;
+  case POINTS_DISK:
+    PetscCheck(!censet || ncen == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_disk_center needs 2 values, got %" PetscInt_FMT, ncen);
+    PetscCheck(pt->radius > 0.0 && PetscIsNormalReal(pt->radius), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_disk_radius %g must be > 0", (double)pt->radius);
+    PetscCheck(pt->sides >= 3 && pt->sides <= 1000000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_disk_sides %" PetscInt_FMT " must be in [3, 1e6]", pt->sides);
+    pt->center[0] = cen[0];
+    pt->center[1] = cen[1];
+    PetscCall(PetscFree(pt->poly));
+    PetscCall(PetscMalloc1(2 * pt->sides, &pt->poly));
+    pt->nvert     = pt->sides;
+    pt->poly_user = PETSC_FALSE;
+    for (PetscInt k = 0; k < pt->sides; k++) {
+      const PetscReal a = 2.0 * PETSC_PI * k / pt->sides;
+      pt->poly[2 * k]     = pt->center[0] + pt->radius * PetscCosReal(a);
+      pt->poly[2 * k + 1] = pt->center[1] + pt->radius * PetscSinReal(a);
+    }
+    break;
+  }
+  if (pt->domain != POINTS_BOX) { /* orientation (counter-clockwise), area and bounding box; convexity is checked by SVPHSetClipPolygon */
+    PetscReal a2 = 0.0;
+    for (PetscInt k = 0; k < pt->nvert; k++) {
+      const PetscInt l = (k + 1) % pt->nvert;
+      a2 += pt->poly[2 * k] * pt->poly[2 * l + 1] - pt->poly[2 * l] * pt->poly[2 * k + 1];
+    }
+    PetscCheck(a2 != 0.0 && PetscIsNormalReal(a2), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_%s: the polygon has zero or non-finite area", pt->domain == POINTS_DISK ? "disk_radius" : "polygon");
+    if (a2 < 0.0)
+      for (PetscInt k = 0; k < pt->nvert / 2; k++) {
+        const PetscInt l = pt->nvert - 1 - k;
+        PetscReal      tx = pt->poly[2 * k], ty = pt->poly[2 * k + 1];
+        pt->poly[2 * k]     = pt->poly[2 * l];
+        pt->poly[2 * k + 1] = pt->poly[2 * l + 1];
+        pt->poly[2 * l]     = tx;
+        pt->poly[2 * l + 1] = ty;
+      }
+    for (PetscInt k = 0; k < pt->nvert; k++) { /* strictly convex (SVPHSetClipPolygon checks it again) */
+      const PetscReal *a = &pt->poly[2 * k], *b = &pt->poly[2 * ((k + 1) % pt->nvert)], *c = &pt->poly[2 * ((k + 2) % pt->nvert)];
+      PetscCheck((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_polygon: not strictly convex at vertex (%g, %g) (a reflex or straight angle, or a repeated vertex)", (double)b[0], (double)b[1]);
+    }
+    pt->area = 0.5 * PetscAbsReal(a2);
+    for (PetscInt d = 0; d < 2; d++) {
+      pt->lo[d] = PETSC_MAX_REAL;
+      pt->hi[d] = PETSC_MIN_REAL;
+      for (PetscInt k = 0; k < pt->nvert; k++) {
+        pt->lo[d] = PetscMin(pt->lo[d], pt->poly[2 * k + d]);
+        pt->hi[d] = PetscMax(pt->hi[d], pt->poly[2 * k + d]);
+      }
+    }
+    if (pt->domain == POINTS_DISK) pt->area_err = (pt->area - PETSC_PI * pt->radius * pt->radius) / (PETSC_PI * pt->radius * pt->radius);
+    for (PetscInt d = 0; d < 2; d++) PetscCheck(pt->bc[d] == SVPH_BC_OPEN, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "%s %s: wall and periodic boundaries need -svph_points_domain box (not %s)", pt->bcopt[d], SVPHBoundaryTypes[pt->bc[d]], PointsDomains[pt->domain]);
+  }
+
+  /* the lattice: -svph_points_nx/ny, else sqrt(-svph_problem_n) if given, else 20 x 20 */
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) {
+    if (nxset || nyset) {
+      PetscCheck(pt->nx >= 1 && pt->ny >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_nx %" PetscInt_FMT " and -svph_points_ny %" PetscInt_FMT " must be >= 1", pt->nx, pt->ny);
+      PetscCheck(!nset || svph->n_global == pt->nx * pt->ny, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts the lattice -svph_points_nx %" PetscInt_FMT " x -svph_points_ny %" PetscInt_FMT " (give one or the other)", svph->n_global, pt->nx, pt->ny);
+    } else if (nset) {
+      const PetscInt s = (PetscInt)PetscFloorReal(PetscSqrtReal((PetscReal)svph->n_global) + 0.5);
+      PetscCheck(s * s == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " is not a perfect square: give the lattice as -svph_points_nx and -svph_points_ny", svph->n_global);
+      pt->nx = pt->ny = s;
+    }
+    PetscCheck(pt->nx * pt->ny >= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_nx %" PetscInt_FMT " x -svph_points_ny %" PetscInt_FMT ": a scene needs at least 2 points", pt->nx, pt->ny);
+  }
+  PetscCheck(pt->jitter >= 0.0 && pt->jitter < 0.5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_jitter %g must be in [0, 0.5)", (double)pt->jitter);
+  PetscCheck(pt->seed >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_seed %" PetscInt_FMT " must be >= 0", pt->seed);
+  svph->dim = pt->dim;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+
+  PetscFunctionBeginUser;
+  for (PetscInt d = 0; d < pt->dim; d++) { /* a periodic cell may reach past the side (to its neighbours' images): no clip there */
+    const PetscReal L = pt->bc[d] == SVPH_BC_PERIODIC ? pt->hi[d] - pt->lo[d] : 0.0;
+    svph->lo[d]     = pt->lo[d];
+    svph->hi[d]     = pt->hi[d];
+    svph->box_lo[d] = pt->lo[d] - L;
+    svph->box_hi[d] = pt->hi[d] + L;
+    svph->bc[d][0] = svph->bc[d][1] = pt->bc[d];
+  }
+  if (pt->domain != POINTS_BOX) PetscCall(SVPHSetClipPolygon(svph, pt->nvert, pt->poly));
+  pt->eps0 = svph->eos->ops.u_from_p(svph->eos, pt->rho0, pt->p0);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The lattice centres of the box [lo, hi] (nx x ny in 2D, n in 1D) that are inside the domain */
+static PetscErrorCode PointsLattice(Problem_Points *pt, PetscInt n1d, PetscInt *n, PetscReal **x, PetscReal dx[])
+{
+  const PetscInt nx = pt->dim == 1 ? n1d : pt->nx, ny = pt->dim == 1 ? 1 : pt->ny;
+  PetscInt       c = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(nx * ny * pt->dim, x));
+  dx[0] = (pt->hi[0] - pt->lo[0]) / nx;
+  if (pt->dim == 2) dx[1] = (pt->hi[1] - pt->lo[1]) / ny;
+  for (PetscInt j = 0; j < ny; j++)
+    for (PetscInt i = 0; i < nx; i++) {
+      PetscReal *y = &(*x)[c * pt->dim];
+      y[0]         = pt->lo[0] + (i + 0.5) * dx[0];
+      if (pt->dim == 2) y[1] = pt->lo[1] + (j + 0.5) * dx[1];
+      if (PointsInside(pt, y)) c++;
+    }
+  *n = c;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Fill x[i dim] for i in [i0, n) with uniform points of the bounding box that are inside the domain */
+static PetscErrorCode PointsUniform(Problem_Points *pt, PetscRandom rnd, PetscInt i0, PetscInt n, PetscReal x[], PetscInt64 *tries)
+{
+  const PetscInt64 maxtry = 1000 * (PetscInt64)n + 1000000;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = i0; i < n; i++) {
+    PetscReal *y = &x[i * pt->dim];
+    do {
+      PetscCheck(++*tries <= maxtry, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_domain %s: rejection sampling accepted only %" PetscInt_FMT " of %" PetscInt_FMT " points in %" PetscInt64_FMT " draws", PointsDomains[pt->domain], i, n, *tries);
+      for (PetscInt d = 0; d < pt->dim; d++) {
+        PetscReal u;
+        PetscCall(PetscRandomGetValueReal(rnd, &u));
+        y[d] = pt->lo[d] + u * (pt->hi[d] - pt->lo[d]);
+      }
+    } while (!PointsInside(pt, y));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The talk's quantised points: k uniform in [0, 2^32); 2D: x = lo + (k mod 2^16 + 1/2)/2^16 (hi - lo),
+   y likewise with floor(k / 2^16); 1D: x = lo + (k + 1/2)/2^32 (hi - lo). Repeated k are redrawn. */
+static PetscErrorCode PointsQuantised(Problem_Points *pt, PetscRandom rnd, PetscInt n, PetscReal x[])
+{
+  const PetscInt64 maxtry = 1000 * (PetscInt64)n + 1000000;
+  const PetscReal  two16 = 65536.0, two32 = 4294967296.0;
+  PetscInt64       tries = 0;
+  PetscInt         nrep  = 0;
+  PetscHSetIJ      seen;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscHSetIJCreate(&seen));
+  PetscCall(PetscHSetIJResize(seen, 2 * n));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *y = &x[i * pt->dim];
+    for (;;) {
+      PetscReal      u;
+      PetscInt64     k;
+      PetscHashIJKey key;
+      PetscBool      missing;
+      PetscCheck(++tries <= maxtry, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_distribution quantised: only %" PetscInt_FMT " of %" PetscInt_FMT " distinct grid points inside the domain in %" PetscInt64_FMT " draws", i, n, tries);
+      PetscCall(PetscRandomGetValueReal(rnd, &u));
+      k = PetscMin((PetscInt64)(u * two32), (PetscInt64)4294967295LL);
+      if (pt->dim == 1) y[0] = pt->lo[0] + ((PetscReal)k + 0.5) / two32 * (pt->hi[0] - pt->lo[0]);
+      else {
+        y[0] = pt->lo[0] + ((PetscReal)(k % 65536) + 0.5) / two16 * (pt->hi[0] - pt->lo[0]);
+        y[1] = pt->lo[1] + ((PetscReal)(k / 65536) + 0.5) / two16 * (pt->hi[1] - pt->lo[1]);
+      }
+      if (!PointsInside(pt, y)) continue;
+      key.i = (PetscInt)(k / 65536);
+      key.j = (PetscInt)(k % 65536);
+      PetscCall(PetscHSetIJQueryAdd(seen, key, &missing));
+      if (missing) break;
+      nrep++;
+    }
+  }
+  PetscCall(PetscHSetIJDestroy(&seen));
+  PetscCall(PetscInfo(NULL, "points: quantised: %" PetscInt_FMT " repeated grid points redrawn, %" PetscInt64_FMT " draws for %" PetscInt_FMT " points\n", nrep, tries, n));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The point set, then equal masses m = rho0 |domain| / n and the uniform state */
+static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
+{
+  Problem_Points *pt  = (Problem_Points *)pr->data;
+  const PetscInt  dim = pt->dim;
+  PetscInt        n   = 0, dup;
+  PetscReal      *X = NULL, dx[2] = {0, 0};
+  PetscRandom     rnd;
+  PetscReal      *x, *v, *m, *u, *rho;
+  PetscInt       *gid, *mat;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
+  PetscCall(PetscRandomSetType(rnd, PETSCRANDER48)); /* PETSc's own rand48: the same stream on every platform */
+  PetscCall(PetscRandomSetSeed(rnd, (unsigned long)pt->seed));
+  PetscCall(PetscRandomSeed(rnd));
+  switch (pt->dist) {
+  case POINTS_LATTICE:
+  case POINTS_JITTERED:
+    PetscCall(PointsLattice(pt, svph->n_global, &n, &X, dx));
+    PetscCheck(n >= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_distribution %s: only %" PetscInt_FMT " lattice points (-svph_points_nx %" PetscInt_FMT " x -svph_points_ny %" PetscInt_FMT ") lie inside the %s; a scene needs at least 2", PointsDistributions[pt->dist], n, pt->nx, pt->ny, PointsDomains[pt->domain]);
+    if (pt->dist == POINTS_JITTERED && pt->jitter > 0.0) {
+      const PetscInt64 maxtry = 100000;
+      PetscCall(PetscRandomSetInterval(rnd, -1.0, 1.0));
+      for (PetscInt i = 0; i < n; i++) { /* reject and redraw a displacement that leaves the domain */
+        PetscReal  c[2], *y = &X[i * dim];
+        PetscInt64 tries = 0;
+        for (PetscInt d = 0; d < dim; d++) c[d] = y[d];
+        do {
+          PetscCheck(++tries <= maxtry, PETSC_COMM_SELF, PETSC_ERR_PLIB, "-svph_points_jitter: no displacement of lattice point %" PetscInt_FMT " stays inside the domain in %" PetscInt64_FMT " draws", i, maxtry);
+          for (PetscInt d = 0; d < dim; d++) {
+            PetscReal r;
+            PetscCall(PetscRandomGetValueReal(rnd, &r));
+            y[d] = c[d] + pt->jitter * dx[d] * r;
+          }
+        } while (!PointsInside(pt, y));
+      }
+    }
+    break;
+  case POINTS_RANDOM: {
+    PetscInt64 tries = 0;
+    n                = svph->n_global;
+    PetscCall(PetscMalloc1(n * dim, &X));
+    PetscCall(PointsUniform(pt, rnd, 0, n, X, &tries));
+    for (;;) { /* a repeated position (possible in principle) is redrawn */
+      PetscCall(PointsFindDuplicate(dim, n, X, &dup));
+      if (dup < 0) break;
+      PetscCall(PetscInfo(NULL, "points: redrawing particle %" PetscInt_FMT " (repeated position)\n", dup));
+      {
+        PetscReal y[2];
+        for (PetscInt d = 0; d < dim; d++) y[d] = X[(n - 1) * dim + d];
+        for (PetscInt d = 0; d < dim; d++) X[dup * dim + d] = y[d];
+        PetscCall(PointsUniform(pt, rnd, n - 1, n, X, &tries));
+      }
+    }
+  } break;
+  case POINTS_QUANTISED:
+    n = svph->n_global;
+    PetscCall(PetscMalloc1(n * dim, &X));
+    PetscCall(PointsQuantised(pt, rnd, n, X));
+    break;
+  }
+  PetscCall(PetscRandomDestroy(&rnd));
+  /* the contract, whatever the distribution: distinct points strictly inside the domain */
+  PetscCall(PointsFindDuplicate(dim, n, X, &dup));
+  PetscCheck(dup < 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "points: particle %" PetscInt_FMT " repeats the position of another (%s distribution)", dup, PointsDistributions[pt->dist]);
+  for (PetscInt i = 0; i < n; i++) PetscCheck(PointsInside(pt, &X[i * dim]), PETSC_COMM_SELF, PETSC_ERR_PLIB, "points: particle %" PetscInt_FMT " at (%g, %g) is not strictly inside the domain", i, (double)X[i * dim], (double)(dim > 1 ? X[i * dim + 1] : 0.0));
+
+  pt->n          = n;
+  svph->n_global = n;
+  pt->eps0       = svph->eos->ops.u_from_p(svph->eos, pt->rho0, pt->p0);
+  PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
+  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
+  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
+  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
+  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
+  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  for (PetscInt i = 0; i < n; i++) {
+    for (PetscInt d = 0; d < dim; d++) {
+      x[i * dim + d] = X[i * dim + d];
+      v[i * dim + d] = pt->v0[d];
+    }
+    m[i]   = pt->rho0 * pt->area / n;
+    rho[i] = pt->rho0;
+    u[i]   = pt->eps0;
+    gid[i] = i;
+    mat[i] = 0;
+  }
+  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(PetscFree(X));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemExact_Points(SVPHProblem pr, PetscInt dim, const PetscReal x[], PetscReal t, PetscReal *rho, PetscReal v[], PetscReal *P, PetscReal *eps)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+
+  PetscFunctionBeginUser;
+  *rho = pt->rho0;
+  for (PetscInt d = 0; d < dim; d++) v[d] = pt->v0[d];
+  *P   = pt->p0;
+  *eps = pt->eps0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* JSON fragment; the EOS appends its own parameters (gamma) to problem_params */
+static PetscErrorCode SVPHProblemParams_Points(SVPHProblem pr, char *buf, size_t len)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+  char            dom[512], dist[256], st[256];
+
+  PetscFunctionBeginUser;
+  switch (pt->domain) {
+  case POINTS_BOX:
+    if (pt->dim == 1) PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g], \"hi\": [%.17g]", (double)pt->lo[0], (double)pt->hi[0]));
+    else PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g, %.17g], \"hi\": [%.17g, %.17g]", (double)pt->lo[0], (double)pt->lo[1], (double)pt->hi[0], (double)pt->hi[1]));
+    break;
+  case POINTS_POLYGON:
+    PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"polygon\", \"polygon_nvert\": %" PetscInt_FMT ", \"polygon_area\": %.17g, \"bbox_lo\": [%.17g, %.17g], \"bbox_hi\": [%.17g, %.17g]", pt->nvert, (double)pt->area, (double)pt->lo[0], (double)pt->lo[1], (double)pt->hi[0], (double)pt->hi[1]));
+    break;
+  case POINTS_DISK:
+    PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"disk\", \"disk_center\": [%.17g, %.17g], \"disk_radius\": %.17g, \"disk_sides\": %" PetscInt_FMT ", \"polygon_area\": %.17g, \"area_error_rel\": %.17g", (double)pt->center[0], (double)pt->center[1], (double)pt->radius, pt->sides, (double)pt->area, (double)pt->area_err));
+    break;
+  }
+  switch (pt->dist) {
+  case POINTS_LATTICE:
+    PetscCall(PetscSNPrintf(dist, sizeof(dist), "\"distribution\": \"lattice\", \"nx\": %" PetscInt_FMT ", \"ny\": %" PetscInt_FMT, pt->dim == 1 ? pt->n : pt->nx, pt->dim == 1 ? 1 : pt->ny));
+    break;
+  case POINTS_JITTERED:
+    PetscCall(PetscSNPrintf(dist, sizeof(dist), "\"distribution\": \"jittered\", \"nx\": %" PetscInt_FMT ", \"ny\": %" PetscInt_FMT ", \"jitter\": %.17g, \"seed\": %" PetscInt_FMT, pt->dim == 1 ? pt->n : pt->nx, pt->dim == 1 ? 1 : pt->ny, (double)pt->jitter, pt->seed));
+    break;
+  default:
+    PetscCall(PetscSNPrintf(dist, sizeof(dist), "\"distribution\": \"%s\", \"seed\": %" PetscInt_FMT, PointsDistributions[pt->dist], pt->seed));
+  }
+  if (pt->dim == 1) PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g], \"bc\": [\"%s\"]", (double)pt->v0[0], SVPHBoundaryTypes[pt->bc[0]]));
+  else PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g, %.17g], \"bc\": [\"%s\", \"%s\"]", (double)pt->v0[0], (double)pt->v0[1], SVPHBoundaryTypes[pt->bc[0]], SVPHBoundaryTypes[pt->bc[1]]));
+  PetscCall(PetscSNPrintf(buf, len, "\"dim\": %" PetscInt_FMT ", %s, \"domain_area\": %.17g, %s, \"n\": %" PetscInt_FMT ", \"rho0\": %.17g, \"p0\": %.17g, \"eps0\": %.17g, %s", pt->dim, dom, (double)pt->area, dist, pt->n, (double)pt->rho0, (double)pt->p0, (double)pt->eps0, st));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemDiagnostics_Points(SVPHProblem pr, SVPH svph, char *buf, size_t len)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(buf, len, "\"domain_area\": %.17g", (double)pt->area));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemView_Points(SVPHProblem pr, PetscViewer viewer)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Points: %" PetscInt_FMT "D, uniform gas rho0 %g, P0 %g, ", pt->dim, (double)pt->rho0, (double)pt->p0));
+  PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
+  if (pt->dim == 1) PetscCall(PetscViewerASCIIPrintf(viewer, "v0 %g; ", (double)pt->v0[0]));
+  else PetscCall(PetscViewerASCIIPrintf(viewer, "v0 (%g, %g); ", (double)pt->v0[0], (double)pt->v0[1]));
+  switch (pt->domain) {
+  case POINTS_BOX:
+    PetscCall(PetscViewerASCIIPrintf(viewer, "box"));
+    break;
+  case POINTS_POLYGON:
+    PetscCall(PetscViewerASCIIPrintf(viewer, "convex polygon of %" PetscInt_FMT " vertices", pt->nvert));
+    break;
+  case POINTS_DISK:
+    PetscCall(PetscViewerASCIIPrintf(viewer, "disk centre (%g, %g), radius %g as a regular %" PetscInt_FMT "-gon (area error %.3g)", (double)pt->center[0], (double)pt->center[1], (double)pt->radius, pt->sides, (double)pt->area_err));
+    break;
+  }
+  PetscCall(PetscViewerASCIIPrintf(viewer, ", %s %g; %" PetscInt_FMT " %s points", pt->dim == 1 ? "length" : "area", (double)pt->area, pt->n, PointsDistributions[pt->dist]));
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, " (lattice %" PetscInt_FMT " x %" PetscInt_FMT " of the bounding box)", pt->nx, pt->ny));
+  if (pt->dist == POINTS_JITTERED) PetscCall(PetscViewerASCIIPrintf(viewer, ", jitter %g", (double)pt->jitter));
+  if (pt->dist != POINTS_LATTICE) PetscCall(PetscViewerASCIIPrintf(viewer, ", seed %" PetscInt_FMT, pt->seed));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
+  PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
+{
+  Problem_Points *pt = (Problem_Points *)pr->data;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(pt->poly));
+  PetscCall(PetscFree(pr->data));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*MC
+   SVPHPROBLEMPOINTS - "points": a uniform ideal gas (rho0, v0, P0; gamma from -svph_eos_gamma) on a
+   chosen point set in 1D or 2D; the exact solution is that uniform state at every x and t
+
+   Options Database Keys:
++  -svph_points_dim <2> - 1 or 2
+.  -svph_points_domain <box> - box, polygon (convex, 2D) or disk (2D)
+.  -svph_points_lo <0,0>, -svph_points_hi <1,1> - the box (dim values each)
+.  -svph_points_polygon <x0,y0,x1,y1,...> - the vertices of a strictly convex polygon, either orientation
+.  -svph_points_disk_center <0,0>, -svph_points_disk_radius <1>, -svph_points_disk_sides <64> - the disk as the
+   regular K-gon inscribed in the circle (vertices at angles 2 pi k/K)
+.  -svph_points_bc <open> - open, wall or periodic, every side; wall and periodic need the box
+.  -svph_points_bc_x, -svph_points_bc_y - per-axis overrides
+.  -svph_points_distribution <random> - lattice, jittered, random or quantised
+.  -svph_points_nx <20>, -svph_points_ny <20> - the 2D lattice (lattice, jittered)
+.  -svph_points_jitter <0.25> - jittered: displacement per axis, this fraction of the spacing times U(-1,1)
+.  -svph_points_seed <14892042> - seed of the random distributions
+.  -svph_points_rho0 <1>, -svph_points_p0 <1> - density and pressure
+-  -svph_points_v0 <0,0> - velocity
+
+   Notes:
+   The number of points is -svph_problem_n (default 400) for random and quantised, and for the 1D
+   lattice; the 2D lattice is nx x ny with nx = ny = sqrt(-svph_problem_n) when that option is given (it
+   must then be a perfect square), else -svph_points_nx x -svph_points_ny. The lattice is cell-centred on
+   the bounding box; in a polygon or disk only its points strictly inside are kept. Every distribution
+   gives distinct points farther than 1e-12 times the domain size from the boundary: a jittered or
+   random point that would leave the domain is redrawn, never clamped. All particles have the same
+   mass m = rho0 |domain| / N (the talk's m = 1/400 for 400 points in the unit square).
+
+   "quantised" is the construction of Spheral's testSVPHInterpolation-2d.py (method.md 10.1): an integer
+   k uniform in [0, 2^32) gives x = lo + (k mod 2^16 + 1/2)/2^16 (hi - lo), y = lo + (floor(k/2^16) +
+   1/2)/2^16 (hi - lo) on the bounding box, and a repeated k is redrawn. The random stream is PETSc's
+   rander48, not Python's Mersenne Twister, so the points are not those of the script (same law). In
+   1D, x = lo + (k + 1/2)/2^32 (hi - lo).
+
+   The options of a domain or a distribution are read (and listed by -help) only when it is chosen, so a
+   leftover one is reported as unused.
+
+   The open boundary (the default) clips the cells at the domain and makes no images: the talk's
+   interpolation-test setting. The uniform state is then an exact solution of the equations only with
+   -svph_open_pressure P0; with walls (at rest) or periodic sides it is exact as it stands.
+
+   References:
+   J. M. Owen, "Smoothed Voronoi Particle Hydrodynamics", LLNL-PRES-643294, Multimat 2013 (the
+   interpolation tests on random points; method.md 10.1).
+
+   Level: beginner
+M*/
+PetscErrorCode SVPHProblemCreate_Points(SVPHProblem pr)
+{
+  Problem_Points *pt;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&pt));
+  pt->dim       = 2;
+  pt->domain    = POINTS_BOX;
+  pt->dist      = POINTS_RANDOM;
+  pt->blo[0]    = pt->blo[1] = 0.0;
+  pt->bhi[0]    = pt->bhi[1] = 1.0;
+  pt->radius    = 1.0;
+  pt->sides     = 64;
+  pt->bcall     = SVPH_BC_OPEN;
+  pt->bc[0]     = pt->bc[1] = SVPH_BC_OPEN;
+  pt->nx        = 20;
+  pt->ny        = 20;
+  pt->jitter    = 0.25;
+  pt->seed      = 14892042;
+  pt->rho0      = 1.0;
+  pt->p0        = 1.0;
+  pr->data                = pt;
+  pr->t_final             = 0.1;
+  pr->ops.setfromoptions  = SVPHProblemSetFromOptions_Points;
+  pr->ops.setup           = SVPHProblemSetUp_Points;
+  pr->ops.particles       = SVPHProblemParticles_Points;
+  pr->ops.exact           = SVPHProblemExact_Points;
+  pr->ops.params          = SVPHProblemParams_Points;
+  pr->ops.diagnostics     = SVPHProblemDiagnostics_Points;
+  pr->ops.view            = SVPHProblemView_Points;
+  pr->ops.destroy         = SVPHProblemDestroy_Points;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
