@@ -177,22 +177,20 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, doubl
   }
 }
 
-PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *out)
+/* Triangulate the n generators and the four frame points: a square 4x the half-size of the box
+   around the generators and the clip polygon, so that no frame point shapes a cell inside it. */
+void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, const PetscReal clip[])
 {
-  PetscFunctionBeginUser;
-  /* 1. triangulate generators + frame */
-  double lo[2] = {clip[0], clip[1]}, hi[2] = {clip[0], clip[1]};
-  for (PetscInt k = 0; k < nclip; k++)
+  double lo[2] = {x[0], x[1]}, hi[2] = {x[0], x[1]};
+  auto   grow  = [&](const PetscReal *q) {
     for (int d = 0; d < 2; d++) {
-      lo[d] = std::min(lo[d], (double)clip[2 * k + d]);
-      hi[d] = std::max(hi[d], (double)clip[2 * k + d]);
+      lo[d] = std::min(lo[d], (double)q[d]);
+      hi[d] = std::max(hi[d], (double)q[d]);
     }
-  for (PetscInt i = 0; i < n; i++)
-    for (int d = 0; d < 2; d++) {
-      lo[d] = std::min(lo[d], (double)x[2 * i + d]);
-      hi[d] = std::max(hi[d], (double)x[2 * i + d]);
-    }
-  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = std::max(2.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]), 1e-300); /* 4x the half-size: no frame cell reaches the box */
+  };
+  for (PetscInt k = 0; k < nclip; k++) grow(&clip[2 * k]);
+  for (PetscInt i = 0; i < n; i++) grow(&x[2 * i]);
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = std::max(2.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]), 1e-300);
   V.pts.resize(n + 4);
   for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
   V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);
@@ -200,8 +198,15 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   V.pts[n + 2] = std::make_pair(Point(cx + R, cy + R), FRAME - 2);
   V.pts[n + 3] = std::make_pair(Point(cx - R, cy + R), FRAME - 3);
   V.dt.clear();
-  PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
   V.dt.insert(V.pts.begin(), V.pts.end());
+}
+
+PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *out)
+{
+  PetscFunctionBeginUser;
+  /* 1. triangulate generators + frame */
+  PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
+  Triangulate(V, n, x, nclip, clip);
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 4) { /* duplicates: name the first pair */
     std::vector<char> seen(n, 0);
@@ -415,21 +420,7 @@ PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *ctx, PetscInt n, const PetscReal 
 
   PetscFunctionBeginUser;
   try {
-    double lo[2] = {x[0], x[1]}, hi[2] = {x[0], x[1]};
-    for (PetscInt i = 0; i < n; i++)
-      for (int d = 0; d < 2; d++) {
-        lo[d] = std::min(lo[d], (double)x[2 * i + d]);
-        hi[d] = std::max(hi[d], (double)x[2 * i + d]);
-      }
-    const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]), R = std::max(2.0 * std::max(hi[0] - lo[0], hi[1] - lo[1]), 1e-300); /* 4x the half-size: no frame cell reaches the box */
-    V.pts.resize(n + 4);
-    for (PetscInt i = 0; i < n; i++) V.pts[i] = std::make_pair(Point(x[2 * i], x[2 * i + 1]), i);
-    V.pts[n]     = std::make_pair(Point(cx - R, cy - R), FRAME);
-    V.pts[n + 1] = std::make_pair(Point(cx + R, cy - R), FRAME - 1);
-    V.pts[n + 2] = std::make_pair(Point(cx + R, cy + R), FRAME - 2);
-    V.pts[n + 3] = std::make_pair(Point(cx - R, cy + R), FRAME - 3);
-    V.dt.clear();
-    V.dt.insert(V.pts.begin(), V.pts.end());
+    Triangulate(V, n, x, 0, NULL);
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "Delaunay triangulation (CGAL) failed: %s", e.what());
   }
