@@ -67,6 +67,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_cfl <0.5> - Courant factor of the time-step vote
 .  -svph_hmin, -svph_hmax - bounds of h (activations are counted)
 .  -svph_dt_initial <0> - cap of the first step (0: none); -svph_dt_growth <2> - largest step ratio
+.  -svph_mass_from_volume <false> - masses rho V from the first tessellation (uniform states exactly uniform)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
 .  -svph_report_json <file> - write the JSON report
 .  -svph_particles_view <viewer> - write the final particles (ascii:f.csv:ascii_csv or hdf5:f.h5)
@@ -153,6 +154,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsReal("-svph_jitter", "Displace every particle at set-up by this fraction of its spacing times U(-1,1) (in [0, 0.5))", "SVPHSetFromOptions", svph->jitter, &svph->jitter, NULL));
   PetscCheck(svph->jitter >= 0.0 && svph->jitter < 0.5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_jitter %g must be in [0, 0.5)", (double)svph->jitter);
   PetscCall(PetscOptionsInt("-svph_jitter_seed", "Seed of the set-up jitter", "SVPHSetFromOptions", svph->jitter_seed, &svph->jitter_seed, NULL));
+  PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsBool("-svph_compatible_energy", "Compatible (conservative) energy update in the svph TS type", "SVPHSetFromOptions", svph->compatible, &svph->compatible, NULL));
   PetscCall(PetscOptionsString("-svph_report_json", "Write the run report as JSON to this file", "SVPHSetFromOptions", svph->report_json, svph->report_json, sizeof(svph->report_json), NULL));
   PetscCall(PetscViewerDestroy(&svph->particles_viewer));
@@ -220,6 +222,30 @@ static PetscErrorCode SVPHPreStep(TS ts)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* After a step, a particle that crossed a periodic side re-enters from the other:
+   x <- lo + (x - lo) mod L (positions only; the images and the tessellation follow). */
+static PetscErrorCode SVPHWrapPeriodic(SVPH svph, Vec X)
+{
+  const PetscInt dim = svph->dim, bs = 2 * dim + 2;
+  PetscBool      any = PETSC_FALSE;
+  PetscScalar   *x;
+  PetscInt       n;
+
+  PetscFunctionBeginUser;
+  for (PetscInt d = 0; d < dim; d++) any = (PetscBool)(any || svph->bc[d][0] == SVPH_BC_PERIODIC);
+  if (!any) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(VecGetLocalSize(X, &n));
+  PetscCall(VecGetArray(X, &x));
+  for (PetscInt i = 0; i < n / bs; i++)
+    for (PetscInt d = 0; d < dim; d++) {
+      const PetscReal lo = svph->lo[d], hi = svph->hi[d], L = hi - lo;
+      PetscScalar    *xd = &x[i * bs + d];
+      if (svph->bc[d][0] == SVPH_BC_PERIODIC && (*xd < lo || *xd >= hi)) *xd = lo + (*xd - lo) - L * PetscFloorReal((*xd - lo) / L);
+    }
+  PetscCall(VecRestoreArray(X, &x));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode SVPHPostStep(TS ts)
 {
   SVPH svph;
@@ -228,6 +254,7 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscFunctionBeginUser;
   PetscCall(TSGetApplicationContext(ts, &svph));
   PetscCall(TSGetSolution(ts, &X));
+  PetscCall(SVPHWrapPeriodic(svph, X));
   PetscCall(SVPHStateFinish(svph, X));
   svph->steps++;
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_FALSE));
@@ -418,6 +445,10 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(PetscObjectSetName((PetscObject)svph->X, "state"));
   PetscCall(PackState(svph));
   PetscCall(SVPHStateUpdate(svph, svph->X));
+  if (svph->mass_from_volume) { /* m_i = rho_i V_i, then the state again with these masses */
+    for (PetscInt i = 0; i < nl; i++) svph->p->m[i] = svph->p->rho[i] * svph->p->vol[i];
+    PetscCall(SVPHStateUpdate(svph, svph->X));
+  }
   PetscCall(SVPHTotals(svph, &svph->M0, svph->P0, &svph->E0));
   PetscCall(TSSetApplicationContext(svph->ts, svph));
   PetscCall(TSSetDM(svph->ts, svph->swarm));

@@ -157,11 +157,18 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
-/* ------------------------------------------------------------------ uniform-bin neighbour search */
+/* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
+/* Bins about a mean point spacing wide (at most size), points sorted by bin (index order within a
+   bin) with copies of their coordinates; the supports of scatter queries are filled lazily. */
 typedef struct {
-  PetscInt   dim, nbin[SVPH_MAX_DIM], ntot, nalloc_bins, nalloc_pts;
-  PetscReal  lo[SVPH_MAX_DIM], inv[SVPH_MAX_DIM], size;
-  PetscInt  *start, *idx, *fill; /* fill: scratch of the bin sort, kept with the bins */
+  PetscInt   dim, n, nbin[SVPH_MAX_DIM], ntot, nalloc_bins, nalloc_pts;
+  PetscReal  lo[SVPH_MAX_DIM], inv[SVPH_MAX_DIM], w[SVPH_MAX_DIM], tol[SVPH_MAX_DIM];
+  PetscReal  size;                /* the largest search radius, kappa max h */
+  PetscInt  *start, *idx, *fill;  /* bin offsets [ntot+1], point of each slot [n]; fill: sort scratch */
+  PetscInt  *bin;                 /* [n] bin of each point (sort scratch) */
+  PetscReal *xs;                  /* [n*dim] coordinates in slot order */
+  PetscBool  have_support;        /* s2, s2bin, s2max are current */
+  PetscReal *s2, *s2bin, s2max;   /* squared supports per slot, their maximum per bin and overall */
 } SVPHCellList;
 
 /* ------------------------------------------------------------------ interactions: faces (SVPH) or pairs (SPH) */
@@ -232,7 +239,7 @@ struct _p_SVPH {
   PetscReal         nperh, cfl, hmin, hmax, dt_initial, dt_growth;
   SVPHDensityUpdate density;     /* the update in use (from -svph_density_update or -svph_sph_density) */
   SVPHDensityUpdate sph_density;
-  PetscBool         xsvph, linear_consistent, rk_corrected, compatible, first_step_rk2;
+  PetscBool         xsvph, linear_consistent, rk_corrected, compatible, first_step_rk2, mass_from_volume;
   PetscReal         fcentroidal, fcellpressure, p_ext, jitter;
   PetscInt          jitter_seed;
   SVPHOpenFace      open_face;
@@ -302,6 +309,7 @@ PETSC_EXTERN void           SVPHGhostVector(SVPHParticles, PetscInt g, const Pet
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHNeighborsScatter(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
 
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
