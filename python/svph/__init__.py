@@ -662,7 +662,9 @@ class Solver(_Handle):
         (``SVPHGetGeometry``): ``(cellgeom, facegeom)``, with ``1 + dim`` values per cell (volume,
         centroid) and ``2 dim`` per plex face (area vector, face point). ``vec.getDM()`` is a clone
         of :attr:`tessellation` whose local section gives the point-to-offset map. The Vecs point
-        into the solver's current tessellation: use them before the next step."""
+        into the solver's current tessellation: use them before the next step. (petsc4py 3.18
+        crashes at exit when a Section taken from such a Vec's DM outlives the Vec: ``destroy()``
+        Sections you take from them.)"""
         cg, fg = _vp(), _vp()
         _call("SVPHGetGeometry", self._check(), ctypes.byref(cg), ctypes.byref(fg))
         return _PyPetscVec_New(cg), _PyPetscVec_New(fg)

@@ -212,16 +212,21 @@ def test_geometry_vecs(bc):
         a = cg.getArray().reshape(-1, 3)
         assert np.array_equal(a[:, 0], vol) and np.array_equal(a[:, 1:], cen)
         sec = fg.getDM().getSection()  # the local section (petsc4py 3.18 name)
+        offsets = {e: sec.getOffset(e) for e in range(*sec.getChart())}
+        chart = sec.getChart()
+        # petsc4py 3.18 crashes at exit if a Section taken from a Vec's DM outlives the Vec (also
+        # without svph: DMPlex clone + setSection + createLocalVec + getDM().getSection()); drop it
+        sec.destroy()
         f = s.faces()
         fa = fg.getArray()
         dm = s.tessellation
         e0, e1 = dm.getHeightStratum(1)
-        assert sec.getChart() == (e0, e1) and fg.getSize() == 4 * (e1 - e0)
+        assert chart == (e0, e1) and fg.getSize() == 4 * (e1 - e0)
         # each face of the list is one plex edge whose cone is the face's end points
         vx, _ = s.cell_polygons()
         hits = 0
         for e in range(e0, e1):
-            o = sec.getOffset(e)
+            o = offsets[e]
             A, x = fa[o:o + 2], fa[o + 2:o + 4]
             p, q = vx[dm.getCone(e) - s.n_local]
             assert np.allclose(x, 0.5 * (p + q), rtol=0, atol=1e-15)
