@@ -1,5 +1,6 @@
-/* riemann.c - the 1D Riemann problem: any left/right state of an ideal gas, diaphragm, domain; presets
-   for classic Sod (Toro test 1) and the talk's Sod (method.md 9.1); scored against the exact solution
+/* riemann.c - the Riemann problem: any left/right state of an ideal gas, diaphragm, domain; presets
+   for classic Sod (Toro test 1) and the talk's Sod (method.md 9.1); 1D, or 2D as the planar tube of
+   method.md 9.2 (walls in x, periodic in y); scored against the exact 1D solution along x
    (Toro ch. 4, src/exact/riemannexact.c). */
 #include <svph/private/svphimpl.h>
 #include <svph/private/riemannexact.h>
@@ -9,7 +10,32 @@ typedef struct {
   PetscBool        equal_mass;
   SVPHBoundaryType bc;
   SVPHRiemannExact rs;
+  /* 2D: y in [0, ly], periodic; two cell-centred lattices nxl x nyl (left) and nxr x nyr (right) */
+  PetscInt  dim, nx, ny;        /* -svph_riemann_dim, _nx (columns, both sides), _ny (rows of the left lattice) */
+  PetscReal ly, ly_opt;         /* the height in use; -svph_riemann_ly (0: nyl left x-spacings) */
+  PetscInt  nxl, nxr, nyl, nyr; /* the two lattices */
 } Problem_Riemann;
+
+/* The 2D lattices. Equal spacing: nx columns split by length (the 1D rule), ny rows on both sides.
+   Equal mass: the right lattice has nyr = round(ny sqrt(rhoR/rhoL)) rows (the spacing ratio of equal
+   masses on square cells), and the nx columns are split so that nxl nyl / (nxr nyr) = ML / MR (the 1D
+   rule with the mass per column). The default height makes the left cells square. */
+static PetscErrorCode RiemannLattice2D(Problem_Riemann *r)
+{
+  const PetscReal LL = r->x0 - r->xmin, LR = r->xmax - r->x0;
+
+  PetscFunctionBeginUser;
+  r->nyl = r->ny;
+  r->nyr = r->equal_mass ? PetscMax(1, (PetscInt)PetscFloorReal(0.5 + r->ny * PetscSqrtReal(r->rhoR / r->rhoL))) : r->ny;
+  if (r->equal_mass) {
+    const PetscReal wl = r->rhoL * LL / r->nyl, wr = r->rhoR * LR / r->nyr;
+    r->nxl = (PetscInt)PetscFloorReal(0.5 + r->nx * wl / (wl + wr));
+  } else r->nxl = (PetscInt)PetscFloorReal(0.5 + r->nx * LL / (LL + LR));
+  r->nxl = PetscMin(PetscMax(r->nxl, 1), r->nx - 1);
+  r->nxr = r->nx - r->nxl;
+  r->ly  = r->ly_opt > 0.0 ? r->ly_opt : r->nyl * LL / r->nxl;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 static const char *const RiemannPresets[] = {"sod", "sod_talk", "custom", "RiemannPreset", "", NULL};
 
@@ -18,9 +44,10 @@ static PetscErrorCode SVPHProblemSetFromOptions_Riemann(SVPHProblem pr, SVPH svp
   Problem_Riemann *r      = (Problem_Riemann *)pr->data;
   PetscEnum        preset = (PetscEnum)0;
   PetscReal        gamma  = 1.4;
-  PetscBool        bcset;
+  PetscBool        bcset, nset;
 
   PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
   PetscOptionsHeadBegin(PetscOptionsObject, "Riemann problem");
   PetscCall(PetscOptionsEnum("-svph_riemann_preset", "Preset states: sod (Toro 1, gamma 1.4, [0,1], t 0.2), sod_talk (method.md 9.1, gamma 5/3, [-0.5,0.5], t 0.15) or custom", "", RiemannPresets, preset, &preset, NULL));
   if (preset == 1) {
@@ -44,14 +71,30 @@ static PetscErrorCode SVPHProblemSetFromOptions_Riemann(SVPHProblem pr, SVPH svp
   PetscCall(PetscOptionsBool("-svph_riemann_equal_mass", "Equal-mass particles (else equal spacing)", "", r->equal_mass, &r->equal_mass, NULL));
   r->bc = (r->vL == 0.0 && r->vR == 0.0) ? SVPH_BC_WALL : SVPH_BC_OPEN;
   PetscCall(PetscOptionsEnum("-svph_riemann_bc", "Both ends: wall or open (default: walls if both sides are at rest)", "", SVPHBoundaryTypes, (PetscEnum)r->bc, (PetscEnum *)&r->bc, &bcset));
+  PetscCall(PetscOptionsInt("-svph_riemann_dim", "Space dimension: 1 (the tube) or 2 (the planar tube: y in [0, Ly], periodic, states along x)", "", r->dim, &r->dim, NULL));
+  if (r->dim == 2) {
+    PetscCall(PetscOptionsInt("-svph_riemann_nx", "2D: lattice columns along x, left + right (>= 2)", "", r->nx, &r->nx, NULL));
+    PetscCall(PetscOptionsInt("-svph_riemann_ny", "2D: lattice rows of the left side (equal mass: the right side has round(ny sqrt(rho_r/rho_l)))", "", r->ny, &r->ny, NULL));
+    PetscCall(PetscOptionsReal("-svph_riemann_ly", "2D: height Ly of the periodic strip (0: ny left x-spacings, square left cells)", "", r->ly_opt, &r->ly_opt, NULL));
+  }
   PetscOptionsHeadEnd();
   PetscCheck(r->xmax > r->xmin, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_xmin %g must be below -svph_riemann_xmax %g", (double)r->xmin, (double)r->xmax);
   PetscCheck(r->x0 > r->xmin && r->x0 < r->xmax, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_x0 %g: the diaphragm must lie inside the domain (%g, %g)", (double)r->x0, (double)r->xmin, (double)r->xmax);
   PetscCheck(r->rhoL > 0.0 && r->rhoR > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_rho_l %g and -svph_riemann_rho_r %g must be > 0", (double)r->rhoL, (double)r->rhoR);
   PetscCheck(r->PL >= 0.0 && r->PR >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_p_l %g and -svph_riemann_p_r %g must be >= 0", (double)r->PL, (double)r->PR);
   PetscCheck(r->bc != SVPH_BC_PERIODIC, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_bc periodic is not a Riemann problem (use wall or open)");
+  PetscCheck(r->dim == 1 || r->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_dim %" PetscInt_FMT ": the Riemann problem is 1D or 2D", r->dim);
+  if (r->dim == 2) {
+    PetscCheck(r->bc == SVPH_BC_WALL, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_riemann_bc %s%s with -svph_riemann_dim 2: open ends need void generators, which only the 1D tessellation has (the 2D cells are clipped at x = xmin, xmax); use -svph_riemann_bc wall", SVPHBoundaryTypes[r->bc], bcset ? "" : " (the default for moving states)");
+    PetscCheck(r->nx >= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_nx %" PetscInt_FMT " must be >= 2 (a column on each side)", r->nx);
+    PetscCheck(r->ny >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_ny %" PetscInt_FMT " must be >= 1", r->ny);
+    PetscCheck(r->ly_opt >= 0.0 && !PetscIsInfOrNanReal(r->ly_opt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_ly %g must be > 0 (or 0 for the default)", (double)r->ly_opt);
+    PetscCall(RiemannLattice2D(r));
+    PetscCheck(!nset || svph->n_global == r->nxl * r->nyl + r->nxr * r->nyr, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts the 2D lattices (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ": %" PetscInt_FMT " x %" PetscInt_FMT " + %" PetscInt_FMT " x %" PetscInt_FMT " = %" PetscInt_FMT " particles); give the lattice only", svph->n_global, r->nx, r->ny, r->nxl, r->nyl, r->nxr, r->nyr, r->nxl * r->nyl + r->nxr * r->nyr);
+    svph->n_global = r->nxl * r->nyl + r->nxr * r->nyr;
+  }
   PetscCall(SVPHEOSIdealSetGamma(svph->eos, gamma));
-  svph->dim = 1;
+  svph->dim = r->dim;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -64,8 +107,18 @@ static PetscErrorCode SVPHProblemSetUp_Riemann(SVPHProblem pr, SVPH svph)
   svph->lo[0]    = r->xmin;
   svph->hi[0]    = r->xmax;
   svph->bc[0][0] = svph->bc[0][1] = r->bc;
-  svph->box_lo[0] = r->bc == SVPH_BC_WALL ? r->xmin : r->xmin - 10.0 * L;
-  svph->box_hi[0] = r->bc == SVPH_BC_WALL ? r->xmax : r->xmax + 10.0 * L;
+  if (r->dim == 1) { /* 1D open ends: the void generators close the outer cells inside this box */
+    svph->box_lo[0] = r->bc == SVPH_BC_WALL ? r->xmin : r->xmin - 10.0 * L;
+    svph->box_hi[0] = r->bc == SVPH_BC_WALL ? r->xmax : r->xmax + 10.0 * L;
+  } else { /* 2D: cells clipped at the walls x = xmin, xmax; periodic y: the box reaches one period beyond */
+    svph->box_lo[0] = r->xmin;
+    svph->box_hi[0] = r->xmax;
+    svph->lo[1]     = 0.0;
+    svph->hi[1]     = r->ly;
+    svph->bc[1][0] = svph->bc[1][1] = SVPH_BC_PERIODIC;
+    svph->box_lo[1] = -r->ly;
+    svph->box_hi[1] = 2.0 * r->ly;
+  }
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &r->rs.gamma));
   r->rs.rhoL = r->rhoL;
   r->rs.vL   = r->vL;
@@ -77,8 +130,52 @@ static PetscErrorCode SVPHProblemSetUp_Riemann(SVPHProblem pr, SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* n particles, split between the sides by mass (equal mass) or by length (equal spacing), each at the
-   centre of its interval */
+/* 2D: the left lattice nxl x nyl on [xmin, x0] x [0, ly], the right one nxr x nyr on [x0, xmax] x [0, ly],
+   cell-centred (no particle on the diaphragm or on y = 0, ly), ordered by column (id grows with x) */
+static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
+{
+  const PetscInt n = r->nxl * r->nyl + r->nxr * r->nyr;
+  PetscReal     *x, *v, *m, *u, *rho;
+  PetscInt      *gid, *mat, c = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
+  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
+  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
+  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
+  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
+  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  for (PetscInt side = 0; side < 2; side++) {
+    const PetscInt  nxs = side ? r->nxr : r->nxl, nys = side ? r->nyr : r->nyl;
+    const PetscReal xs = side ? r->x0 : r->xmin, dx = (side ? r->xmax - r->x0 : r->x0 - r->xmin) / nxs, dy = r->ly / nys;
+    const PetscReal rs = side ? r->rhoR : r->rhoL, vs = side ? r->vR : r->vL, us = svph->eos->ops.u_from_p(svph->eos, rs, side ? r->PR : r->PL);
+    for (PetscInt i = 0; i < nxs; i++)
+      for (PetscInt j = 0; j < nys; j++, c++) {
+        x[2 * c]     = xs + (i + 0.5) * dx;
+        x[2 * c + 1] = (j + 0.5) * dy;
+        v[2 * c]     = vs;
+        v[2 * c + 1] = 0.0;
+        rho[c]       = rs;
+        m[c]         = rs * dx * dy;
+        u[c]         = us;
+        gid[c]       = c;
+        mat[c]       = 0;
+      }
+  }
+  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* 1D: n particles, split between the sides by mass (equal mass) or by length (equal spacing), each at
+   the centre of its interval; 2D: the two lattices */
 static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
 {
   Problem_Riemann *r = (Problem_Riemann *)pr->data;
@@ -89,6 +186,10 @@ static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
   PetscInt        *gid, *mat;
 
   PetscFunctionBeginUser;
+  if (r->dim == 2) {
+    PetscCall(RiemannParticles2D(r, svph));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   nL = (PetscInt)PetscFloorReal(0.5 + (r->equal_mass ? n * ML / (ML + MR) : n * (r->x0 - r->xmin) / (r->xmax - r->xmin)));
   nL = PetscMin(PetscMax(nL, 1), n - 1);
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
@@ -132,6 +233,7 @@ static PetscErrorCode SVPHProblemExact_Riemann(SVPHProblem pr, PetscInt dim, con
     v[0]                 = left ? r->vL : r->vR;
     *P                   = left ? r->PL : r->PR;
   } else SVPHRiemannExactSample(&r->rs, (x[0] - r->x0) / t, rho, v, P);
+  for (PetscInt d = 1; d < dim; d++) v[d] = 0.0; /* planar: the solution of the tube along x */
   *eps = *rho > 0.0 ? *P / ((g - 1.0) * *rho) : 0.0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -139,9 +241,11 @@ static PetscErrorCode SVPHProblemExact_Riemann(SVPHProblem pr, PetscInt dim, con
 static PetscErrorCode SVPHProblemParams_Riemann(SVPHProblem pr, char *buf, size_t len)
 {
   Problem_Riemann *r = (Problem_Riemann *)pr->data;
+  char             d2[512] = "";
 
   PetscFunctionBeginUser;
-  PetscCall(PetscSNPrintf(buf, len, "\"rho_l\": %.17g, \"v_l\": %.17g, \"p_l\": %.17g, \"rho_r\": %.17g, \"v_r\": %.17g, \"p_r\": %.17g, \"x0\": %.17g, \"xmin\": %.17g, \"xmax\": %.17g, \"bc\": \"%s\", \"pstar\": %.17g, \"vstar\": %.17g", (double)r->rhoL, (double)r->vL, (double)r->PL, (double)r->rhoR, (double)r->vR, (double)r->PR, (double)r->x0, (double)r->xmin, (double)r->xmax, SVPHBoundaryTypes[r->bc], (double)r->rs.pstar, (double)r->rs.vstar));
+  if (r->dim == 2) PetscCall(PetscSNPrintf(d2, sizeof(d2), ", \"ly\": %.17g, \"nx\": %" PetscInt_FMT ", \"ny\": %" PetscInt_FMT ", \"nx_l\": %" PetscInt_FMT ", \"ny_l\": %" PetscInt_FMT ", \"nx_r\": %" PetscInt_FMT ", \"ny_r\": %" PetscInt_FMT ", \"equal_mass\": %s", (double)r->ly, r->nx, r->ny, r->nxl, r->nyl, r->nxr, r->nyr, r->equal_mass ? "true" : "false"));
+  PetscCall(PetscSNPrintf(buf, len, "\"dim\": %" PetscInt_FMT "%s, \"rho_l\": %.17g, \"v_l\": %.17g, \"p_l\": %.17g, \"rho_r\": %.17g, \"v_r\": %.17g, \"p_r\": %.17g, \"x0\": %.17g, \"xmin\": %.17g, \"xmax\": %.17g, \"bc\": \"%s\", \"pstar\": %.17g, \"vstar\": %.17g", r->dim, d2, (double)r->rhoL, (double)r->vL, (double)r->PL, (double)r->rhoR, (double)r->vR, (double)r->PR, (double)r->x0, (double)r->xmin, (double)r->xmax, SVPHBoundaryTypes[r->bc], (double)r->rs.pstar, (double)r->rs.vstar));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -156,7 +260,7 @@ static PetscErrorCode SVPHProblemDiagnostics_Riemann(SVPHProblem pr, SVPH svph, 
   PetscCall(TSGetTime(svph->ts, &t));
   xc = r->x0 + r->rs.vstar * t;
   for (PetscInt i = 0; i < p->nlocal; i++)
-    if (PetscAbsReal(p->x[i] - xc) < 0.05) blip = PetscMax(blip, PetscAbsReal(p->P[i] - r->rs.pstar));
+    if (PetscAbsReal(p->x[i * svph->dim] - xc) < 0.05) blip = PetscMax(blip, PetscAbsReal(p->P[i] - r->rs.pstar));
   PetscCall(MPIU_Allreduce(&blip, &g, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
   PetscCall(PetscSNPrintf(buf, len, "\"x_contact\": %.10g, \"contact_pressure_dev_max\": %.10g", (double)xc, (double)g));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -168,6 +272,7 @@ static PetscErrorCode SVPHProblemView_Riemann(SVPHProblem pr, PetscViewer viewer
 
   PetscFunctionBeginUser;
   PetscCall(PetscViewerASCIIPrintf(viewer, "Riemann: left (rho %g, v %g, P %g), right (rho %g, v %g, P %g), diaphragm %g, %s particles, %s ends\n", (double)r->rhoL, (double)r->vL, (double)r->PL, (double)r->rhoR, (double)r->vR, (double)r->PR, (double)r->x0, r->equal_mass ? "equal-mass" : "equally spaced", SVPHBoundaryTypes[r->bc]));
+  if (r->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, "  2D: y in [0, %g] periodic; left lattice %" PetscInt_FMT " x %" PetscInt_FMT ", right %" PetscInt_FMT " x %" PetscInt_FMT " (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ")\n", (double)r->ly, r->nxl, r->nyl, r->nxr, r->nyr, r->nx, r->ny));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -179,14 +284,37 @@ static PetscErrorCode SVPHProblemDestroy_Riemann(SVPHProblem pr)
 }
 
 /*MC
-   SVPHPROBLEMRIEMANN - a 1D shock tube with any left/right state (presets sod, sod_talk), walls or open ends
+   SVPHPROBLEMRIEMANN - a shock tube with any left/right state (presets sod, sod_talk), walls or open ends;
+   1D, or the planar 2D tube (states along x, periodic in y)
 
    Options Database Keys:
 +  -svph_riemann_preset <sod> - sod, sod_talk, custom
 .  -svph_riemann_{rho,v,p}_{l,r} - the two states
 .  -svph_riemann_x0, -svph_riemann_xmin, -svph_riemann_xmax - diaphragm and domain
 .  -svph_riemann_equal_mass <true> - equal-mass particles (else equal spacing)
--  -svph_riemann_bc <wall|open> - both ends
+.  -svph_riemann_bc <wall|open> - both ends (in x; 2D: wall only)
+.  -svph_riemann_dim <1> - 1 or 2
+.  -svph_riemann_nx <100> - 2D: lattice columns along x, left + right
+.  -svph_riemann_ny <10> - 2D: lattice rows of the left side
+-  -svph_riemann_ly <0> - 2D: height of the periodic strip y in [0, Ly] (0: ny left x-spacings)
+
+   Notes:
+   1D: -svph_problem_n particles (default 400), split between the sides by mass (equal mass) or by
+   length, each at the centre of its interval.
+
+   2D (method.md 9.2): two cell-centred lattices, nx_l x ny_l on [xmin, x0] x [0, Ly] and nx_r x ny_r on
+   [x0, xmax] x [0, Ly]; the diaphragm lies between columns and every row is inside the strip, so no
+   particle sits on x0, y = 0 or y = Ly. Equal spacing: the nx columns are split by length as in 1D
+   (so the x-spacing is the 1D one at -svph_problem_n nx) and both sides have ny rows. Equal mass: the
+   right side has ny_r = round(ny sqrt(rho_r/rho_l)) rows, the spacing ratio of equal masses on square
+   cells (Spheral's Sod-planar-2d: 200 x 80 and 100 x 40), and the nx columns are split so that the
+   masses are equal up to the rounding, as in 1D; each side's y-spacing Ly/ny_s divides Ly, so the
+   periodic images of both lattices are lattices. Default Ly: ny x the left x-spacing (square left
+   cells; equal mass: roughly square right cells too). The particle count is nx_l ny_l + nx_r ny_r;
+   -svph_problem_n, if given, must equal it. Walls at x = xmin, xmax (open ends need the void
+   generators of the 1D tessellation), periodic in y; the tessellation box reaches one period beyond
+   y = 0 and Ly. The exact solution is the 1D one along x with v = (v_x, 0); errors and diagnostics are
+   as in 1D (the whole strip, volume-weighted).
 
    Level: beginner
 M*/
@@ -197,6 +325,9 @@ PetscErrorCode SVPHProblemCreate_Riemann(SVPHProblem pr)
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&r));
   r->equal_mass           = PETSC_TRUE;
+  r->dim                  = 1;
+  r->nx                   = 100;
+  r->ny                   = 10;
   pr->data                = r;
   pr->t_final             = 0.2;
   pr->ops.setfromoptions  = SVPHProblemSetFromOptions_Riemann;
