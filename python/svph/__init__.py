@@ -663,8 +663,8 @@ class Solver(_Handle):
         centroid) and ``2 dim`` per plex face (area vector, face point). ``vec.getDM()`` is a clone
         of :attr:`tessellation` whose local section gives the point-to-offset map. The Vecs point
         into the solver's current tessellation: use them before the next step. (petsc4py 3.18
-        crashes at exit when a Section taken from such a Vec's DM outlives the Vec: ``destroy()``
-        Sections you take from them.)"""
+        can crash at exit when the DM or a Section taken from such a Vec outlives it: ``destroy()``
+        what you take from them.)"""
         cg, fg = _vp(), _vp()
         _call("SVPHGetGeometry", self._check(), ctypes.byref(cg), ctypes.byref(fg))
         return _PyPetscVec_New(cg), _PyPetscVec_New(fg)

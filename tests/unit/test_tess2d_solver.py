@@ -211,12 +211,12 @@ def test_geometry_vecs(bc):
         vol, cen = s.cell_geometry()
         a = cg.getArray().reshape(-1, 3)
         assert np.array_equal(a[:, 0], vol) and np.array_equal(a[:, 1:], cen)
-        sec = fg.getDM().getSection()  # the local section (petsc4py 3.18 name)
-        offsets = {e: sec.getOffset(e) for e in range(*sec.getChart())}
-        chart = sec.getChart()
-        # petsc4py 3.18 crashes at exit if a Section taken from a Vec's DM outlives the Vec (also
-        # without svph: DMPlex clone + setSection + createLocalVec + getDM().getSection()); drop it
-        sec.destroy()
+        # The section on the Vec's DM puts 4 values per plex edge, in chart order. (Not read through
+        # petsc4py here: petsc4py 3.18 can crash at exit when a DM or Section taken from such a Vec
+        # outlives it — reproduced without svph.)
+        e0, e1 = s.tessellation.getHeightStratum(1)
+        offsets = {e: 4 * (e - e0) for e in range(e0, e1)}
+        chart = (e0, e1)
         f = s.faces()
         fa = fg.getArray()
         dm = s.tessellation
