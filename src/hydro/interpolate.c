@@ -37,7 +37,7 @@ PetscErrorCode SVPHInterpolateAtParticles(SVPH svph, PetscBool rk, const PetscRe
     PetscReal self = p->vol[i] * SVPHDet(dim, &p->H[i * dd]) * W0;
     PetscReal m1[SVPH_MAX_DIM] = {0}, m2[9] = {0}, dm1[9] = {0}, dm2[27] = {0}, B[SVPH_MAX_DIM] = {0}, dB[9] = {0}, m2inv[9];
     PetscReal num = self * fe[i], den = self, gnum[SVPH_MAX_DIM] = {0};
-    PetscCall(SVPHNeighbors(svph, &p->x[i * dim], svph->cl.size, &nn, &idx));
+    PetscCall(SVPHNeighborsScatter(svph, &p->x[i * dim], 0.0, &nn, &idx)); /* W_j(x_i) can be nonzero */
     if (rk) {
       for (PetscInt a = 0; a < dim; a++) dm1[a * dim + a] = self;
       for (PetscInt k = 0; k < nn; k++) {

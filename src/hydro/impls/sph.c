@@ -10,6 +10,7 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
   SVPHInteractions *ia  = &svph->ia;
   const PetscBool   visc  = svph->visc->active;
+  const PetscInt   *order;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
@@ -18,9 +19,12 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   PetscCall(PetscArrayzero(svph->udot, nl));
   PetscCall(PetscArrayzero(svph->qmax, nl));
   ia->n = 0;
-  for (PetscInt i = 0; i < nl; i++) {
-    PetscInt n, *idx;
-    PetscCall(SVPHNeighbors(svph, &p->x[i * dim], svph->cl.size, &n, &idx));
+  /* i along the bin rows: successive searches are near each other and share their candidates */
+  PetscCall(SVPHNeighborsLocalOrder(svph, &order));
+  for (PetscInt ii = 0; ii < nl; ii++) {
+    const PetscInt i = order[ii];
+    PetscInt       n, *idx;
+    PetscCall(SVPHNeighborsScatter(svph, &p->x[i * dim], svph->kernel->kappa * p->h[i], &n, &idx)); /* W_i or W_j can be nonzero */
     PetscCall(SVPHInteractionsReserve(ia, dim, ia->n + n));
     for (PetscInt k = 0; k < n; k++) {
       const PetscInt j = idx[k], q = SVPHPartner(p, j);

@@ -4,10 +4,16 @@
    face-summed Voronoi density (5.3), XSVPH and centroidal motion (5.6), mesh ideal H (2.5). */
 #include <svph/private/svphimpl.h>
 
+/* faces per batched stencil search (one log event per batch; 64 and up measured alike) */
+#define SVPH_FACE_BATCH 64
+
 typedef struct {
-  PetscReal *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f q_f, sum A_f (v_f - v_i) */
-  PetscReal *w;                     /* stencil weights buffer */
-  PetscInt   nalloc, walloc;
+  PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f q_f, sum A_f (v_f - v_i) */
+  PetscReal      *w;                     /* stencil weights buffer */
+  PetscInt       *j;                     /* stencil members buffer */
+  PetscInt        nalloc, walloc;
+  PetscInt        f0, f1;                /* faces [f0, f1) of the current batched search, with */
+  const PetscInt *boff, *bidx;           /* their candidate lists (SVPHNeighborsBatch) */
 } Method_SVPH;
 
 static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscInt nw)
@@ -19,37 +25,63 @@ static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscIn
     s->nalloc = 2 * nl;
   }
   if (nw > s->walloc) {
-    PetscCall(PetscFree(s->w));
-    PetscCall(PetscMalloc1(2 * nw, &s->w));
+    PetscCall(PetscFree2(s->w, s->j));
+    PetscCall(PetscMalloc2(2 * nw, &s->w, 2 * nw, &s->j));
     s->walloc = 2 * nw;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The stencil J_f = { j : |H_j (x_f - x_j)| < kappa } and its weights psi_j = V_j W_j(x_f); returns the
-   count, compacting the neighbour buffer in place. */
-static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, const PetscReal xf[], PetscInt *n, PetscInt **idx)
+/* psi_j = V_j W_j(x_f) of the candidates c[], keeping (in order) those with W_j > 0 in j[], w[]; called
+   with a literal dim so that the kernel evaluation is unrolled (the arithmetic is the same) */
+static inline PetscInt StencilWeights(PetscInt dim, const struct _n_SVPHKernel *kernel, SVPHParticles p, const PetscReal xf[], PetscInt nc, const PetscInt c[], PetscInt j[], PetscReal w[])
 {
-  SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim;
-  PetscInt       nc, *c, m = 0;
-  PetscReal      hmax = svph->cl.size;
-
-  PetscFunctionBeginUser;
-  PetscCall(SVPHNeighbors(svph, xf, hmax, &nc, &c));
-  PetscCall(Reserve(s, 0, dim, nc));
+  PetscInt m = 0;
   for (PetscInt k = 0; k < nc; k++) {
-    const PetscInt j = c[k];
+    const PetscInt jk = c[k];
     PetscReal      r[SVPH_MAX_DIM], W;
-    for (PetscInt d = 0; d < dim; d++) r[d] = xf[d] - p->x[j * dim + d];
-    W = SVPHKernelAt(svph->kernel, dim, &p->H[j * dim * dim], r, NULL);
+    for (PetscInt d = 0; d < dim; d++) r[d] = xf[d] - p->x[jk * dim + d];
+    W = SVPHKernelAt(kernel, dim, &p->H[jk * dim * dim], r, NULL);
     if (W > 0.0) {
-      c[m]      = j;
-      s->w[m++] = p->vol[j] * W;
+      j[m]   = jk;
+      w[m++] = p->vol[jk] * W;
     }
   }
-  *n   = m;
-  *idx = c;
+  return m;
+}
+
+/* Start of a face loop: no batched search yet (the tessellation and the cell list may be new). */
+static void FaceStencilReset(Method_SVPH *s)
+{
+  s->f0 = s->f1 = 0;
+}
+
+/* The stencil J_f = { j : |H_j (x_f - x_j)| < kappa } of face f and its weights psi_j = V_j W_j(x_f)
+   (buffers of the method, valid until the next call). The candidates, every j whose support kappa h_j
+   reaches x_f (a superset of J_f, in the cell-list order), are searched for SVPH_FACE_BATCH faces at a
+   time; W_j > 0 decides. The face loop visits f in increasing order after FaceStencilReset(). */
+static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscInt *n, PetscInt **idx)
+{
+  SVPHParticles    p   = svph->p;
+  const SVPHTess  *t   = &svph->tess;
+  const PetscInt   dim = svph->dim;
+  const PetscReal *xf  = &t->fx[f * dim];
+  PetscInt         nc;
+  const PetscInt  *c;
+
+  PetscFunctionBeginUser;
+  if (f < s->f0 || f >= s->f1) {
+    s->f0 = f;
+    s->f1 = PetscMin(f + SVPH_FACE_BATCH, t->nface);
+    PetscCall(SVPHNeighborsBatch(svph, s->f1 - s->f0, xf, NULL, PETSC_TRUE, &s->boff, &s->bidx));
+  }
+  c  = &s->bidx[s->boff[f - s->f0]];
+  nc = s->boff[f - s->f0 + 1] - s->boff[f - s->f0];
+  PetscCall(Reserve(s, 0, dim, nc));
+  if (dim == 1) *n = StencilWeights(1, svph->kernel, p, xf, nc, c, s->j, s->w);
+  else if (dim == 2) *n = StencilWeights(2, svph->kernel, p, xf, nc, c, s->j, s->w);
+  else *n = StencilWeights(3, svph->kernel, p, xf, nc, c, s->j, s->w);
+  *idx = s->j;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -116,6 +148,7 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscCall(PetscArrayzero(s->sumAQ, nl));
   PetscCall(PetscArrayzero(s->sumAdv, nl * dim));
   ia->n = 0;
+  FaceStencilReset(s);
   PetscCall(PetscLogEventBegin(SVPH_FacePressure, 0, 0, 0, 0));
   for (PetscInt f = 0; f < t->nface; f++) {
     const PetscInt   a = t->fa[f], b = t->fb[f], o = b >= 0 ? b : a, q = SVPHPartner(p, b);
@@ -126,7 +159,7 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
     if (open && svph->open_face == SVPH_OPEN_FREE) Pf = svph->p_ext;
     else {
       PetscInt n, *idx;
-      PetscCall(FaceStencil(svph, s, xf, &n, &idx));
+      PetscCall(FaceStencil(svph, s, f, &n, &idx));
       PetscCall(FaceWeights(svph, xf, n, idx, s->w));
       Pf = 0.0;
       for (PetscInt k = 0; k < n; k++) Pf += s->w[k] * p->P[idx[k]];
@@ -227,11 +260,12 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
     for (PetscInt i = 0; i < nl; i++) p->rho[i] = p->m[i] / p->vol[i];
   } else {
     PetscCall(PetscArrayzero(num, 2 * nl));
+    FaceStencilReset(s);
     for (PetscInt f = 0; f < t->nface; f++) {
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
       PetscInt         n, *idx, side[2] = {a, q};
-      PetscCall(FaceStencil(svph, s, xf, &n, &idx));
+      PetscCall(FaceStencil(svph, s, f, &n, &idx));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
         PetscReal      Mf = 0.0, Vf = 0.0, g, r[SVPH_MAX_DIM];
@@ -300,7 +334,7 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
 
   PetscFunctionBeginUser;
   PetscCall(PetscFree3(s->sumA, s->sumAQ, s->sumAdv));
-  PetscCall(PetscFree(s->w));
+  PetscCall(PetscFree2(s->w, s->j));
   PetscCall(PetscFree(m->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

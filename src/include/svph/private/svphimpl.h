@@ -158,17 +158,26 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
-/* Bins about a mean point spacing wide (at most size), points sorted by bin (index order within a
-   bin) with copies of their coordinates; the supports of scatter queries are filled lazily. */
+/* Bins of a few points each (at most size wide), points sorted by bin (index order within a bin)
+   with copies of their coordinates; the supports of scatter queries are filled lazily, and the
+   candidates of the last scatter query are kept for the queries that follow near it. */
 typedef struct {
-  PetscInt   dim, n, nbin[SVPH_MAX_DIM], ntot, nalloc_bins, nalloc_pts;
+  PetscInt   dim, n, nbin[SVPH_MAX_DIM], ntot, nalloc_bins, nalloc_pts, nalloc_gap;
   PetscReal  lo[SVPH_MAX_DIM], inv[SVPH_MAX_DIM], w[SVPH_MAX_DIM], tol[SVPH_MAX_DIM];
   PetscReal  size;                /* the largest search radius, kappa max h */
+  PetscReal  spacing;             /* mean point spacing */
   PetscInt  *start, *idx, *fill;  /* bin offsets [ntot+1], point of each slot [n]; fill: sort scratch */
   PetscInt  *bin;                 /* [n] bin of each point (sort scratch) */
   PetscReal *xs;                  /* [n*dim] coordinates in slot order */
-  PetscBool  have_support;        /* s2, s2bin, s2max are current */
-  PetscReal *s2, *s2bin, s2max;   /* squared supports per slot, their maximum per bin and overall */
+  PetscReal *gap;                 /* [nbin[0]] query scratch */
+  PetscBool  have_support;        /* s1, s2, s1bin, s1max are current */
+  PetscReal *s1, *s2, *s1bin, s1max; /* support radius (and squared) per slot, its maximum per bin and overall */
+  PetscBool  cvalid;              /* cand holds the candidates of a scatter query at cx */
+  PetscInt  *cand, ncand, cand_alloc;
+  PetscReal  cx[SVPH_MAX_DIM], cpad, crg2;
+  PetscBool  have_order;          /* order holds the local particles in slot order */
+  PetscInt  *order, order_alloc;
+  PetscInt  *boff, boff_alloc, *bidx, bidx_alloc; /* the lists of the last SVPHNeighborsBatch() */
 } SVPHCellList;
 
 /* ------------------------------------------------------------------ interactions: faces (SVPH) or pairs (SPH) */
@@ -310,6 +319,8 @@ PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHNeighborsScatter(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHNeighborsBatch(SVPH, PetscInt, const PetscReal[], const PetscReal[], PetscBool, const PetscInt **, const PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHNeighborsLocalOrder(SVPH, const PetscInt **);
 
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
