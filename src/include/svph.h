@@ -37,6 +37,7 @@ typedef const char *SVPHViscosityType;
 #define SVPHVISCNONE "none"
 #define SVPHVISCTALK "talk"
 #define SVPHVISCMG   "mg"
+#define SVPHVISCTENSOR "tensor"
 
 typedef const char *SVPHMethodType;
 #define SVPHMETHODSVPH "svph"

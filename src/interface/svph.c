@@ -40,6 +40,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->rk_corrected   = PETSC_TRUE;
   s->compatible     = PETSC_TRUE;
   s->open_face      = SVPH_OPEN_FREE;
+  s->voids          = PETSC_FALSE;
   s->p_ext          = 0.0;
   s->jitter_seed    = 14892042;
   for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) {
@@ -61,7 +62,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_method_type <svph> - svph or sph
 .  -svph_kernel_type <cubic> - cubic, quintic, wendlandc4
 .  -svph_eos_type <ideal> - equation of state
-.  -svph_visc_type <mg> - none, talk, mg
+.  -svph_visc_type <mg> - none, talk, mg, tensor (SVPH only)
 .  -svph_problem_n <400> - total number of particles (1D)
 .  -svph_nperh <2.01> - smoothing scale per particle spacing n_h
 .  -svph_cfl <0.5> - Courant factor of the time-step vote
@@ -124,6 +125,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   if (svph->problem->ops.setfromoptions) PetscCall(svph->problem->ops.setfromoptions(svph->problem, svph, PetscOptionsObject));
   if (svph->eos->ops.setfromoptions) PetscCall(svph->eos->ops.setfromoptions(svph->eos, PetscOptionsObject));
   if (svph->visc->ops.setfromoptions) PetscCall(svph->visc->ops.setfromoptions(svph->visc, PetscOptionsObject));
+  PetscCheck(!svph->visc->active || (svph->method->faces ? (svph->visc->ops.face || svph->visc->ops.facetensor) : svph->visc->ops.pair != NULL), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_visc_type %s has no %s form: -svph_method_type %s needs one of the other viscosities", svph->visc->type, svph->method->faces ? "face" : "SPH pair", svph->method->type);
   PetscCall(PetscOptionsReal("-svph_nperh", "Smoothing scale per particle spacing n_h (h = n_h dx)", "SVPHSetFromOptions", svph->nperh, &svph->nperh, NULL));
   PetscCheck(svph->nperh > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_nperh %g must be > 0", (double)svph->nperh);
   PetscCall(PetscOptionsReal("-svph_cfl", "Courant factor of the time-step vote", "SVPHSetFromOptions", svph->cfl, &svph->cfl, NULL));
@@ -148,6 +150,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCheck(svph->fcentroidal >= 0.0 && svph->fcentroidal <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcentroidal %g must be in [0, 1]", (double)svph->fcentroidal);
   PetscCall(PetscOptionsReal("-svph_fcellpressure", "Cell-pressure blend f_cp in [0, 1]", "SVPHSetFromOptions", svph->fcellpressure, &svph->fcellpressure, NULL));
   PetscCheck(svph->fcellpressure >= 0.0 && svph->fcellpressure <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcellpressure %g must be in [0, 1]", (double)svph->fcellpressure);
+  PetscCall(PetscOptionsBool("-svph_voids", "2D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));
   PetscCall(PetscOptionsEnum("-svph_open_face", "Open-face rule: free (P_f = P_ext, no Q) or spheral (interpolated P_f)", "SVPHSetFromOptions", SVPHOpenFaces, (PetscEnum)svph->open_face, (PetscEnum *)&svph->open_face, NULL));
   PetscCall(PetscOptionsReal("-svph_open_pressure", "External pressure P_ext on free open faces", "SVPHSetFromOptions", svph->p_ext, &svph->p_ext, NULL));
   PetscCheck(svph->p_ext >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_open_pressure %g must be >= 0", (double)svph->p_ext);

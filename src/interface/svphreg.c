@@ -7,6 +7,7 @@ PETSC_EXTERN PetscErrorCode SVPHEOSCreate_Ideal(SVPHEOS);
 PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_None(SVPHViscosity);
 PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_Talk(SVPHViscosity);
 PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_MG(SVPHViscosity);
+PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_Tensor(SVPHViscosity);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SVPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Riemann(SVPHProblem);
@@ -21,6 +22,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHViscosityList, SVPHVISCNONE, SVPHViscosityCreate_None));
   PetscCall(PetscFunctionListAdd(&SVPHViscosityList, SVPHVISCTALK, SVPHViscosityCreate_Talk));
   PetscCall(PetscFunctionListAdd(&SVPHViscosityList, SVPHVISCMG, SVPHViscosityCreate_MG));
+  PetscCall(PetscFunctionListAdd(&SVPHViscosityList, SVPHVISCTENSOR, SVPHViscosityCreate_Tensor));
   PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODSVPH, SVPHMethodCreate_SVPH));
   PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODSPH, SVPHMethodCreate_SPH));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMRIEMANN, SVPHProblemCreate_Riemann));

@@ -148,7 +148,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscInt  nf, no, nm;
     PetscReal V;
     PetscCall(SVPHGetTessellationStats(svph, &nf, &no, &nm, &V));
-    PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"volume\": %.17g}", svph->tess.ncell, nf, no, dim == 1 ? nf : svph->tess.nvert, nm, (double)V));
+    PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", svph->tess.ncell, nf, no, dim == 1 ? nf : svph->tess.nvert, nm, svph->tess.nvoid, (double)V));
   }
   {
     char frag[2048];

@@ -140,6 +140,85 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Void generators (method.md 3.2) from the first-pass cells vc of the n generators: for every face of a
+   local cell c that reaches the clip polygon, or that spans a gap (|H_c r| > 2 and |H_o r| > 2 for
+   r = x_c - x_o), a candidate one smoothing spacing out towards the face point,
+   x_v = x_c + H_c^{-1} e / n_h, e = (x_f - x_c)/|x_f - x_c|. It is kept if it lies strictly inside the
+   clip polygon (this replaces Spheral's convex-hull test: outside the domain a void has no use) and
+   no closer than half that spacing to a generator of c's faces or to a void kept before. The kept
+   points follow the n generators in t->xgen. */
+static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, const PetscReal clip[])
+{
+  SVPHParticles  p  = svph->p;
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
+  const PetscReal tau = 2.0;
+  PetscInt       nv = 0, gmax = 0;
+
+  PetscFunctionBeginUser;
+  for (PetscInt c = 0; c < nl; c++) {
+    const PetscInt   k = vc->cslot[c];
+    const PetscReal *xc = &p->x[2 * c], *Hc = &p->H[4 * c];
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
+      const PetscInt   e = vc->cedge[q], o = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
+      const PetscReal *p0 = &vc->vx[2 * vc->ev[2 * e]], *p1 = &vc->vx[2 * vc->ev[2 * e + 1]];
+      PetscReal        ef[2], en, Hi[4], xv[2], l;
+      PetscBool        ok = PETSC_TRUE;
+      if (o >= 0) {
+        const PetscReal r[2] = {xc[0] - p->x[2 * o], xc[1] - p->x[2 * o + 1]};
+        PetscReal       eta[2];
+        SVPHMatVec(2, Hc, r, eta);
+        if (!(SVPHDot(2, eta, eta) > tau * tau)) continue;
+        SVPHMatVec(2, &p->H[4 * o], r, eta);
+        if (!(SVPHDot(2, eta, eta) > tau * tau)) continue;
+      }
+      ef[0] = 0.5 * (p0[0] + p1[0]) - xc[0];
+      ef[1] = 0.5 * (p0[1] + p1[1]) - xc[1];
+      en    = PetscSqrtReal(SVPHDot(2, ef, ef));
+      if (!(en > 0.0) || !SVPHSmallInverse(2, Hc, Hi)) continue;
+      ef[0] /= en;
+      ef[1] /= en;
+      SVPHMatVec(2, Hi, ef, xv);
+      l = PetscSqrtReal(SVPHDot(2, xv, xv)) / svph->nperh;
+      xv[0] = xc[0] + xv[0] / svph->nperh;
+      xv[1] = xc[1] + xv[1] / svph->nperh;
+      for (PetscInt sd = 0; sd < nclip && ok; sd++) {
+        const PetscReal *a = &clip[2 * sd], *b = &clip[2 * ((sd + 1) % nclip)];
+        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1];
+        if (!((ex * (xv[1] - a[1]) - ey * (xv[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey) > t->clip_tol)) ok = PETSC_FALSE;
+      }
+      for (PetscInt qq = vc->cstart[k]; qq < vc->cstart[k + 1] && ok; qq++) {
+        const PetscInt ee = vc->cedge[qq], oo = vc->ea[ee] == c ? vc->eb[ee] : vc->ea[ee];
+        if (oo >= 0 && PetscSqr(xv[0] - p->x[2 * oo]) + PetscSqr(xv[1] - p->x[2 * oo + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
+      }
+      for (PetscInt v = 0; v < nv && ok; v++)
+        if (PetscSqr(xv[0] - t->xgen[2 * (n + v)]) + PetscSqr(xv[1] - t->xgen[2 * (n + v) + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
+      if (!ok) continue;
+      if (2 * (n + nv + 1) > t->gen_alloc) { /* grow, keeping the voids found so far */
+        PetscReal *x;
+        PetscInt  *g;
+        PetscInt   cap = 2 * (n + nv + 1) + n / 4 + 64;
+        PetscCall(PetscMalloc2(cap, &x, cap / 2, &g));
+        if (t->xgen) PetscCall(PetscArraycpy(x + 2 * n, t->xgen + 2 * n, 2 * nv));
+        PetscCall(PetscFree2(t->xgen, t->ggen));
+        t->xgen      = x;
+        t->ggen      = g;
+        t->gen_alloc = cap;
+      }
+      t->xgen[2 * (n + nv)]     = xv[0];
+      t->xgen[2 * (n + nv) + 1] = xv[1];
+      nv++;
+    }
+  }
+  t->nvoid = nv;
+  if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycpy(t->xgen, p->x, 2 * n));
+  PetscCall(PetscArraycpy(t->ggen, p->gid, n));
+  for (PetscInt i = 0; i < n; i++) gmax = PetscMax(gmax, p->gid[i]);
+  for (PetscInt v = 0; v < nv; v++) t->ggen[n + v] = gmax + 1 + v;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHTessBuild_2D - the clipped 2D Voronoi cells of the local particles (CGAL), their faces,
    volumes, centroids and the DMPlex dual
@@ -147,6 +226,11 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
    Notes:
    The clip polygon is the problem's (SVPHSetClipPolygon()) or the tessellation box. Every local
    particle must lie inside it; the error names the particle otherwise.
+   With -svph_voids a second pass adds void generators about one spacing beyond every
+   open or gapped face (method.md 3.2, VoidGenerators()); their cells are dropped and the faces of
+   real cells on them become open faces (b = -1, tag nclip), so that a free surface closes about
+   half a spacing outside the outermost particles instead of reaching the clip polygon. Closed
+   domains (walls, periodic) have no candidates and pay for one pass only.
 
    Level: developer
 @*/
@@ -188,6 +272,11 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
   PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->gid, nclip, clip, t->clip_tol, &vc));
+  t->nvoid = 0;
+  if (svph->voids) {
+    PetscCall(VoidGenerators(svph, &vc, nclip, clip));
+    if (t->nvoid) PetscCall(SVPHVoronoi2DCompute(t->vor, n + t->nvoid, nl, t->xgen, t->ggen, nclip, clip, t->clip_tol, &vc));
+  }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");
 #endif
@@ -203,10 +292,10 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   for (PetscInt e = 0; e < vc.nedge; e++) {
     const PetscInt   a = vc.ea[e], b = vc.eb[e], f = t->nface;
     const PetscReal *p0 = &vc.vx[2 * vc.ev[2 * e]], *p1 = &vc.vx[2 * vc.ev[2 * e + 1]];
-    if (b >= nl && p->periodic[b - nl] && !PeriodicKeep(p, a, b)) continue;
+    if (b >= nl && b < n && p->periodic[b - nl] && !PeriodicKeep(p, a, b)) continue;
     t->fa[f]           = a;
-    t->fb[f]           = b >= 0 ? b : -1;
-    t->ftag[f]         = b >= 0 ? -1 : -1 - b;
+    t->fb[f]           = b >= 0 && b < n ? b : -1;
+    t->ftag[f]         = b >= n ? nclip : (b >= 0 ? -1 : -1 - b); /* a face on a void cell: tag nclip */
     t->fpoint[f]       = nl + vc.nvert + e; /* the plex edge */
     t->fA[2 * f]       = p1[1] - p0[1];
     t->fA[2 * f + 1]   = -(p1[0] - p0[0]);

@@ -9,8 +9,8 @@ PetscFunctionList SVPHViscosityList = NULL;
    Not Collective
 
    Notes:
-   The constructor sets the face op (SVPH: scalar q_f from the face stencil) and the pair op (SPH:
-   Pi_i, Pi_j), and active = PETSC_FALSE if the type does no work at all.
+   The constructor sets a face op (SVPH: scalar q_f or tensor Q_f from the face stencil), the pair op
+   (SPH: Pi_i, Pi_j) if the type has a pair form, and active = PETSC_FALSE if the type does no work at all.
 
    Level: advanced
 
@@ -38,13 +38,15 @@ PetscErrorCode SVPHViscosityCreate(const char type[], SVPHViscosity *visc)
   (*visc)->Cq     = 1.0;
   (*visc)->eps2   = 1.0e-4; /* method.md 6.2: the effective [S13] default */
   PetscCall((*create)(*visc));
-  PetscCheck(!(*visc)->active || ((*visc)->ops.face && (*visc)->ops.pair), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Viscosity type %s must set the face and pair ops", type);
+  PetscCheck(!(*visc)->active || (*visc)->ops.face || (*visc)->ops.facetensor, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Viscosity type %s must set a face op (scalar or tensor)", type);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode SVPHViscosityDestroy(SVPHViscosity *visc)
 {
   PetscFunctionBeginUser;
+  if (!*visc) PetscFunctionReturn(PETSC_SUCCESS);
+  if ((*visc)->ops.destroy) PetscCall((*visc)->ops.destroy(*visc));
   PetscCall(PetscFree(*visc));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

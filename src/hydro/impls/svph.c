@@ -8,7 +8,7 @@
 #define SVPH_FACE_BATCH 64
 
 typedef struct {
-  PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f q_f, sum A_f (v_f - v_i) */
+  PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f Q_f (dim x dim), sum A_f (v_f - v_i) */
   PetscReal      *w;                     /* stencil weights buffer */
   PetscInt       *j;                     /* stencil members buffer */
   PetscInt        nalloc, walloc;
@@ -21,7 +21,7 @@ static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscIn
   PetscFunctionBeginUser;
   if (nl > s->nalloc) {
     PetscCall(PetscFree3(s->sumA, s->sumAQ, s->sumAdv));
-    PetscCall(PetscMalloc3(2 * nl, &s->sumA, 2 * nl, &s->sumAQ, 2 * nl * dim, &s->sumAdv));
+    PetscCall(PetscMalloc3(2 * nl, &s->sumA, 2 * nl * dim * dim, &s->sumAQ, 2 * nl * dim, &s->sumAdv));
     s->nalloc = 2 * nl;
   }
   if (nw > s->walloc) {
@@ -86,15 +86,19 @@ static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscIn
 }
 
 /* Normalised (and optionally linearly corrected) weights, in place: w_j <- N_f (1 + B_f.r_fj) psi_j (method.md 4.4) */
-static PetscErrorCode FaceWeights(SVPH svph, const PetscReal xf[], PetscInt n, const PetscInt idx[], PetscReal w[])
+static PetscErrorCode FaceWeights(SVPH svph, PetscInt f, PetscInt n, const PetscInt idx[], PetscReal w[])
 {
+  const PetscReal *xf = &svph->tess.fx[f * svph->dim];
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim;
   PetscReal      M0 = 0.0, M1[SVPH_MAX_DIM] = {0}, M2[SVPH_MAX_DIM * SVPH_MAX_DIM] = {0}, B[SVPH_MAX_DIM] = {0}, N;
 
   PetscFunctionBeginUser;
   for (PetscInt k = 0; k < n; k++) M0 += w[k];
-  PetscCheck(M0 > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Face at x = %g has an empty kernel stencil (smoothing scales too small?)", (double)xf[0]);
+  if (!(M0 > 0.0)) {
+    const PetscInt a = svph->tess.fa[f], b = svph->tess.fb[f], gb = b < 0 ? -1 : (b < p->nlocal ? p->gid[b] : p->gid[p->src[b - p->nlocal]]);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Face at x = (%g, %g, %g) between particle %" PetscInt_FMT " (h %g) and %s %" PetscInt_FMT " (h %g) has an empty kernel stencil (smoothing scales too small?)", (double)xf[0], dim > 1 ? (double)xf[1] : 0.0, dim > 2 ? (double)xf[2] : 0.0, p->gid[a], (double)p->h[a], b >= p->nlocal ? "the image of particle" : "particle", gb, b >= 0 ? (double)p->h[b] : 0.0);
+  }
   if (svph->linear_consistent) {
     for (PetscInt k = 0; k < n; k++) {
       const PetscInt j = idx[k];
@@ -145,7 +149,7 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscCall(SVPHInteractionsReserve(ia, dim, t->nface));
   PetscCall(PetscArrayzero(svph->G, nl * dd));
   PetscCall(PetscArrayzero(s->sumA, nl));
-  PetscCall(PetscArrayzero(s->sumAQ, nl));
+  PetscCall(PetscArrayzero(s->sumAQ, nl * dd));
   PetscCall(PetscArrayzero(s->sumAdv, nl * dim));
   ia->n = 0;
   FaceStencilReset(s);
@@ -154,45 +158,68 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
     const PetscInt   a = t->fa[f], b = t->fb[f], o = b >= 0 ? b : a, q = SVPHPartner(p, b);
     const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim];
     const PetscBool  open = (PetscBool)(b < 0);
-    PetscReal        vf[SVPH_MAX_DIM], Pf, qf = 0.0, Amag = PetscSqrtReal(SVPHDot(dim, A, A));
+    PetscReal        vf[SVPH_MAX_DIM], Pf, qf = 0.0, Q[SVPH_MAX_DIM * SVPH_MAX_DIM], QA[SVPH_MAX_DIM] = {0}, Amag = PetscSqrtReal(SVPHDot(dim, A, A));
+    PetscBool        tensor = PETSC_FALSE;
     for (PetscInt d = 0; d < dim; d++) vf[d] = 0.5 * (p->v[a * dim + d] + p->v[o * dim + d]);
     if (open && svph->open_face == SVPH_OPEN_FREE) Pf = svph->p_ext;
     else {
       PetscInt n, *idx;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
-      PetscCall(FaceWeights(svph, xf, n, idx, s->w));
+      PetscCall(FaceWeights(svph, f, n, idx, s->w));
       Pf = 0.0;
       for (PetscInt k = 0; k < n; k++) Pf += s->w[k] * p->P[idx[k]];
       if (svph->fcellpressure > 0.0) Pf = (1.0 - svph->fcellpressure) * Pf + svph->fcellpressure * 0.5 * (p->Pcell[a] + p->Pcell[o]);
       if (visc) {
         SVPHFaceState fs;
         PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
-        fs.dim  = dim;
-        fs.xf   = xf;
-        fs.vf   = vf;
-        fs.rhof = 0.5 * (p->rho[a] + p->rho[o]);
-        fs.cf   = 0.5 * (p->cs[a] + p->cs[o]);
-        fs.hf   = 0.5 * (p->h[a] + p->h[o]);
-        qf      = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
+        fs.dim    = dim;
+        fs.kernel = svph->kernel;
+        fs.xf     = xf;
+        fs.vf     = vf;
+        fs.xa     = &p->x[a * dim];
+        fs.va     = &p->v[a * dim];
+        fs.xb     = open ? NULL : &p->x[b * dim];
+        fs.vb     = open ? NULL : &p->v[b * dim];
+        fs.rhof   = 0.5 * (p->rho[a] + p->rho[o]);
+        fs.cf     = 0.5 * (p->cs[a] + p->cs[o]);
+        if (svph->visc->ops.facetensor) {
+          /* h_f = tr((H_a^-1 + H_o^-1)/2)/nu (method.md 6.3 step 1) */
+          PetscReal Ha[SVPH_MAX_DIM * SVPH_MAX_DIM], Ho[SVPH_MAX_DIM * SVPH_MAX_DIM];
+          PetscBool oka = SVPHSmallInverse(dim, &p->H[a * dd], Ha), oko = SVPHSmallInverse(dim, &p->H[o * dd], Ho);
+          fs.hf = 0.0;
+          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * ((oka ? Ha[d * dim + d] : p->h[a]) + (oko ? Ho[d * dim + d] : p->h[o])) / dim;
+          svph->visc->ops.facetensor(svph->visc, &fs, p, n, idx, Q);
+          SVPHMatVec(dim, Q, A, QA);
+          tensor = PETSC_TRUE;
+        } else {
+          fs.hf = 0.5 * (p->h[a] + p->h[o]);
+          qf    = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
+        }
         PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
       }
     }
     /* the face force on a; b (or its periodic source) gets -F (5.1) */
     ia->a[ia->n] = a;
     ia->b[ia->n] = b;
-    for (PetscInt d = 0; d < dim; d++) ia->F[ia->n * dim + d] = -(Pf + qf) * A[d];
+    for (PetscInt d = 0; d < dim; d++) ia->F[ia->n * dim + d] = -(Pf + qf) * A[d] - QA[d];
     ia->n++;
     /* cell sums for G (5.2), the area-averaged Q (5.4a) and XSVPH (5.6) */
     for (PetscInt d = 0; d < dim; d++)
       for (PetscInt e = 0; e < dim; e++) svph->G[a * dd + d * dim + e] += vf[d] * A[e];
     s->sumA[a] += Amag;
-    s->sumAQ[a] += Amag * qf;
+    if (tensor)
+      for (PetscInt d = 0; d < dd; d++) s->sumAQ[a * dd + d] += Amag * Q[d];
+    else
+      for (PetscInt d = 0; d < dim; d++) s->sumAQ[a * dd + d * dim + d] += Amag * qf;
     for (PetscInt d = 0; d < dim; d++) s->sumAdv[a * dim + d] += Amag * (vf[d] - p->v[a * dim + d]);
     if (q >= 0) {
       for (PetscInt d = 0; d < dim; d++)
         for (PetscInt e = 0; e < dim; e++) svph->G[q * dd + d * dim + e] -= vf[d] * A[e];
       s->sumA[q] += Amag;
-      s->sumAQ[q] += Amag * qf;
+      if (tensor)
+        for (PetscInt d = 0; d < dd; d++) s->sumAQ[q * dd + d] += Amag * Q[d];
+      else
+        for (PetscInt d = 0; d < dim; d++) s->sumAQ[q * dd + d * dim + d] += Amag * qf;
       for (PetscInt d = 0; d < dim; d++) s->sumAdv[q * dim + d] += Amag * (vf[d] - p->v[q * dim + d]);
     }
   }
@@ -200,12 +227,20 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
   PetscCall(SVPHAccelerationsFromInteractions(svph));
   for (PetscInt i = 0; i < nl; i++) {
-    PetscReal divv = 0.0, qbar = s->sumA[i] > 0 ? s->sumAQ[i] / s->sumA[i] : 0.0, *xd = &svph->xdot[i * dim];
+    PetscReal divv = 0.0, trq = 0.0, qm = 0.0, *xd = &svph->xdot[i * dim];
+    /* Qbar_i = sum_f A_f Q_f / sum_f A_f: tr(Qbar)/nu in the pdV rate, its largest diagonal entry for dt (5.4a, 6.2) */
+    if (s->sumA[i] > 0)
+      for (PetscInt d = 0; d < dim; d++) {
+        const PetscReal qdd = s->sumAQ[i * dd + d * dim + d] / s->sumA[i];
+        trq += qdd;
+        qm = PetscMax(qm, PetscAbsReal(qdd));
+      }
+    trq /= dim;
     for (PetscInt d = 0; d < dd; d++) svph->G[i * dd + d] /= p->vol[i];
     for (PetscInt d = 0; d < dim; d++) divv += svph->G[i * dd + d * dim + d];
     svph->rhodot[i] = -p->rho[i] * divv;
-    svph->udot[i]   = -(p->P[i] + qbar) * divv / p->rho[i];
-    svph->qmax[i]   = PetscAbsReal(qbar);
+    svph->udot[i]   = -(p->P[i] + trq) * divv / p->rho[i];
+    svph->qmax[i]   = qm;
     for (PetscInt d = 0; d < dim; d++) xd[d] = p->v[i * dim + d] + (svph->xsvph && s->sumA[i] > 0 ? s->sumAdv[i * dim + d] / s->sumA[i] : 0.0);
     if (svph->fcentroidal > 0.0) {
       /* relax towards the centroid, capped at the Lagrangian speed, over the increment tau (5.6) */
@@ -362,6 +397,7 @@ PetscErrorCode SVPHMethodCreate_SVPH(SVPHMethod m)
   m->data               = s;
   m->needs_tess         = PETSC_TRUE;
   m->cheap_predictor    = PETSC_TRUE;
+  m->faces              = PETSC_TRUE;
   m->ops.rhs            = SVPHMethodRHS_SVPH;
   m->ops.smoothing      = SVPHMethodSmoothing_SVPH;
   m->ops.density        = SVPHMethodDensity_SVPH;

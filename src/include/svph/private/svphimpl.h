@@ -78,9 +78,12 @@ struct _n_SVPHEOS {
 /* ------------------------------------------------------------------ viscosities */
 /* The face state seen by a face viscosity (method.md 6.1-6.3) */
 typedef struct {
-  PetscInt         dim;
-  const PetscReal *xf, *vf; /* face point and face velocity */
-  PetscReal        rhof, cf, hf;
+  PetscInt                      dim;
+  const struct _n_SVPHKernel   *kernel;
+  const PetscReal              *xf, *vf;   /* face point and face velocity */
+  const PetscReal              *xa, *va;   /* the face's local particle a */
+  const PetscReal              *xb, *vb;   /* the particle (or ghost) across the face; NULL on an open face */
+  PetscReal                     rhof, cf, hf; /* two-sided averages; hf = tr((H_a^-1 + H_b^-1)/2)/nu */
 } SVPHFaceState;
 struct _p_SVPHParticles;
 typedef struct {
@@ -88,14 +91,18 @@ typedef struct {
   PetscErrorCode (*view)(SVPHViscosity, PetscViewer);
   /* Face form: scalar q_f from the normalised stencil weights w[] of the face (SVPH) */
   PetscReal (*face)(SVPHViscosity, const SVPHFaceState *, const struct _p_SVPHParticles *, PetscInt n, const PetscInt idx[], const PetscReal w[]);
+  /* Tensor face form: Q_f[dim*dim] from the face stencil idx[] (method.md 6.3); a viscosity sets face or facetensor */
+  void (*facetensor)(SVPHViscosity, const SVPHFaceState *, const struct _p_SVPHParticles *, PetscInt n, const PetscInt idx[], PetscReal Q[]);
   /* Pair form: Pi_i and Pi_j (units of P/rho^2) for an SPH pair with separation xij = x_i - x_j */
   void (*pair)(SVPHViscosity, PetscInt dim, const PetscReal xij[], const PetscReal vij[], const PetscReal Hi[], const PetscReal Hj[], PetscReal hi, PetscReal hj, PetscReal ci, PetscReal cj, PetscReal rhoi, PetscReal rhoj, PetscReal *Pii, PetscReal *Pij);
+  PetscErrorCode (*destroy)(SVPHViscosity);
 } SVPHViscosityOps;
 struct _n_SVPHViscosity {
   char             type[32];
   SVPHViscosityOps ops;
   PetscBool        active; /* PETSC_FALSE for "none": the methods skip every viscosity loop */
   PetscReal        Cl, Cq, eps2;
+  void            *data;
 };
 
 /* ------------------------------------------------------------------ particles: locals then ghosts */
@@ -118,7 +125,8 @@ typedef struct {
   PetscInt   nface, nface_alloc;
   PetscInt  *fa, *fb;     /* a: local generator; b: generator (local or ghost) or -1 for an open face */
   PetscReal *fA, *fx;     /* area vector oriented from a to b, face point */
-  PetscInt  *ftag;        /* for b = -1 in 2D/3D: the side of the clip polygon the face lies on; else -1 */
+  PetscInt  *ftag;        /* for b = -1 in 2D/3D: the side of the clip polygon the face lies on, or nclip for a
+                             face on a void cell (method.md 3.2); else -1 */
   PetscInt  *fpoint;      /* the plex point of each face (a vertex in 1D, an edge in 2D) */
   Vec        cellgeom, facegeom; /* SVPHGetGeometry(): built on demand, dropped by each tessellation */
   DM         plex;        /* cells -> faces (-> vertices), rebuilt with each tessellation */
@@ -137,6 +145,10 @@ typedef struct {
   void      *vor;                  /* the CGAL tessellator (src/tess/voronoi2d.cxx), kept across steps */
   PetscReal  clip_tol;             /* distance below which a vertex counts as on a clip side */
   PetscInt   nmerged;              /* Voronoi edges collapsed by the degeneracy rule in the last build */
+  /* 2D void generators (method.md 3.2): the generator set of the second pass, n + nvoid points */
+  PetscInt   nvoid, gen_alloc;
+  PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
+  PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
 } SVPHTess;
 
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
@@ -203,6 +215,7 @@ struct _n_SVPHMethod {
   SVPHMethodOps ops;
   PetscBool     needs_tess;      /* the state update tessellates every time */
   PetscBool     cheap_predictor; /* stable with the cheap (previous mid-step) predictor of TS svph */
+  PetscBool     faces;           /* forces are Voronoi face integrals: face viscosities (scalar or tensor) only */
   void         *data;
 };
 
@@ -252,6 +265,7 @@ struct _p_SVPH {
   PetscReal         fcentroidal, fcellpressure, p_ext, jitter;
   PetscInt          jitter_seed;
   SVPHOpenFace      open_face;
+  PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
 
   /* domain: box [lo, hi] with a boundary kind per side; the tessellation box */
   PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM];
