@@ -170,14 +170,15 @@ static PetscErrorCode SVPHProblemExact_Sedov(SVPHProblem pr, PetscInt dim, const
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Norms over r in [0.1, 1.25] r_s(t): the blast and a margin of ambient gas; the core r < 0.1 r_s is
-   left out because the exact u diverges there (rho -> 0 at finite P) */
+/* Norms over r in [0.1 r_s, max(1.25 r_s, 0.1)]: the blast and a margin of ambient gas (and a region
+   that is not empty at t = 0); the core r < 0.1 r_s is left out because the exact u diverges there
+   (rho -> 0 at finite P) */
 static PetscBool SVPHProblemInErrorRegion_Sedov(SVPHProblem pr, PetscInt dim, const PetscReal x[], PetscReal t)
 {
   Problem_Sedov  *sd = (Problem_Sedov *)pr->data;
   const PetscReal r = PetscSqrtReal(SVPHDot(dim, x, x)), rs = SVPHSedovExactShockRadius(&sd->ex, t);
 
-  return (PetscBool)(r >= 0.1 * rs && r <= 1.25 * rs);
+  return (PetscBool)(r >= 0.1 * rs && r <= PetscMax(1.25 * rs, 0.1));
 }
 
 /* The shock radius of a binned density profile (bin k: volume V[k], sum V rho VR[k], sum V r Vr[k]):
@@ -331,8 +332,8 @@ static PetscErrorCode SVPHProblemDestroy_Sedov(SVPHProblem pr)
    the one particle nearest the origin takes all the energy, as in Spheral's 2D script.
    Default gamma 5/3 (-svph_eos_gamma). Exact solution: SVPHSedovExactSample() (Kamm & Timmes 2007);
    r_s = (E t^2/(alpha rho0))^(1/(nu+2)) and the default final time t = (alpha rho0 r^(nu+2)/E)^(1/2)
-   for r = 0.8 (gamma 5/3: alpha 0.6029 planar, 0.5643 cylindrical; t = 0.5580, 0.4797). The exact
-   solution neglects P0; outside the shock it is the ambient state. Norms over r in [0.1, 1.25] r_s.
+   for r = 0.8 (gamma 5/3: alpha 0.6029 planar, 0.5643 cylindrical; t = 0.5556, 0.4808). The exact
+   solution neglects P0; outside the shock it is the ambient state. Norms over r in [0.1 r_s, max(1.25 r_s, 0.1)].
 
    Diagnostics: shock_radius, where the radially binned (bins of dx, volume-weighted) density crosses
    its half height (peak + rho0)/2, scanning inwards from outside; the same in 6 sectors of 15 degrees
