@@ -47,6 +47,7 @@ typedef const char *SVPHProblemType;
 #define SVPHPROBLEMRIEMANN "riemann"
 #define SVPHPROBLEMNOH     "noh"
 #define SVPHPROBLEMPOINTS  "points"
+#define SVPHPROBLEMSEDOV "sedov"
 
 /* The compatible predictor-corrector, registered as a TS type */
 #define TSSVPH "svph"

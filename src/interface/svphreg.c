@@ -29,7 +29,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMRIEMANN, SVPHProblemCreate_Riemann));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMNOH, SVPHProblemCreate_Noh));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMPOINTS, SVPHProblemCreate_Points));
-  PetscCall(PetscFunctionListAdd(&SVPHProblemList, "sedov", SVPHProblemCreate_Sedov)); /* svph.h has no SVPHPROBLEMSEDOV yet */
+  PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMSEDOV, SVPHProblemCreate_Sedov));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
