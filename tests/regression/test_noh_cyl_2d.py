@@ -1,13 +1,12 @@
 """The cylindrical Noh implosion in 2D (options/noh-cyl-2d-{paved,lattice}.opts, method.md 9.4): the
-quarter disk r <= 1, walls on the axes, the outer arc open (free faces), v = -r_hat, gamma 5/3; exact
-shock radius t/3, post-shock density 16, pre-shock 1 + t/r (4 just ahead of the shock at t = 0.6).
+quarter disk r <= 1, walls on the axes, the outer arc open (free faces) and closed by void generators
+(method.md 3.2), v = -r_hat, gamma 5/3; exact shock radius t/3, post-shock density 16, pre-shock 1 + t/r
+(4 just ahead of the shock at t = 0.6).
 
-The quick tests run the scenes at nr = 20 (dr = 0.05, ~310 particles) to t = 0.6 with n_h 1.25 (the
-files' n_h 2.01, needed at 50 x 50 to keep a kernel stencil on the faces of the stretched outer
-cells, spans the whole shocked region at nr 20); the full 50 x 50 runs (about 1950 particles, ~10 min
-each for SVPH) are marked slow. Bounds are set from measured values with margin: the
-scalar MG viscosity (no tensor viscosity yet) leaves the SVPH plateau well below 16 (the talk says
-so too), so the plateau is only required to stand well above the pre-shock density."""
+The quick tests run the scenes at nr = 20 (dr = 0.05, ~310 particles) to t = 0.6; one 50 x 50 run (SVPH,
+paved, tensor viscosity: the issue's headline numbers, ~50 s) is in the quick set too; the other full
+50 x 50 runs (about 1950 particles, ~1 min each) are marked slow. Bounds are set from measured values
+with the margins stated next to them."""
 import json
 import math
 import os
@@ -19,16 +18,13 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
 NR_QUICK = 20
-QUICK = ("-svph_nperh", 1.25)
+QUICK = ()
 SEEDINGS = ["paved", "lattice"]
 METHODS = ["svph", "sph"]
 T_END = 0.6
 RS_EXACT = T_END / 3.0
 RHO_PRE = 1.0 + T_END / RS_EXACT  # 4: the converged pre-shock density just ahead of the shock
-# SVPH on the 50 x 50 lattice with the file's n_h 2.01 was not run to t = 0.6 within the session
-# (dt had fallen to 3e-4 at t = 0.58 after 12 min); the slow checks run it at n_h 1.25, where it was
-# measured to the end: r_s 0.166, plateau 8.9 (std/mean 0.24), sector spread 0.023.
-FULL_EXTRA = {("svph", "lattice"): ("-svph_nperh", 1.25)}
+TENSOR = ("-svph_visc_type", "tensor")
 
 
 @pytest.fixture(scope="module")
@@ -70,8 +66,10 @@ def _check_conservation(rep):
 @pytest.mark.parametrize("seeding,n50", [("paved", 1940), ("lattice", 1965)])
 def test_initial_state(runs, seeding, n50):
     """50 x 50 at t = 0: the particle count, masses rho0 x area (paved: exactly the quarter disk), cells
-    clipped to the 64-sided quarter-disk polygon with open faces on the arc, rho = m/V ~ 1 inside."""
-    rep = runs("svph", seeding, 50, "-ts_max_steps", 0)
+    clipped to the 64-sided quarter-disk polygon with open faces on the arc (without voids: they tile
+    the polygon; with them the lattice's cut corners by the arc are left to voids, paved has none)."""
+    rep = runs("svph", seeding, 50, "-ts_max_steps", 0, "-svph_voids", 0)
+    vrep = runs("svph", seeding, 50, "-ts_max_steps", 0)
     pp, tess = rep["problem_params"], rep["tessellation"]
     assert rep["dim"] == 2 and rep["n_particles"] == n50 == pp["n"]
     assert pp["geometry"] == "cylindrical" and pp["seeding"] == seeding and pp["nr"] == 50 and pp["arc_sides"] == 64
@@ -80,6 +78,11 @@ def test_initial_state(runs, seeding, n50):
     poly_area = 0.5 * K * math.sin(0.5 * math.pi / K)  # the fan of K triangles from the origin
     assert abs(tess["volume"] - poly_area) < 1e-12
     assert tess["n_open_faces"] >= 50
+    vt = vrep["tessellation"]
+    if seeding == "paved":  # the outer ring at r = 0.99: a void one spacing out lies beyond the arc
+        assert vt["n_voids"] == 0 and vt["volume"] == tess["volume"]
+    else:
+        assert vt["n_voids"] > 0 and poly_area - 0.01 < vt["volume"] < poly_area
     mass = rep["conservation"]["mass"]
     if seeding == "paved":
         assert abs(mass - math.pi / 4) < 1e-12
@@ -110,45 +113,73 @@ def test_quick_run(runs, method, seeding):
     g, dr = rep["diagnostics"], 1.0 / NR_QUICK
     assert g["shock_radius_exact"] == pytest.approx(RS_EXACT)
     assert abs(g["shock_radius"] - RS_EXACT) < dr, g
-    # measured (nr 20): svph paved 8.8, lattice 7.3; sph paved 13.0
-    assert g["plateau_mean"] > 1.5 * RHO_PRE, g
+    # measured (nr 20): svph paved 12.0, lattice 12.0; sph paved 13.0, lattice 13.1
+    assert g["plateau_mean"] > 2.5 * RHO_PRE, g
     assert g["plateau_mean"] < 16.0 * 1.1, g
     assert all(r > 0 for r in g["shock_radius_sectors"]), g
-    assert rep["errors"]["rho"]["L1"] < 6.0
+    assert rep["errors"]["rho"]["L1"] < 3.0  # measured 1.6-2.2
 
 
 @pytest.mark.parametrize("method", METHODS)
 def test_quick_paved_more_symmetric(runs, method):
     """The talk: paved seeding keeps radial symmetry better than the lattice (spread of the shock
-    radius over 6 sectors of 15 degrees)."""
+    radius over 6 sectors of 15 degrees). Measured at nr 20: svph (mg) 0.0076 vs 0.0216, sph 0.0029
+    vs 0.0071. (With the tensor viscosity nr 20 is too coarse for the ordering: 0.0027 vs 0.0005;
+    at 50 x 50 it holds, test_full_orderings.)"""
     paved = runs(method, "paved", NR_QUICK, *QUICK)["diagnostics"]["shock_radius_sector_spread"]
     lattice = runs(method, "lattice", NR_QUICK, *QUICK)["diagnostics"]["shock_radius_sector_spread"]
     assert 0 <= paved < lattice, (paved, lattice)
 
 
-# ---------------------------------------------------------------- the full 50 x 50 runs to t = 0.6
-@pytest.mark.slow
-@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("seeding", SEEDINGS)
-def test_full_run(runs, method, seeding):
-    """nr = 50 to t = 0.6: conservation, the shock within 2 spacings of t/3, the plateau at least twice
-    the pre-shock density. Measured (n_h 2.01): svph paved r_s 0.197, plateau 11.8 (std/mean 0.08);
-    sph paved 0.2155, 14.4; sph lattice 0.2155, 14.5. The issue's bound for the tensor viscosity
-    (plateau within 10 % of 16) is not met by the scalar MG viscosity in SVPH."""
-    rep = runs(method, seeding, 50, *FULL_EXTRA.get((method, seeding), ()))
+def test_quick_tensor_more_symmetric(runs, seeding):
+    """The talk: the tensor viscosity improves symmetry. Measured at nr 20: paved 0.0027 vs 0.0076 (mg),
+    lattice 0.0005 vs 0.0216."""
+    mg = runs("svph", seeding, NR_QUICK)["diagnostics"]["shock_radius_sector_spread"]
+    tensor = runs("svph", seeding, NR_QUICK, *TENSOR)
+    _check_conservation(tensor)
+    assert 0 <= tensor["diagnostics"]["shock_radius_sector_spread"] < mg, (tensor["diagnostics"], mg)
+
+
+def test_full_paved_tensor(runs):
+    """The issue's numbers: 50 x 50 paved, t = 0.6, tensor viscosity: the post-shock plateau (r in
+    [0.25, 0.75] r_s) within 10 % of 16 and the shock radius within 3 % of 0.2. Measured: plateau 15.12
+    (std/mean 0.026), r_s 0.2045, sector spread 0.0006, L1(rho) 0.60 on r in [0.05, 0.35]."""
+    rep = runs("svph", "paved", 50, *TENSOR)
     _check_conservation(rep)
-    g, dr = rep["diagnostics"], 1.0 / 50
-    assert abs(g["shock_radius"] - RS_EXACT) < 2.0 * dr, g
-    assert g["plateau_mean"] > 2.0 * RHO_PRE, g
-    if method == "sph":
-        assert g["plateau_mean"] > 0.85 * 16, g
+    g = rep["diagnostics"]
+    assert abs(g["plateau_mean"] - 16.0) <= 0.1 * 16.0, g
+    assert abs(g["shock_radius"] - RS_EXACT) <= 0.03 * RS_EXACT, g
+    assert g["plateau_std_over_mean"] < 0.05, g
+    assert rep["errors"]["rho"]["L1"] < 0.8, rep["errors"]
+
+
+# ---------------------------------------------------------------- the full 50 x 50 runs to t = 0.6
+VISCS = {"mg": (), "tensor": TENSOR}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method,visc", [("svph", "mg"), ("svph", "tensor"), ("sph", "mg")])
+@pytest.mark.parametrize("seeding", SEEDINGS)
+def test_full_run(runs, method, visc, seeding):
+    """nr = 50 to t = 0.6: conservation, the shock within 3 % of t/3, the plateau within 10 % of 16 (SPH:
+    15 %). Measured (svph): paved mg r_s 0.2012, plateau 15.57; paved tensor 0.2045, 15.12; lattice mg
+    0.2051, 14.89; lattice tensor 0.2054, 15.01."""
+    rep = runs(method, seeding, 50, *VISCS[visc])
+    _check_conservation(rep)
+    g = rep["diagnostics"]
+    assert abs(g["shock_radius"] - RS_EXACT) < (0.03 if method == "svph" else 0.08) * RS_EXACT, g
+    assert abs(g["plateau_mean"] - 16.0) <= (0.1 if method == "svph" else 0.15) * 16.0, g
     assert all(r > 0 for r in g["shock_radius_sectors"]), g
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", METHODS)
-def test_full_paved_more_symmetric(runs, method):
-    """Measured sector spreads: svph paved 0.0018; sph paved 0.0008 vs lattice 0.0010."""
-    paved = runs(method, "paved", 50)["diagnostics"]["shock_radius_sector_spread"]
-    lattice = runs(method, "lattice", 50, *FULL_EXTRA.get((method, "lattice"), ()))["diagnostics"]["shock_radius_sector_spread"]
-    assert 0 <= paved < lattice, (paved, lattice)
+def test_full_orderings(runs):
+    """The talk's orderings at 50 x 50 (sector spread of the shock radius): paved more symmetric than
+    the lattice, the tensor viscosity more symmetric than the scalar one. Measured: paved mg 0.0015,
+    tensor 0.0006; lattice mg 0.0124, tensor 0.0020."""
+    sp = {(s, v): runs("svph", s, 50, *VISCS[v])["diagnostics"]["shock_radius_sector_spread"] for s in SEEDINGS for v in VISCS}
+    assert sp[("paved", "mg")] < sp[("lattice", "mg")], sp
+    assert sp[("paved", "tensor")] < sp[("lattice", "tensor")], sp
+    assert sp[("paved", "tensor")] < sp[("paved", "mg")], sp
+    assert sp[("lattice", "tensor")] < sp[("lattice", "mg")], sp
