@@ -31,6 +31,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
   s->hmax           = 1.0e20;
+  s->hminratio      = 0.1;
   s->dt_initial     = 0.0;
   s->dt_growth      = 2.0;
   s->density        = SVPH_DENSITY_FACESUM;
@@ -58,7 +59,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 
    Options Database Keys:
 +  -svph_problem_type <riemann> - the scene (riemann, noh)
-.  -svph_method_type <svph> - svph or sph
+.  -svph_method_type <svph> - svph, sph or asph
 .  -svph_kernel_type <cubic> - cubic, quintic, wendlandc4
 .  -svph_eos_type <ideal> - equation of state
 .  -svph_visc_type <mg> - none, talk, mg
@@ -66,6 +67,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_nperh <2.01> - smoothing scale per particle spacing n_h
 .  -svph_cfl <0.5> - Courant factor of the time-step vote
 .  -svph_hmin, -svph_hmax - bounds of h (activations are counted)
+.  -svph_hminratio <0.1> - tensor H: smallest ratio of the principal smoothing scales
 .  -svph_dt_initial <0> - cap of the first step (0: none); -svph_dt_growth <2> - largest step ratio
 .  -svph_mass_from_volume <false> - masses rho V from the first tessellation (uniform states exactly uniform)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
@@ -131,6 +133,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsReal("-svph_hmin", "Smallest smoothing scale (activations counted)", "SVPHSetFromOptions", svph->hmin, &svph->hmin, NULL));
   PetscCall(PetscOptionsReal("-svph_hmax", "Largest smoothing scale (activations counted)", "SVPHSetFromOptions", svph->hmax, &svph->hmax, NULL));
   PetscCheck(svph->hmin > 0.0 && svph->hmax > svph->hmin, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_hmin %g and -svph_hmax %g must satisfy 0 < hmin < hmax", (double)svph->hmin, (double)svph->hmax);
+  PetscCall(PetscOptionsReal("-svph_hminratio", "Tensor H (asph, svph tensor mesh H): smallest ratio of the smallest to the largest principal smoothing scale (method.md 2.4)", "SVPHSetFromOptions", svph->hminratio, &svph->hminratio, NULL));
+  PetscCheck(svph->hminratio > 0.0 && svph->hminratio <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_hminratio %g must be in (0, 1]", (double)svph->hminratio);
   PetscCall(PetscOptionsReal("-svph_dt_initial", "Cap of the first time step (0: the CFL vote alone)", "SVPHSetFromOptions", svph->dt_initial, &svph->dt_initial, NULL));
   PetscCall(PetscOptionsReal("-svph_dt_growth", "Largest ratio of successive time steps", "SVPHSetFromOptions", svph->dt_growth, &svph->dt_growth, NULL));
   PetscCheck(svph->dt_initial >= 0.0 && svph->dt_growth >= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_dt_initial %g must be >= 0 and -svph_dt_growth %g >= 1", (double)svph->dt_initial, (double)svph->dt_growth);
@@ -660,7 +664,7 @@ PetscErrorCode SVPHGetFaces(SVPH svph, PetscInt *nf, const PetscInt **fa, const 
 }
 
 /*@C
-   SVPHGetParticleField - a working-set field of the local particles by name: x, v, m, u, rho, P, cs, vol, h
+   SVPHGetParticleField - a working-set field of the local particles by name: x, v, m, u, rho, P, cs, vol, h, H
 
    Level: intermediate
 @*/
@@ -671,7 +675,7 @@ PetscErrorCode SVPHGetParticleField(SVPH svph, const char name[], PetscInt *bs, 
     const char *n;
     PetscReal  *a;
     PetscInt    bs;
-  } f[9];
+  } f[10];
 
   PetscFunctionBeginUser;
   PetscCheck(svph->p, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() before SVPHGetParticleField()");
@@ -691,8 +695,9 @@ PetscErrorCode SVPHGetParticleField(SVPH svph, const char name[], PetscInt *bs, 
     {"cs",  p->cs,  1        },
     {"vol", p->vol, 1        },
     {"h",   p->h,   1        },
+    {"H",   p->H,   svph->dim * svph->dim},
     };
-    for (size_t k = 0; k < 9; k++) {
+    for (size_t k = 0; k < 10; k++) {
       f[k].n  = g[k].n;
       f[k].a  = g[k].a;
       f[k].bs = g[k].bs;
@@ -707,5 +712,5 @@ PetscErrorCode SVPHGetParticleField(SVPH svph, const char name[], PetscInt *bs, 
       PetscFunctionReturn(PETSC_SUCCESS);
     }
   }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown particle field \"%s\" (x, v, m, u, rho, P, cs, vol, h)", name);
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown particle field \"%s\" (x, v, m, u, rho, P, cs, vol, h, H)", name);
 }

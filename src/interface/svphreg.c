@@ -1,5 +1,5 @@
 /* svphreg.c - the registries of methods and problems, and one line per built-in of every family. */
-#include <svph/private/svphimpl.h>
+#include <svph/private/smoothingimpl.h>
 
 PetscFunctionList SVPHMethodList = NULL, SVPHProblemList = NULL;
 
@@ -9,6 +9,7 @@ PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_Talk(SVPHViscosity);
 PETSC_EXTERN PetscErrorCode SVPHViscosityCreate_MG(SVPHViscosity);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SVPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod);
+PETSC_EXTERN PetscErrorCode SVPHMethodCreate_ASPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Riemann(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Noh(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Points(SVPHProblem);
@@ -23,6 +24,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHViscosityList, SVPHVISCMG, SVPHViscosityCreate_MG));
   PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODSVPH, SVPHMethodCreate_SVPH));
   PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODSPH, SVPHMethodCreate_SPH));
+  PetscCall(PetscFunctionListAdd(&SVPHMethodList, SVPHMETHODASPH, SVPHMethodCreate_ASPH));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMRIEMANN, SVPHProblemCreate_Riemann));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMNOH, SVPHProblemCreate_Noh));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMPOINTS, SVPHProblemCreate_Points));

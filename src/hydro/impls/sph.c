@@ -1,8 +1,18 @@
 /* sph.c - compatible SPH, the 2013 comparison baseline (method.md 8.1), with the mass factors of the
    general (unequal-mass) form: gather-scatter pairs, pressure + viscous pair force
    F_ij = -m_i m_j [P_i/rho_i^2 gradW_i + P_j/rho_j^2 gradW_j + (Pi_i gradW_i + Pi_j gradW_j)/2],
-   summation density (or the talk's Voronoi-summed density, 8.2), h = n_h (m/rho)^{1/nu}. */
-#include <svph/private/svphimpl.h>
+   summation density (or the talk's Voronoi-summed density, 8.2), h = n_h (m/rho)^{1/nu} or the
+   neighbour-based ideal H (8.3); ASPH: the same equations with the tensor ideal H. */
+#include <svph/private/smoothingimpl.h>
+
+typedef enum { SVPH_HUPDATE_DENSITY, SVPH_HUPDATE_IDEALH } SVPHSPHHUpdate;
+static const char *const SVPHSPHHUpdates[] = {"density", "idealh", "SVPHSPHHUpdate", "SVPH_HUPDATE_", NULL};
+
+typedef struct {
+  SVPHSPHHUpdate hupdate; /* sph: density (h = n_h (m/rho)^{1/nu}) or idealh; asph: always the tensor ideal H */
+  PetscBool      tensor;  /* asph */
+  SVPHIdealH     ih;
+} Method_SPH;
 
 static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
 {
@@ -10,6 +20,7 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
   SVPHInteractions *ia  = &svph->ia;
   const PetscBool   visc  = svph->visc->active;
+  const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
   const PetscInt   *order;
 
   PetscFunctionBeginUser;
@@ -40,7 +51,17 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
       if (Wi == 0.0 && Wj == 0.0) continue;
       if (visc) {
         PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
-        if (SVPHDot(dim, xij, vij) < 0.0) svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], p->h[i], p->h[j], p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
+        if (SVPHDot(dim, xij, vij) < 0.0) {
+          PetscReal hi = p->h[i], hj = p->h[j];
+          if (aniso) { /* ASPH: each particle's smoothing scale along the pair, |x_ij| / |H x_ij| */
+            PetscReal e[SVPH_MAX_DIM], r = PetscSqrtReal(SVPHDot(dim, xij, xij));
+            SVPHMatVec(dim, &p->H[i * dd], xij, e);
+            hi = r / PetscSqrtReal(SVPHDot(dim, e, e));
+            SVPHMatVec(dim, &p->H[j * dd], xij, e);
+            hj = r / PetscSqrtReal(SVPHDot(dim, e, e));
+          }
+          svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], hi, hj, p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
+        }
         PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
       }
       {
@@ -76,13 +97,18 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max) */
+/* h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max), or the neighbour-based ideal H (method.md 8.3) */
 static PetscErrorCode SVPHMethodSmoothing_SPH(SVPH svph)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim;
+  Method_SPH    *s   = (Method_SPH *)svph->method->data;
 
   PetscFunctionBeginUser;
+  if (s->tensor || s->hupdate == SVPH_HUPDATE_IDEALH) {
+    PetscCall(SVPHIdealHSmoothing(svph, s->ih));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(PetscLogEventBegin(SVPH_Smoothing, 0, 0, 0, 0));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     const PetscReal dx = p->m[i] / p->rho[i];
@@ -131,21 +157,31 @@ static PetscErrorCode SVPHMethodDensity_SPH(SVPH svph)
     }
     for (PetscInt i = 0; i < nl; i++) p->rho[i] = rho[i];
   }
+  ((Method_SPH *)svph->method->data)->ih->final = PETSC_TRUE; /* the ideal H re-anchors its densities */
   PetscCall(PetscLogEventEnd(SVPH_Density, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* method.md 7.1 and 8.1: the SVPH candidates with l_i = h_i */
+/* method.md 7.1 and 8.1: the SVPH candidates with l_i = h_i. ASPH: l_i is the smallest principal scale
+   1/lambda_max(H_i), not 8.1's det(H_i)^{-1/nu} (the geometric mean): measured on the extruded 2D Sod
+   lattice, the geometric mean oversteps the short axis and breaks the y symmetry (|v_y| 0.4 vs 2e-11). */
 static PetscErrorCode SVPHMethodTimestep_SPH(SVPH svph, PetscReal *dt)
 {
   SVPHParticles   p   = svph->p;
   const PetscInt  dim = svph->dim, dd = dim * dim;
+  const PetscBool aniso = ((Method_SPH *)svph->method->data)->tensor;
   const PetscReal tiny = 1.17549435e-38;
   PetscReal       m    = PETSC_MAX_REAL;
 
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < p->nlocal; i++) {
-    const PetscReal l = p->h[i];
+    PetscReal       l = p->h[i];
+    if (aniso && dim > 1) { /* the smallest principal smoothing scale, 1/lambda_max(H) */
+      PetscReal lam[SVPH_MAX_DIM], R[SVPH_MAX_DIM * SVPH_MAX_DIM], big = 0.0;
+      SVPHSymEig(dim, &p->H[i * dd], lam, R);
+      for (PetscInt d = 0; d < dim; d++) big = PetscMax(big, lam[d]);
+      l = 1.0 / big;
+    }
     PetscReal       divv = 0.0, an = PetscSqrtReal(SVPHDot(dim, &svph->a[i * dim], &svph->a[i * dim]));
     for (PetscInt d = 0; d < dim; d++) divv += svph->G[i * dd + d * dim + d];
     m = PetscMin(m, l / (p->cs[i] + tiny));
@@ -159,31 +195,54 @@ static PetscErrorCode SVPHMethodTimestep_SPH(SVPH svph, PetscReal *dt)
 
 static PetscErrorCode SVPHMethodSetFromOptions_SPH(SVPHMethod m, SVPH svph, PetscOptionItems *PetscOptionsObject)
 {
+  Method_SPH *s = (Method_SPH *)m->data;
+
   PetscFunctionBeginUser;
   svph->density = svph->sph_density;
   PetscCheck(svph->density == SVPH_DENSITY_SPHSUM || svph->density == SVPH_DENSITY_VORONOISUM || svph->density == SVPH_DENSITY_VORONOICELL || svph->density == SVPH_DENSITY_INTEGRATE, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_sph_density %s is not an SPH density (use sphsum, voronoisum, voronoicell or integrate)", SVPHDensityUpdates[svph->density]);
   m->needs_tess = (PetscBool)(svph->density == SVPH_DENSITY_VORONOISUM || svph->density == SVPH_DENSITY_VORONOICELL);
+  PetscOptionsHeadBegin(PetscOptionsObject, s->tensor ? "ASPH smoothing scales" : "SPH smoothing scales");
+  if (!s->tensor) PetscCall(PetscOptionsEnum("-svph_sph_hupdate", "SPH smoothing scale: density (h = n_h (m/rho)^{1/nu}) or idealh (the neighbour-based ideal H, method.md 8.3)", "SVPHMETHODSPH", SVPHSPHHUpdates, (PetscEnum)s->hupdate, (PetscEnum *)&s->hupdate, NULL));
+  if (s->tensor || s->hupdate == SVPH_HUPDATE_IDEALH) {
+    PetscCall(PetscOptionsInt("-svph_idealh_max_it", "Startup iterations of the ideal H (method.md 8.3)", "SVPHMETHODASPH", s->ih->maxit, &s->ih->maxit, NULL));
+    PetscCheck(s->ih->maxit >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_idealh_max_it %" PetscInt_FMT " must be >= 1", s->ih->maxit);
+    PetscCall(PetscOptionsReal("-svph_idealh_tol", "Startup tolerance of the ideal H: max relative change of H", "SVPHMETHODASPH", s->ih->tol, &s->ih->tol, NULL));
+    PetscCheck(s->ih->tol > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_idealh_tol %g must be > 0", (double)s->ih->tol);
+  }
+  PetscOptionsHeadEnd();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode SVPHMethodView_SPH(SVPHMethod m, SVPH svph, PetscViewer viewer)
 {
+  Method_SPH *s = (Method_SPH *)m->data;
+
   PetscFunctionBeginUser;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: sph (compatible), density %s, tessellation %s\n", SVPHDensityUpdates[svph->density], m->needs_tess ? "every state update" : "for scoring only"));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: %s (compatible), density %s, H update %s, tessellation %s\n", m->type, SVPHDensityUpdates[svph->density], s->tensor ? "tensor ideal H" : SVPHSPHHUpdates[s->hupdate], m->needs_tess ? "every state update" : "for scoring only"));
+  if (s->tensor || s->hupdate == SVPH_HUPDATE_IDEALH) PetscCall(SVPHIdealHView(svph, s->ih, viewer));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/*MC
-   SVPHMETHODSPH - compatible SPH with the pairwise energy split (Owen 2004; method.md 8.1)
-
-   Options Database Key:
-.  -svph_sph_density <sphsum> - sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate
-
-   Level: beginner
-M*/
-PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod m)
+static PetscErrorCode SVPHMethodDestroy_SPH(SVPHMethod m)
 {
+  Method_SPH *s = (Method_SPH *)m->data;
+
   PetscFunctionBeginUser;
+  PetscCall(SVPHIdealHDestroy(&s->ih));
+  PetscCall(PetscFree(m->data));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode MethodCreate_SPH(SVPHMethod m, PetscBool tensor)
+{
+  Method_SPH *s;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&s));
+  s->tensor             = tensor;
+  s->hupdate            = tensor ? SVPH_HUPDATE_IDEALH : SVPH_HUPDATE_DENSITY;
+  PetscCall(SVPHIdealHCreate(tensor, &s->ih));
+  m->data               = s;
   m->needs_tess         = PETSC_FALSE;
   m->cheap_predictor    = PETSC_FALSE; /* measured: the cheap predictor grows round-off near walls at cfl 0.5 (SPH steps ~h, not V/2) */
   m->ops.rhs            = SVPHMethodRHS_SPH;
@@ -192,5 +251,70 @@ PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod m)
   m->ops.timestep       = SVPHMethodTimestep_SPH;
   m->ops.view           = SVPHMethodView_SPH;
   m->ops.setfromoptions = SVPHMethodSetFromOptions_SPH;
+  m->ops.destroy        = SVPHMethodDestroy_SPH;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*MC
+   SVPHMETHODSPH - compatible SPH with the pairwise energy split (Owen 2004; method.md 8.1)
+
+   Options Database Keys:
++  -svph_sph_density <sphsum> - sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate
+.  -svph_sph_hupdate <density> - density: h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max) at every state update;
+   idealh: the neighbour-based SPH ideal H of method.md 8.3 (see SVPHMETHODASPH for its place in the step)
+.  -svph_idealh_max_it <50> - startup iterations of the ideal H
+-  -svph_idealh_tol <1e-4> - startup tolerance: max_i |H_new - H_old|_F / |H_old|_F
+
+   Level: beginner
+
+.seealso: SVPHMETHODASPH
+M*/
+PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod m)
+{
+  PetscFunctionBeginUser;
+  PetscCall(MethodCreate_SPH(m, PETSC_FALSE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*MC
+   SVPHMETHODASPH - compatible ASPH: the SPH equations of method.md 8.1 with a tensor H from the
+   neighbour-based ASPH ideal H of method.md 8.3 (Owen 2013's cylindrical-Noh baseline, 8.4)
+
+   Notes:
+   Ideal H (8.3): zeroth moment psi_i = [sum_j f_ij |W'(|H_i x_ij|)|]^{1/nu} (f_ij = 1 within a
+   material, 0.2 across), n_i from the kernel's lattice table psi(n) (built once per kernel, dimension
+   and n_h), s = clamp(n_h/n_i, 1/4, 4), a = 0.4(1 + s^2) (s < 1) or 0.4(1 + s^{-3}), the scale
+   det(H)^{-1/nu}(1 - a + a s); shape from the second moment Psi_i = sum_j f_ij |grad W_i|^2 xhat xhat^T /
+   (|x_ij|^{2(nu-1)} det(H_i)^2), normalised, eigenvalues lambda^{-1/(2(nu-1))}, at least hminratio times
+   the largest, unit determinant; blended with the old shape, T = T1^{w1/2} T0^{w0} T1^{w1/2} with
+   w1 = 0.2(1 + sqrt(1 - min(1, K:K))), K = T1^{-1} T0 - I; eigenvalues of H^{-1} limited to
+   [max(h_min, hminratio min(h_max, lambda_max)), h_max]. In 1D this is the SPH update.
+
+   Place in the step: at set-up the ideal H is iterated from h = n_h (m/rho)^{1/nu} (-svph_idealh_max_it,
+   -svph_idealh_tol). The end-of-step state update (on x^{n+1}) applies one ideal-H update to
+   H_n (rho^{n+1}/rho^n)^{1/nu}; every other state update (t^n, the predictor) uses
+   H = H_n (rho/rho_n)^{1/nu}, the integral of the predictor increment dH/dt = -(H/nu) tr G under the
+   continuity rate (tr G_i = -rho'_i/rho_i in these equations). Spheral evaluates the ideal H at mid-step
+   and applies it at the end of the step; here it is evaluated on the end-of-step positions.
+
+   p->h, the scalar of the neighbour search and of the ghost reach, is the largest eigenvalue of H^{-1}:
+   |H(x - x_j)| >= |x - x_j|/h, so the search radius kappa h covers the support. The time step uses
+   l_i = det(H_i)^{-1/nu} (8.1); the pair viscosity gets each particle's scale along the pair,
+   |x_ij|/|H x_ij|.
+
+   Options Database Keys:
++  -svph_sph_density <sphsum> - as for sph
+.  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales
+.  -svph_idealh_max_it <50> - startup iterations of the ideal H
+-  -svph_idealh_tol <1e-4> - startup tolerance: max_i |H_new - H_old|_F / |H_old|_F
+
+   Level: beginner
+
+.seealso: SVPHMETHODSPH
+M*/
+PetscErrorCode SVPHMethodCreate_ASPH(SVPHMethod m)
+{
+  PetscFunctionBeginUser;
+  PetscCall(MethodCreate_SPH(m, PETSC_TRUE));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -2,7 +2,7 @@
    from the particles whose support covers the face point (eq. 4.3-4.4), face force
    F_af = -(P_f I + Q_f) A_f (5.1), cell velocity gradient G_i = (1/V_i) sum_f v_f (x) S_if (5.2),
    face-summed Voronoi density (5.3), XSVPH and centroidal motion (5.6), mesh ideal H (2.5). */
-#include <svph/private/svphimpl.h>
+#include <svph/private/smoothingimpl.h>
 
 /* faces per batched stencil search (one log event per batch; 64 and up measured alike) */
 #define SVPH_FACE_BATCH 64
@@ -221,7 +221,10 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Mesh ideal H, scalar variant: h_i = clamp(n_h V_i^{1/nu}, h_min, h_max), H = I/h (method.md 2.5) */
+/* Mesh ideal H (method.md 2.5): scalar variant h_i = clamp(n_h V_i^{1/nu}, h_min, h_max), H = I/h; with
+   -svph_svph_hupdate tensor (2D) the ASPH variant H^{-1} = 2 n_h Psi^{1/2} from the cell's vertex second
+   moment about its centroid, with p->h the largest eigenvalue of H^{-1} (the face-stencil search radius
+   kappa h then covers the ellipse |H(x - x_i)| < kappa) */
 static PetscErrorCode SVPHMethodSmoothing_SVPH(SVPH svph)
 {
   SVPHParticles  p   = svph->p;
@@ -229,15 +232,19 @@ static PetscErrorCode SVPHMethodSmoothing_SVPH(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Smoothing, 0, 0, 0, 0));
-  for (PetscInt i = 0; i < p->nlocal; i++) {
-    PetscReal h = svph->nperh * (dim == 1 ? p->vol[i] : PetscPowReal(p->vol[i], 1.0 / dim));
-    if (h < svph->hmin || h > svph->hmax) {
-      h = PetscMin(PetscMax(h, svph->hmin), svph->hmax);
-      svph->hclamp++;
+  if (svph->svph_htensor && dim > 1) {
+    for (PetscInt i = 0; i < p->nlocal; i++) PetscCall(SVPHMeshIdealHTensor(svph, i, &p->H[i * dim * dim], &p->h[i]));
+  } else {
+    for (PetscInt i = 0; i < p->nlocal; i++) {
+      PetscReal h = svph->nperh * (dim == 1 ? p->vol[i] : PetscPowReal(p->vol[i], 1.0 / dim));
+      if (h < svph->hmin || h > svph->hmax) {
+        h = PetscMin(PetscMax(h, svph->hmin), svph->hmax);
+        svph->hclamp++;
+      }
+      p->h[i] = h;
+      for (PetscInt d = 0; d < dim * dim; d++) p->H[i * dim * dim + d] = 0.0;
+      for (PetscInt d = 0; d < dim; d++) p->H[i * dim * dim + d * dim + d] = 1.0 / h;
     }
-    p->h[i] = h;
-    for (PetscInt d = 0; d < dim * dim; d++) p->H[i * dim * dim + d] = 0.0;
-    for (PetscInt d = 0; d < dim; d++) p->H[i * dim * dim + d * dim + d] = 1.0 / h;
   }
   PetscCall(PetscLogEventEnd(SVPH_Smoothing, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -318,6 +325,7 @@ static PetscErrorCode SVPHMethodView_SVPH(SVPHMethod m, SVPH svph, PetscViewer v
 {
   PetscFunctionBeginUser;
   PetscCall(PetscViewerASCIIPrintf(viewer, "Method: svph (faceted), density %s, XSVPH %s, linear RK correction %s (%s normalisation), fcentroidal %g, fcellpressure %g, open faces %s (P_ext %g)\n", SVPHDensityUpdates[svph->density], PetscBools[svph->xsvph], PetscBools[svph->linear_consistent], svph->rk_corrected ? "corrected" : "Spheral", (double)svph->fcentroidal, (double)svph->fcellpressure, SVPHOpenFaces[svph->open_face], (double)svph->p_ext));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  mesh ideal H: %s (method.md 2.5)%s\n", svph->svph_htensor ? "tensor, vertex second moment about the cell centroid" : "scalar, n_h V^{1/nu}", svph->svph_htensor && svph->dim == 1 ? ", the scalar one in 1D" : ""));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -325,6 +333,14 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
 {
   PetscFunctionBeginUser;
   PetscCheck(svph->density == SVPH_DENSITY_FACESUM || svph->density == SVPH_DENSITY_VORONOICELL || svph->density == SVPH_DENSITY_INTEGRATE, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_density_update %s is not available for -svph_method_type svph (use facesum, voronoicell or integrate)", SVPHDensityUpdates[svph->density]);
+  {
+    const char *const hupdates[] = {"scalar", "tensor", "SVPHMeshHUpdate", "SVPH_MESH_H_", NULL};
+    PetscEnum         hu         = (PetscEnum)svph->svph_htensor;
+    PetscOptionsHeadBegin(PetscOptionsObject, "SVPH mesh ideal H");
+    PetscCall(PetscOptionsEnum("-svph_svph_hupdate", "Mesh ideal H (method.md 2.5): scalar (n_h V^{1/nu}) or tensor (ASPH variant: H^{-1} = 2 n_h Psi^{1/2} from the cell's vertices)", "SVPHMETHODSVPH", hupdates, hu, &hu, NULL));
+    PetscOptionsHeadEnd();
+    svph->svph_htensor = (PetscBool)(hu == 1);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -349,7 +365,12 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
 .  -svph_rk_normalization <corrected> - corrected (partition of unity) or spheral (1/M0)
 .  -svph_fcentroidal <0> - centroidal relaxation fraction (5.6)
 .  -svph_fcellpressure <0> - cell-pressure blend (5.5)
--  -svph_open_face <free> - free (P_f = P_ext, no Q) or spheral (interpolated P_f) on open faces (11.1)
+.  -svph_open_face <free> - free (P_f = P_ext, no Q) or spheral (interpolated P_f) on open faces (11.1)
+.  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
+   1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
+   centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
+   [max(h_min, hminratio min(h_max, lambda_max)), h_max]; p->h = the largest, so the face stencils stay supersets
+-  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales (tensor)
 
    Level: beginner
 M*/

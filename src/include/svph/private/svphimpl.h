@@ -246,6 +246,8 @@ struct _p_SVPH {
   /* numerical parameters (method.md Appendix A) */
   PetscInt          n_global;
   PetscReal         nperh, cfl, hmin, hmax, dt_initial, dt_growth;
+  PetscReal         hminratio;     /* ASPH: smallest ratio of principal smoothing scales (method.md 2.4) */
+  PetscBool         svph_htensor;  /* SVPH: the tensor (ASPH) mesh ideal H of method.md 2.5 */
   SVPHDensityUpdate density;     /* the update in use (from -svph_density_update or -svph_sph_density) */
   SVPHDensityUpdate sph_density;
   PetscBool         xsvph, linear_consistent, rk_corrected, compatible, first_step_rk2, mass_from_volume;
