@@ -1,7 +1,7 @@
 /* tensor.c - the tensor SVPH face viscosity (method.md 6.3): Owen's (2004) ASPH tensor viscosity
    moved to the Voronoi faces. Q_f = phi_f rho_f (-C_l c_f M_f + C_q M_f M_f), where M_f is h_f times
    the compressive part of the symmetrised meshless velocity gradient at the face point. */
-#include <svph/private/svphimpl.h>
+#include <svph/private/smoothingimpl.h> /* SVPHSymEig() */
 
 PETSC_EXTERN PetscErrorCode SVPHViscositySetFromOptions_Scalar(SVPHViscosity, PetscOptionItems *);
 
@@ -10,53 +10,6 @@ typedef struct {
   PetscBool balsara; /* phi_f shear limiter (6.3 step 4) */
   PetscBool clip;    /* keep only the compressive eigenvalues (the 2013-09-07 form); else the talk-era form */
 } Visc_Tensor;
-
-/* Eigen-decomposition of a symmetric dim x dim matrix A (row-major): A = sum_k lam_k e_k e_k^T with
-   e_k the k-th column of E. Cyclic Jacobi rotations; exact in 1D, a handful of sweeps in 2D/3D. */
-static void SymEigen(PetscInt dim, const PetscReal A[], PetscReal lam[], PetscReal E[])
-{
-  PetscReal a[SVPH_MAX_DIM * SVPH_MAX_DIM];
-  for (PetscInt d = 0; d < dim * dim; d++) {
-    a[d] = A[d];
-    E[d] = 0.0;
-  }
-  for (PetscInt d = 0; d < dim; d++) E[d * dim + d] = 1.0;
-  for (PetscInt sweep = 0; sweep < 32; sweep++) {
-    PetscReal off = 0.0, scale = 0.0;
-    for (PetscInt p = 0; p < dim; p++)
-      for (PetscInt q = 0; q < dim; q++) {
-        if (p != q) off += a[p * dim + q] * a[p * dim + q];
-        else scale += a[p * dim + q] * a[p * dim + q];
-      }
-    if (off <= 1e-32 * scale || off == 0.0) break;
-    for (PetscInt p = 0; p < dim - 1; p++)
-      for (PetscInt q = p + 1; q < dim; q++) {
-        const PetscReal apq = a[p * dim + q];
-        PetscReal       theta, t, c, s;
-        if (apq == 0.0) continue;
-        theta = (a[q * dim + q] - a[p * dim + p]) / (2.0 * apq);
-        t     = (theta >= 0.0 ? 1.0 : -1.0) / (PetscAbsReal(theta) + PetscSqrtReal(theta * theta + 1.0));
-        c     = 1.0 / PetscSqrtReal(t * t + 1.0);
-        s     = t * c;
-        for (PetscInt k = 0; k < dim; k++) { /* a <- a J (columns p, q) */
-          const PetscReal akp = a[k * dim + p], akq = a[k * dim + q];
-          a[k * dim + p] = c * akp - s * akq;
-          a[k * dim + q] = s * akp + c * akq;
-        }
-        for (PetscInt k = 0; k < dim; k++) { /* a <- J^T a (rows p, q) */
-          const PetscReal apk = a[p * dim + k], aqk = a[q * dim + k];
-          a[p * dim + k] = c * apk - s * aqk;
-          a[q * dim + k] = s * apk + c * aqk;
-        }
-        for (PetscInt k = 0; k < dim; k++) { /* E <- E J */
-          const PetscReal ekp = E[k * dim + p], ekq = E[k * dim + q];
-          E[k * dim + p] = c * ekp - s * ekq;
-          E[k * dim + q] = s * ekp + c * ekq;
-        }
-      }
-  }
-  for (PetscInt d = 0; d < dim; d++) lam[d] = a[d * dim + d];
-}
 
 /* Q_f (method.md 6.3, steps 2-6) into Q[dim*dim]; see SVPHVISCTENSOR */
 static void SVPHViscosityFaceTensor_Tensor(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], PetscReal Q[])
@@ -109,7 +62,7 @@ static void SVPHViscosityFaceTensor_Tensor(SVPHViscosity visc, const SVPHFaceSta
   for (PetscInt d = 0; d < dim; d++)
     for (PetscInt e = 0; e < dim; e++) S[d * dim + e] = 0.5 * (G[d * dim + e] + G[e * dim + d]);
   if (vt->clip) {
-    SymEigen(dim, S, lam, E);
+    SVPHSymEig(dim, S, lam, E);
     for (PetscInt k = 0; k < dim; k++) {
       if (lam[k] >= 0.0) continue;
       for (PetscInt d = 0; d < dim; d++)
