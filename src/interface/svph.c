@@ -152,6 +152,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   }
   PetscCall(PetscOptionsReal("-svph_fcentroidal", "Centroidal relaxation fraction f_c in [0, 1]", "SVPHSetFromOptions", svph->fcentroidal, &svph->fcentroidal, NULL));
   PetscCheck(svph->fcentroidal >= 0.0 && svph->fcentroidal <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcentroidal %g must be in [0, 1]", (double)svph->fcentroidal);
+  PetscCall(PetscOptionsBool("-svph_face_pressure_bound", "SVPH: bound the interpolated face pressure by the pressures of the face's two particles (keeps a wide stencil from pushing two cold particles with a distant hot one's pressure)", "SVPHSetFromOptions", svph->face_pressure_bound, &svph->face_pressure_bound, NULL));
   PetscCall(PetscOptionsReal("-svph_fcellpressure", "Cell-pressure blend f_cp in [0, 1]", "SVPHSetFromOptions", svph->fcellpressure, &svph->fcellpressure, NULL));
   PetscCheck(svph->fcellpressure >= 0.0 && svph->fcellpressure <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcellpressure %g must be in [0, 1]", (double)svph->fcellpressure);
   PetscCall(PetscOptionsBool("-svph_voids", "2D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));

@@ -169,6 +169,7 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
       Pf = 0.0;
       for (PetscInt k = 0; k < n; k++) Pf += s->w[k] * p->P[idx[k]];
       if (svph->fcellpressure > 0.0) Pf = (1.0 - svph->fcellpressure) * Pf + svph->fcellpressure * 0.5 * (p->Pcell[a] + p->Pcell[o]);
+      if (svph->face_pressure_bound) Pf = PetscMin(PetscMax(Pf, PetscMin(p->P[a], p->P[o])), PetscMax(p->P[a], p->P[o]));
       if (visc) {
         SVPHFaceState fs;
         PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));

@@ -268,6 +268,7 @@ struct _p_SVPH {
   PetscInt          jitter_seed;
   SVPHOpenFace      open_face;
   PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
+  PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
 
   /* domain: box [lo, hi] with a boundary kind per side; the tessellation box */
   PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM];

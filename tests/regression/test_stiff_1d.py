@@ -1,0 +1,24 @@
+"""Stiff 1D Riemann problems with huge pressure ratios (method.md 9.6, 9.8) and the SVPH face-pressure
+bound (-svph_face_pressure_bound: P_f clamped to [min, max] of the face's two particle pressures, so
+a wide stencil cannot push two cold particles apart with a distant hot particle's pressure)."""
+import pytest
+
+LEBLANC = ("-svph_riemann_preset", "custom", "-svph_riemann_rho_l", 1, "-svph_riemann_rho_r", 0.01,
+           "-svph_riemann_p_l", 2.0 / 30.0, "-svph_riemann_p_r", 2e-10 / 3.0, "-svph_riemann_x0", 0.3,
+           "-ts_max_time", 0.5)  # method.md 9.6's "leblanc" row (gamma 1.4, P ratio 1e9)
+LEFT_WC = ("-svph_riemann_preset", "custom", "-svph_riemann_rho_l", 1, "-svph_riemann_rho_r", 1,
+           "-svph_riemann_p_l", 1000, "-svph_riemann_p_r", 0.01, "-ts_max_time", 0.012)  # P ratio 1e5
+
+
+@pytest.mark.parametrize("case,unbounded,bounded", [("leblanc", 6.61e-3, 4.40e-3), ("left_wc", 1.058e-2, 9.88e-3)])
+def test_face_pressure_bound(run_svph, case, unbounded, bounded):
+    """Both forms run and conserve energy to round-off; the bound lowers L1(rho) (measured, 400
+    particles: LeBlanc 6.61e-3 -> 4.40e-3, left Woodward-Colella 1.058e-2 -> 9.88e-3)."""
+    extra = LEBLANC if case == "leblanc" else LEFT_WC
+    l1 = {}
+    for bound in (0, 1):
+        r = run_svph("sod-1d.opts", *extra, "-svph_face_pressure_bound", bound).report
+        assert r["conservation"]["energy_rel"] <= 1e-12
+        l1[bound] = r["errors"]["rho"]["L1"]
+    assert l1[0] == pytest.approx(unbounded, rel=0.02) and l1[1] == pytest.approx(bounded, rel=0.02), l1
+    assert l1[1] < l1[0]
