@@ -360,7 +360,7 @@ static PetscErrorCode SVPHMethodTimestep_SVPH(SVPH svph, PetscReal *dt)
 static PetscErrorCode SVPHMethodView_SVPH(SVPHMethod m, SVPH svph, PetscViewer viewer)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: svph (faceted), density %s, XSVPH %s, linear RK correction %s (%s normalisation), fcentroidal %g, fcellpressure %g, open faces %s (P_ext %g)\n", SVPHDensityUpdates[svph->density], PetscBools[svph->xsvph], PetscBools[svph->linear_consistent], svph->rk_corrected ? "corrected" : "Spheral", (double)svph->fcentroidal, (double)svph->fcellpressure, SVPHOpenFaces[svph->open_face], (double)svph->p_ext));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: svph (faceted), density %s, XSVPH %s, linear RK correction %s (%s normalisation), fcentroidal %g, fcellpressure %g, face-pressure bound %s, open faces %s (P_ext %g), void generators %s\n", SVPHDensityUpdates[svph->density], PetscBools[svph->xsvph], PetscBools[svph->linear_consistent], svph->rk_corrected ? "corrected" : "Spheral", (double)svph->fcentroidal, (double)svph->fcellpressure, PetscBools[svph->face_pressure_bound], SVPHOpenFaces[svph->open_face], (double)svph->p_ext, PetscBools[svph->voids]));
   PetscCall(PetscViewerASCIIPrintf(viewer, "  mesh ideal H: %s (method.md 2.5)%s\n", svph->svph_htensor ? "tensor, vertex second moment about the cell centroid" : "scalar, n_h V^{1/nu}", svph->svph_htensor && svph->dim == 1 ? ", the scalar one in 1D" : ""));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -402,6 +402,8 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
 .  -svph_fcentroidal <0> - centroidal relaxation fraction (5.6)
 .  -svph_fcellpressure <0> - cell-pressure blend (5.5)
 .  -svph_open_face <free> - free (P_f = P_ext, no Q) or spheral (interpolated P_f) on open faces (11.1)
+.  -svph_voids <false> - 2D: close free surfaces with void generators (3.2)
+.  -svph_face_pressure_bound <false> - bound P_f by the pressures of the face's two particles
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
