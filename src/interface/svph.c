@@ -70,6 +70,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_hmin, -svph_hmax - bounds of h (activations are counted)
 .  -svph_hminratio <0.1> - tensor H: smallest ratio of the principal smoothing scales
 .  -svph_dt_initial <0> - cap of the first step (0: none); -svph_dt_growth <2> - largest step ratio
+.  -svph_dt_min <0> - smallest accepted step (0: 1e-12 x the final time); below it the run stops with an error
 .  -svph_mass_from_volume <false> - masses rho V from the first tessellation (uniform states exactly uniform)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
 .  -svph_report_json <file> - write the JSON report
@@ -139,6 +140,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCheck(svph->hminratio > 0.0 && svph->hminratio <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_hminratio %g must be in (0, 1]", (double)svph->hminratio);
   PetscCall(PetscOptionsReal("-svph_dt_initial", "Cap of the first time step (0: the CFL vote alone)", "SVPHSetFromOptions", svph->dt_initial, &svph->dt_initial, NULL));
   PetscCall(PetscOptionsReal("-svph_dt_growth", "Largest ratio of successive time steps", "SVPHSetFromOptions", svph->dt_growth, &svph->dt_growth, NULL));
+  PetscCall(PetscOptionsReal("-svph_dt_min", "Smallest accepted time step: a run whose step falls below it stops with an error (0: 1e-12 x the final time)", "SVPHSetFromOptions", svph->dt_min, &svph->dt_min, NULL));
+  PetscCheck(svph->dt_min >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_dt_min %g must be >= 0", (double)svph->dt_min);
   PetscCheck(svph->dt_initial >= 0.0 && svph->dt_growth >= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_dt_initial %g must be >= 0 and -svph_dt_growth %g >= 1", (double)svph->dt_initial, (double)svph->dt_growth);
   PetscCall(PetscOptionsEnum("-svph_density_update", "SVPH density update: facesum (the talk's face sum), voronoicell (m/V) or integrate (method.md 5.3)", "SVPHSetFromOptions", SVPHDensityUpdates, (PetscEnum)svph->density, (PetscEnum *)&svph->density, NULL));
   PetscCall(PetscOptionsEnum("-svph_sph_density", "SPH density update: sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate (method.md 8.1-8.2)", "SVPHSetFromOptions", SVPHDensityUpdates, (PetscEnum)svph->sph_density, (PetscEnum *)&svph->sph_density, NULL));
@@ -269,28 +272,50 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Negative specific energy or density is a domain error: TS retries with a smaller step. */
+/* A domain error, after which TS svph retries the step with dt/2: a negative specific energy or
+   density, or a particle beyond a wall or outside the clip polygon (the tessellation of that state
+   would fail). The reason is kept in svph->domain_msg for the error raised if every retry fails. */
 static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBool *accept)
 {
   SVPH               svph;
   const PetscScalar *x;
   PetscInt           dim, bs, n;
   PetscBool          ok = PETSC_TRUE;
+  PetscReal          tol;
 
   PetscFunctionBeginUser;
   PetscCall(TSGetApplicationContext(ts, &svph));
   dim = svph->dim;
   bs  = 2 * dim + 2;
+  tol = svph->tess.clip_tol;
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArrayRead(X, &x));
-  for (PetscInt i = 0; i < n / bs; i++) {
-    if (!(x[i * bs + 2 * dim] >= 0.0) || !(x[i * bs + 2 * dim + 1] > 0.0)) {
-      PetscCall(PetscInfo(svph, "Particle %" PetscInt_FMT " (x = %g) has u = %g, rho = %g at t = %g\n", svph->p->gid[i], (double)x[i * bs], (double)x[i * bs + 2 * dim], (double)x[i * bs + 2 * dim + 1], (double)t));
+  for (PetscInt i = 0; i < n / bs && ok; i++) {
+    const PetscScalar *xi = &x[i * bs];
+    if (!(xi[2 * dim] >= 0.0) || !(xi[2 * dim + 1] > 0.0)) {
+      PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %g has u = %g, rho = %g at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
       ok = PETSC_FALSE;
-      break;
+    }
+    if (dim == 2 && svph->nclip) {
+      for (PetscInt sd = 0; sd < svph->nclip && ok; sd++) {
+        const PetscReal *a = &svph->clip[2 * sd], *b = &svph->clip[2 * ((sd + 1) % svph->nclip)];
+        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], dist = (ex * (xi[1] - a[1]) - ey * (xi[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey);
+        if (dist < -tol) {
+          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[1], (double)-dist, sd, (double)t));
+          ok = PETSC_FALSE;
+        }
+      }
+    } else {
+      for (PetscInt d = 0; d < dim && ok; d++) {
+        if ((svph->bc[d][0] == SVPH_BC_WALL && xi[d] < svph->lo[d] - tol) || (svph->bc[d][1] == SVPH_BC_WALL && xi[d] > svph->hi[d] + tol)) {
+          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->gid[i], d, (double)xi[d], (double)svph->lo[d], (double)svph->hi[d], (double)t));
+          ok = PETSC_FALSE;
+        }
+      }
     }
   }
   PetscCall(VecRestoreArrayRead(X, &x));
+  if (!ok) PetscCall(PetscInfo(svph, "Domain error: %s\n", svph->domain_msg));
   PetscCall(MPIU_Allreduce(&ok, accept, 1, MPIU_BOOL, MPI_LAND, PetscObjectComm((PetscObject)svph)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -34,6 +34,14 @@ static PetscErrorCode TSStep_SVPH(TS ts)
   for (PetscInt attempt = 0; attempt < 10; attempt++) {
     /* predictor: X* = X^n + dt/2 D^prev, tessellated and evaluated at t + dt/2 */
     PetscCall(VecWAXPY(s->Xs, 0.5 * dt, s->Dprev, s->Xn));
+    PetscCall(TSFunctionDomainError(ts, t + 0.5 * dt, s->Xs, &accept));
+    if (!accept) { /* e.g. a particle beyond a wall: its tessellation would fail */
+      PetscCall(PetscInfo(ts, "Step %" PetscInt_FMT ": predictor domain error with dt = %g, retrying with dt/2\n", ts->steps, (double)dt));
+      dt *= 0.5;
+      s->retries++;
+      svph->retries++;
+      continue;
+    }
     PetscCall(TSPreStage(ts, t + 0.5 * dt));
     PetscCall(TSComputeRHSFunction(ts, t + 0.5 * dt, s->Xs, s->Dstar));
     PetscCall(TSPostStage(ts, t + 0.5 * dt, 0, &s->Xs));
@@ -58,7 +66,13 @@ static PetscErrorCode TSStep_SVPH(TS ts)
   if (!accept) {
     PetscCall(VecCopy(s->Xn, X));
     ts->reason = TS_DIVERGED_STEP_REJECTED;
-    PetscFunctionReturn(PETSC_SUCCESS);
+    SETERRQ(PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: step %" PetscInt_FMT " at t = %g rejected 10 times down to dt = %g: %s", ts->steps, (double)t, (double)(2.0 * dt), svph->domain_msg);
+  }
+  {
+    PetscReal tmax, dtmin = svph->dt_min;
+    PetscCall(TSGetMaxTime(ts, &tmax));
+    if (dtmin == 0.0) dtmin = 1e-12 * PetscAbsReal(tmax);
+    PetscCheck(dt >= dtmin, PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: the time step collapsed to %g (< -svph_dt_min %g) at step %" PetscInt_FMT ", t = %g%s%s", (double)dt, (double)dtmin, ts->steps, (double)t, svph->domain_msg[0] ? "; last domain error: " : "", svph->domain_msg);
   }
   PetscCall(VecCopy(s->Dstar, s->Dprev));
   ts->time_step = dt;

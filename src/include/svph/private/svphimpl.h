@@ -258,7 +258,7 @@ struct _p_SVPH {
 
   /* numerical parameters (method.md Appendix A) */
   PetscInt          n_global;
-  PetscReal         nperh, cfl, hmin, hmax, dt_initial, dt_growth;
+  PetscReal         nperh, cfl, hmin, hmax, dt_initial, dt_growth, dt_min;
   PetscReal         hminratio;     /* ASPH: smallest ratio of principal smoothing scales (method.md 2.4) */
   PetscBool         svph_htensor;  /* SVPH: the tensor (ASPH) mesh ideal H of method.md 2.5 */
   SVPHDensityUpdate density;     /* the update in use (from -svph_density_update or -svph_sph_density) */
@@ -297,6 +297,7 @@ struct _p_SVPH {
   /* diagnostics */
   PetscReal      M0, E0, P0[SVPH_MAX_DIM], Wb, Ib[SVPH_MAX_DIM];
   PetscInt       hclamp, steps, retries;
+  char           domain_msg[512]; /* the last domain error (SVPHFunctionDomainError) */
   PetscLogDouble t_solve0, wall;
   PetscBool      solved, have_err;
   PetscReal      err[4][3]; /* L1, L2, Linf of rho, v, P, eps at the end of the run */
