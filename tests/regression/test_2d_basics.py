@@ -73,6 +73,6 @@ def test_wall_crossing_is_named(run_svph):
     finite). The run must stop with a PETSc error naming the particle, never hang or write NaN."""
     r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10, check=False)
     if r.returncode != 0:
-        assert "lies outside the domain" in r.stderr and "Particle" in r.stderr
+        assert "has crossed a wall" in r.stderr and "particle" in r.stderr, r  # TS svph halved dt, then named it
     else:
         assert r.report["conservation"]["energy_rel"] <= 1e-12
