@@ -185,7 +185,7 @@ static PetscErrorCode SVPHProblemParticles_Noh(SVPHProblem pr, SVPH svph)
       m[i] = nh->rho0 / n;
     }
     rho[i] = nh->rho0;
-    u[i]   = svph->eos->ops.u_from_p(svph->eos, nh->rho0, nh->p0);
+    u[i]   = svph->eos->ops.u_from_p(svph->eos, 0, nh->rho0, nh->p0);
     gid[i] = i;
     mat[i] = 0;
   }

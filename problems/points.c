@@ -266,7 +266,7 @@ static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
     svph->bc[d][0] = svph->bc[d][1] = pt->bc[d];
   }
   if (pt->domain != POINTS_BOX) PetscCall(SVPHSetClipPolygon(svph, pt->nvert, pt->poly));
-  pt->eps0 = svph->eos->ops.u_from_p(svph->eos, pt->rho0, pt->p0);
+  pt->eps0 = svph->eos->ops.u_from_p(svph->eos, 0, pt->rho0, pt->p0);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -422,7 +422,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
 
   pt->n          = n;
   svph->n_global = n;
-  pt->eps0       = svph->eos->ops.u_from_p(svph->eos, pt->rho0, pt->p0);
+  pt->eps0       = svph->eos->ops.u_from_p(svph->eos, 0, pt->rho0, pt->p0);
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
   PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
   PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));

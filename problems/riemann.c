@@ -150,7 +150,7 @@ static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
   for (PetscInt side = 0; side < 2; side++) {
     const PetscInt  nxs = side ? r->nxr : r->nxl, nys = side ? r->nyr : r->nyl;
     const PetscReal xs = side ? r->x0 : r->xmin, dx = (side ? r->xmax - r->x0 : r->x0 - r->xmin) / nxs, dy = r->ly / nys;
-    const PetscReal rs = side ? r->rhoR : r->rhoL, vs = side ? r->vR : r->vL, us = svph->eos->ops.u_from_p(svph->eos, rs, side ? r->PR : r->PL);
+    const PetscReal rs = side ? r->rhoR : r->rhoL, vs = side ? r->vR : r->vL, us = svph->eos->ops.u_from_p(svph->eos, 0, rs, side ? r->PR : r->PL);
     for (PetscInt i = 0; i < nxs; i++)
       for (PetscInt j = 0; j < nys; j++, c++) {
         x[2 * c]     = xs + (i + 0.5) * dx;
@@ -207,7 +207,7 @@ static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
     rho[i] = left ? r->rhoL : r->rhoR;
     v[i]   = left ? r->vL : r->vR;
     m[i]   = rho[i] * dx;
-    u[i]   = svph->eos->ops.u_from_p(svph->eos, rho[i], left ? r->PL : r->PR);
+    u[i]   = svph->eos->ops.u_from_p(svph->eos, 0, rho[i], left ? r->PL : r->PR);
     gid[i] = i;
     mat[i] = 0;
   }

@@ -438,6 +438,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   for (PetscInt i = 0; i < nl; i++) {
     PetscCheck(svph->p->m[i] > 0.0 && svph->p->rho[i] > 0.0 && svph->p->u[i] >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Problem %s: particle %" PetscInt_FMT " at x = %g has m = %g, rho = %g, u = %g (need m > 0, rho > 0, u >= 0)", svph->problem->type, svph->p->gid[i], (double)svph->p->x[i * svph->dim], (double)svph->p->m[i], (double)svph->p->rho[i], (double)svph->p->u[i]);
   }
+  PetscCall(SVPHEOSCheckMaterials(svph->eos, nl, svph->p->mat, svph->p->gid)); /* the EOS ops index by mat unchecked */
   PetscCall(PetscMalloc6(nl * svph->dim, &svph->a, nl * svph->dim, &svph->xdot, nl, &svph->udot, nl, &svph->rhodot, nl * svph->dim * svph->dim, &svph->G, nl, &svph->qmax));
   bs = 2 * svph->dim + 2;
   PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));

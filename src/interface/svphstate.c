@@ -69,10 +69,10 @@ static PetscErrorCode EOSUpdate(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_EOS, 0, 0, 0, 0));
-  for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->rho[i], p->u[i], &p->P[i], &p->cs[i]);
+  for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->rho[i], p->u[i], &p->P[i], &p->cs[i]);
   if (svph->fcellpressure > 0.0) {
     PetscReal c;
-    for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->m[i] / p->vol[i], p->u[i], &p->Pcell[i], &c);
+    for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->m[i] / p->vol[i], p->u[i], &p->Pcell[i], &c);
   }
   PetscCall(PetscLogEventEnd(SVPH_EOS, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);

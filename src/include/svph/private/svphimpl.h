@@ -61,17 +61,22 @@ static inline void SVPHKernelEval(const struct _n_SVPHKernel *k, PetscInt dim, P
 }
 
 /* ------------------------------------------------------------------ equations of state */
+/* One EOS object serves every material: the particle field mat (0 .. nmat - 1) selects the
+   material's parameters. pressure and u_from_p are hot-loop calls and do not check mat (the range
+   is checked once at set-up, SVPHEOSCheckMaterials()). */
 typedef struct {
   PetscErrorCode (*setfromoptions)(SVPHEOS, PetscOptionItems *);
   PetscErrorCode (*view)(SVPHEOS, PetscViewer);
   PetscErrorCode (*destroy)(SVPHEOS);
-  void (*pressure)(SVPHEOS, PetscReal rho, PetscReal u, PetscReal *P, PetscReal *cs);
-  PetscReal (*u_from_p)(SVPHEOS, PetscReal rho, PetscReal P);
+  PetscErrorCode (*setnummaterials)(SVPHEOS, PetscInt); /* resize the per-material parameters (eos->nmat is the old count) */
+  void (*pressure)(SVPHEOS, PetscInt mat, PetscReal rho, PetscReal u, PetscReal *P, PetscReal *cs);
+  PetscReal (*u_from_p)(SVPHEOS, PetscInt mat, PetscReal rho, PetscReal P);
   PetscErrorCode (*params)(SVPHEOS, char *, size_t); /* JSON fragment of the parameters */
 } SVPHEOSOps;
 struct _n_SVPHEOS {
   char       type[32];
   SVPHEOSOps ops;
+  PetscInt   nmat; /* number of materials (>= 1), set by the problem before the options are read */
   void      *data;
 };
 
@@ -300,8 +305,13 @@ struct _p_SVPH {
 PETSC_EXTERN PetscErrorCode SVPHKernelSetType(SVPHKernel, const char[]);
 PETSC_EXTERN PetscErrorCode SVPHEOSCreate(const char[], SVPHEOS *);
 PETSC_EXTERN PetscErrorCode SVPHEOSDestroy(SVPHEOS *);
+PETSC_EXTERN PetscErrorCode SVPHEOSSetNumMaterials(SVPHEOS, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHEOSGetNumMaterials(SVPHEOS, PetscInt *);
+PETSC_EXTERN PetscErrorCode SVPHEOSCheckMaterials(SVPHEOS, PetscInt, const PetscInt[], const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SVPHEOSIdealGetGamma(SVPHEOS, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHEOSIdealSetGamma(SVPHEOS, PetscReal);
+PETSC_EXTERN PetscErrorCode SVPHEOSIdealGetMaterialGamma(SVPHEOS, PetscInt, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHEOSIdealSetMaterialGamma(SVPHEOS, PetscInt, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHViscosityCreate(const char[], SVPHViscosity *);
 PETSC_EXTERN PetscErrorCode SVPHViscosityDestroy(SVPHViscosity *);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate(const char[], SVPHMethod *);
