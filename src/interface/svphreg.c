@@ -12,6 +12,7 @@ PETSC_EXTERN PetscErrorCode SVPHMethodCreate_SPH(SVPHMethod);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Riemann(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Noh(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Points(SVPHProblem);
+PETSC_EXTERN PetscErrorCode SVPHProblemCreate_TriplePoint(SVPHProblem);
 
 /* Built-ins; called once from SVPHInitializePackage() */
 PetscErrorCode SVPHRegisterAll_Private(void)
@@ -26,6 +27,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMRIEMANN, SVPHProblemCreate_Riemann));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMNOH, SVPHProblemCreate_Noh));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMPOINTS, SVPHProblemCreate_Points));
+  PetscCall(PetscFunctionListAdd(&SVPHProblemList, "triplepoint", SVPHProblemCreate_TriplePoint)); /* SVPHPROBLEMTRIPLEPOINT (problems/triplepoint.c) */
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
