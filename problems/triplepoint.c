@@ -206,10 +206,10 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
     for (PetscInt q = 0; q < 7; q++) JSONNum(ax[q], sizeof(ax[q]), (PetscBool)(gmx[q] > PETSC_MIN_REAL), gat[q]);
     JSONNum(ov, sizeof(ov), (PetscBool)(gmx[2] > PETSC_MIN_REAL && gmx[3] > PETSC_MIN_REAL), gmx[2] + gmx[3]);
     PetscCall(PetscSNPrintfCount(buf, len,
-                            "\"mass_per_material\": [%.17g, %.17g, %.17g], \"mass_per_material_rel_change\": [%s, %s, %s], \"energy\": %.17g, \"energy0\": %.17g, \"energy_drift_rel\": %.10g, "
+                            "\"mass_per_material\": [%.17g, %.17g, %.17g], \"mass_per_material_rel_change\": [%s, %s, %s], \"energy\": %.17g, \"energy0\": %.17g, \"boundary_work\": %.10g, \"energy_change_rel\": %.10g, \"energy_drift_rel\": %.10g, "
                             "\"momentum\": [%.10g, %.10g], \"momentum_drift_rel\": %s, \"shock_x_top\": %s, \"shock_x_top_y\": %s, \"shock_x_bottom\": %s, \"shock_x_bottom_y\": %s, \"bottom_ymax\": %s, \"bottom_ymax_x\": %s, "
                             "\"top_ymin\": %s, \"top_ymin_x\": %s, \"interface_overlap\": %s, \"left_xmax\": %s, \"left_xmax_y\": %s, \"rho_max\": %s, \"rho_min\": %s", &flen,
-                            (double)gMk[0], (double)gMk[1], (double)gMk[2], dm[0], dm[1], dm[2], (double)E, (double)svph->E0, (double)((E - svph->E0 - svph->Wb) / PetscAbsReal(svph->E0)), (double)Pm[0], (double)Pm[1], mr, s[0], ax[0], s[1], ax[1], s[2], ax[2], s[3], ax[3], ov, s[4], ax[4], s[5], s[6]));
+                            (double)gMk[0], (double)gMk[1], (double)gMk[2], dm[0], dm[1], dm[2], (double)E, (double)svph->E0, (double)svph->Wb, (double)((E - svph->E0) / PetscAbsReal(svph->E0)), (double)((E - svph->E0 - svph->Wb) / PetscAbsReal(svph->E0)), (double)Pm[0], (double)Pm[1], mr, s[0], ax[0], s[1], ax[1], s[2], ax[2], s[3], ax[3], ov, s[4], ax[4], s[5], s[6]));
     PetscCheck(flen <= len, PETSC_COMM_SELF, PETSC_ERR_PLIB, "triplepoint: the diagnostics (%zu characters) do not fit the buffer (%zu)", flen, len);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -300,8 +300,10 @@ static PetscErrorCode SVPHProblemDestroy_TriplePoint(SVPHProblem pr)
 
    Diagnostics (report "diagnostics"):
 +  mass_per_material, mass_per_material_rel_change - sum of m per material and (M_k - M_k(0)) / M_k(0)
-.  energy, energy0, energy_drift_rel - total (kinetic + internal) energy now and at t = 0, and
-   (E - E0 - W_b) / |E0| with W_b the boundary work (0 at fixed walls)
+.  energy, energy0, boundary_work, energy_change_rel, energy_drift_rel - total (kinetic + internal) energy now and at
+   t = 0, the work W_b the method books at the walls (the report's conservation.boundary_work), (E - E0) / |E0|, and
+   (E - E0 - W_b) / |E0| (the report's energy_rel, signed). The walls are at rest, so W_b is a method artefact: SVPH's
+   wall faces do no work to round-off; SPH's mirror-image pairs book a small W_b (see the README)
 .  momentum, momentum_drift_rel - total momentum (0 at t = 0, then the walls' impulse), and |P - P0 - I_b| / sum m |v|
    with I_b the impulse the walls gave (null while the gas is at rest)
 .  shock_x_top, shock_x_bottom - the largest x of a shocked particle (P > shock_ratio P0) of the top and of
