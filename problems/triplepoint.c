@@ -178,8 +178,9 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
     Mk[k] += p->m[i];
     lmv += p->m[i] * PetscSqrtReal(SVPHDot(2, &p->v[2 * i], &p->v[2 * i]));
     for (PetscInt q = 0; q < 7; q++) c[q] = PETSC_MIN_REAL;
-    if (k == 1 && p->P[i] > tp->shock_ratio * tp->reg[1].P) c[0] = x[0];
-    if (k == 2 && p->P[i] > tp->shock_ratio * tp->reg[2].P) c[1] = x[0];
+    /* the planar parts of the two fronts: the upper half of the top region, the lower half of the bottom one */
+    if (k == 1 && x[1] >= 0.5 * (tp->reg[1].lo[1] + tp->reg[1].hi[1]) && p->P[i] > tp->shock_ratio * tp->reg[1].P) c[0] = x[0];
+    if (k == 2 && x[1] <= 0.5 * (tp->reg[2].lo[1] + tp->reg[2].hi[1]) && p->P[i] > tp->shock_ratio * tp->reg[2].P) c[1] = x[0];
     if (k == 2 && x[0] >= 1.0 && x[0] <= 7.0) c[2] = x[1];
     if (k == 1 && x[0] >= 1.0 && x[0] <= 7.0) c[3] = -x[1];
     if (k == 0) c[4] = x[0];
@@ -306,9 +307,12 @@ static PetscErrorCode SVPHProblemDestroy_TriplePoint(SVPHProblem pr)
    wall faces do no work to round-off; SPH's mirror-image pairs book a small W_b (see the README)
 .  momentum, momentum_drift_rel - total momentum (0 at t = 0, then the walls' impulse), and |P - P0 - I_b| / sum m |v|
    with I_b the impulse the walls gave (null while the gas is at rest)
-.  shock_x_top, shock_x_bottom - the largest x of a shocked particle (P > shock_ratio P0) of the top and of
-   the bottom material, with the y where it lies (_y): the two shock fronts; the top one runs ahead (the light
-   gas), which is what rolls the interface up. Once a front reaches x = 7 and reflects, this saturates near 7
+.  shock_x_top, shock_x_bottom - the largest x of a shocked particle (P > shock_ratio P0) of the top material in
+   the upper half of its region (y >= 2.25) and of the bottom material in the lower half of its region (y <= 0.75),
+   with the y where it lies (_y): the planar parts of the two shock fronts, away from the interface, where the
+   faster top shock drives a refracted oblique shock into the bottom gas ahead of its own front. The top front
+   runs ahead (the light gas), which is what rolls the interface up. Once a front reaches x = 7 and reflects,
+   this saturates near 7
 .  bottom_ymax, bottom_ymax_x - the highest bottom-material particle with x in [1, 7] and its x: how far the
    heavy gas is carried up into the top region by the roll-up (1.5 - dy/2 at t = 0)
 .  top_ymin, top_ymin_x - the lowest top-material particle with x in [1, 7] and its x (1.5 + dy/2 at t = 0)
