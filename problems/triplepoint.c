@@ -19,6 +19,7 @@ typedef struct {
   TPRegion  reg[TP_NMAT]; /* material k = region k: 0 left, 1 top, 2 bottom */
   PetscReal refine;       /* -svph_triplepoint_refine */
   PetscReal shock_ratio;  /* a particle counts as shocked when P > shock_ratio P0 of its material */
+  PetscReal band;         /* the shock fronts are measured in strips of this width along the top and bottom walls */
   PetscReal M0[TP_NMAT];  /* initial mass per material */
   PetscInt  n;
   PetscReal snap_time;    /* -svph_triplepoint_snapshot_time (< 0: none) */
@@ -43,7 +44,9 @@ static PetscErrorCode SVPHProblemSetFromOptions_TriplePoint(SVPHProblem pr, SVPH
   PetscCall(PetscOptionsReal("-svph_triplepoint_refine", "Resolution factor k: every lattice count is max(1, round(k n)) of 20 x 60, 40 x 10, 120 x 30 (k = 0.5 halves each)", "", tp->refine, &tp->refine, NULL));
   PetscCall(PetscOptionsReal("-svph_triplepoint_snapshot_time", "Diagnostics: also record them at the first step end at or after this time (the report's diagnostics.snapshot; < 0: none)", "", tp->snap_time, &tp->snap_time, NULL));
   PetscCall(PetscOptionsReal("-svph_triplepoint_shock_ratio", "Diagnostics: a particle is shocked when P > ratio x its material's initial P (the shock-front positions)", "", tp->shock_ratio, &tp->shock_ratio, NULL));
+  PetscCall(PetscOptionsReal("-svph_triplepoint_front_band", "Diagnostics: width of the strips along the top and bottom walls in which the two shock fronts are measured", "", tp->band, &tp->band, NULL));
   PetscOptionsHeadEnd();
+  PetscCheck(tp->band > 0.0 && tp->band <= 1.5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_triplepoint_front_band %g must be in (0, 1.5] (the height of the top and bottom regions)", (double)tp->band);
   PetscCheck(tp->refine > 0.0 && PetscIsNormalReal(tp->refine), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_triplepoint_refine %g must be a finite number > 0", (double)tp->refine);
   PetscCheck(!PetscIsInfOrNanReal(tp->snap_time), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_triplepoint_snapshot_time must be a finite number");
   PetscCheck(tp->shock_ratio > 1.0 && PetscIsNormalReal(tp->shock_ratio), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_triplepoint_shock_ratio %g must be a finite number > 1", (double)tp->shock_ratio);
@@ -140,7 +143,7 @@ static PetscErrorCode SVPHProblemParams_TriplePoint(SVPHProblem pr, char *buf, s
   size_t               l;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscSNPrintf(buf, len, "\"dim\": 2, \"lo\": [0, 0], \"hi\": [7, 3], \"bc\": [\"wall\", \"wall\"], \"refine\": %.17g, \"shock_ratio\": %.17g, \"n\": %" PetscInt_FMT ", \"regions\": [", (double)tp->refine, (double)tp->shock_ratio, tp->n));
+  PetscCall(PetscSNPrintf(buf, len, "\"dim\": 2, \"lo\": [0, 0], \"hi\": [7, 3], \"bc\": [\"wall\", \"wall\"], \"refine\": %.17g, \"shock_ratio\": %.17g, \"front_band\": %.17g, \"n\": %" PetscInt_FMT ", \"regions\": [", (double)tp->refine, (double)tp->shock_ratio, (double)tp->band, tp->n));
   for (PetscInt k = 0; k < TP_NMAT; k++) {
     const TPRegion *r = &tp->reg[k];
     PetscCall(PetscStrlen(buf, &l));
@@ -178,9 +181,9 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
     Mk[k] += p->m[i];
     lmv += p->m[i] * PetscSqrtReal(SVPHDot(2, &p->v[2 * i], &p->v[2 * i]));
     for (PetscInt q = 0; q < 7; q++) c[q] = PETSC_MIN_REAL;
-    /* the planar parts of the two fronts: the upper half of the top region, the lower half of the bottom one */
-    if (k == 1 && x[1] >= 0.5 * (tp->reg[1].lo[1] + tp->reg[1].hi[1]) && p->P[i] > tp->shock_ratio * tp->reg[1].P) c[0] = x[0];
-    if (k == 2 && x[1] <= 0.5 * (tp->reg[2].lo[1] + tp->reg[2].hi[1]) && p->P[i] > tp->shock_ratio * tp->reg[2].P) c[1] = x[0];
+    /* the two fronts along the outer walls, farthest from the interface: the strips y >= 3 - band and y <= band */
+    if (k == 1 && x[1] >= tp->reg[1].hi[1] - tp->band && p->P[i] > tp->shock_ratio * tp->reg[1].P) c[0] = x[0];
+    if (k == 2 && x[1] <= tp->reg[2].lo[1] + tp->band && p->P[i] > tp->shock_ratio * tp->reg[2].P) c[1] = x[0];
     if (k == 2 && x[0] >= 1.0 && x[0] <= 7.0) c[2] = x[1];
     if (k == 1 && x[0] >= 1.0 && x[0] <= 7.0) c[3] = -x[1];
     if (k == 0) c[4] = x[0];
@@ -278,6 +281,8 @@ static PetscErrorCode SVPHProblemDestroy_TriplePoint(SVPHProblem pr)
    method.md's 20 x 60 + 40 x 10 + 120 x 30 = 5200 particles, k = 0.5 gives 10 x 30 + 20 x 5 + 60 x 15 = 1300
 .  -svph_triplepoint_snapshot_time <-1> - diagnostics: record them also at the first step end t >= this time (0: the
    initial state), reported as diagnostics.snapshot with its t and step (the issue's t = 3.5 in a run to 7)
+.  -svph_triplepoint_front_band <0.25> - diagnostics: width of the strips along the top and bottom walls in which
+   the shock fronts are measured
 .  -svph_triplepoint_shock_ratio <2> - diagnostics: a particle counts as shocked when its P exceeds this multiple
    of its material's initial pressure
 -  -svph_eos_gamma <1.5,1.5,1.4> - gamma per material (one value: every material)
@@ -308,11 +313,12 @@ static PetscErrorCode SVPHProblemDestroy_TriplePoint(SVPHProblem pr)
 .  momentum, momentum_drift_rel - total momentum (0 at t = 0, then the walls' impulse), and |P - P0 - I_b| / sum m |v|
    with I_b the impulse the walls gave (null while the gas is at rest)
 .  shock_x_top, shock_x_bottom - the largest x of a shocked particle (P > shock_ratio P0) of the top material in
-   the upper half of its region (y >= 2.25) and of the bottom material in the lower half of its region (y <= 0.75),
-   with the y where it lies (_y): the planar parts of the two shock fronts, away from the interface, where the
-   faster top shock drives a refracted oblique shock into the bottom gas ahead of its own front. The top front
-   runs ahead (the light gas), which is what rolls the interface up. Once a front reaches x = 7 and reflects,
-   this saturates near 7
+   the strip y >= 3 - front_band along the top wall, and of the bottom material in the strip y <= front_band along
+   the bottom wall, with the y where it lies (_y): the two shock fronts where they are farthest from the interface.
+   Near the interface the faster top shock drives a refracted oblique wave into the bottom gas, so the bottom
+   front is curved, ahead near the interface (SPH at t = 3.5: x = 4.0 at the wall, 6.1 at y = 1.25). The top
+   front runs ahead (the light gas), which is what rolls the interface up. Once a front reaches x = 7 and
+   reflects, this saturates near 7
 .  bottom_ymax, bottom_ymax_x - the highest bottom-material particle with x in [1, 7] and its x: how far the
    heavy gas is carried up into the top region by the roll-up (1.5 - dy/2 at t = 0)
 .  top_ymin, top_ymin_x - the lowest top-material particle with x in [1, 7] and its x (1.5 + dy/2 at t = 0)
@@ -350,6 +356,7 @@ PetscErrorCode SVPHProblemCreate_TriplePoint(SVPHProblem pr)
   }
   tp->refine             = 1.0;
   tp->shock_ratio        = 2.0;
+  tp->band               = 0.25;
   tp->snap_time          = -1.0;
   pr->data               = tp;
   pr->t_final            = 7.0;

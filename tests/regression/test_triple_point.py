@@ -126,7 +126,7 @@ def test_quick_shocks(runs, method):
     pushes into both: the start of the roll-up."""
     dg = quick(runs, method)[0]["diagnostics"]
     assert 1.0 < dg["shock_x_bottom"] < dg["shock_x_top"] - 0.2 < 7.0, dg
-    assert dg["shock_x_top_y"] >= 2.25 and dg["shock_x_bottom_y"] <= 0.75
+    assert dg["shock_x_top_y"] >= 2.75 and dg["shock_x_bottom_y"] <= 0.25
     assert 1.1 < dg["left_xmax"] < dg["shock_x_top"]
     assert dg["rho_min"] > 0 and dg["rho_max"] > 1.5  # the compressed bottom gas
 
