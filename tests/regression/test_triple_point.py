@@ -63,7 +63,9 @@ def materials(rep, csv):
     return d, np.searchsorted(starts, d[:, 0].astype(int), side="right") - 1
 
 
-def assert_conserved(rep):
+def assert_conserved(rep, raw=True):
+    """Mass per material exactly, energy (wall work booked) and momentum (wall impulse booked) to 1e-12; raw: the
+    energy itself too (the walls are at rest)."""
     c, dg = rep["conservation"], rep["diagnostics"]
     assert c["energy_exact"] is True
     assert c["mass_rel"] == 0
@@ -72,6 +74,8 @@ def assert_conserved(rep):
     assert c["energy_rel"] <= 1e-12, c
     assert abs(dg["energy_drift_rel"]) <= 1e-12, dg
     assert dg["momentum_drift_rel"] <= 1e-12, dg
+    if raw:
+        assert abs(dg["energy_change_rel"]) <= 1e-12, dg
 
 
 def test_params_and_lattices(runs):
@@ -168,6 +172,12 @@ def test_full_to_t7(tmp_path, method):
     """method.md's resolution to t = 7 without failure; energy drift <= 1e-12 (the issue's requirement)."""
     rep, _ = run(tmp_path, f"full-{method}", "-svph_method_type", method, "-svph_triplepoint_snapshot_time", 3.5, timeout=7200)
     assert rep["t_final"] == pytest.approx(7.0, rel=1e-12)
-    assert_conserved(rep)
-    dg = rep["diagnostics"]
-    assert dg["snapshot"]["t"] >= 3.5 and abs(dg["snapshot"]["energy_drift_rel"]) <= 1e-12
+    # SPH's mirror-image wall pairs book work (W_b 3.8e-5 of E 10.05 at t = 7): only SVPH keeps E itself
+    assert_conserved(rep, raw=(method == "svph"))
+    sn = rep["diagnostics"]["snapshot"]
+    assert 3.5 <= sn["t"] < 3.6 and abs(sn["energy_drift_rel"]) <= 1e-12
+    # t = 3.5: the top front has reached the right wall (1D two-gamma Riemann estimate: at t = 3.36); the bottom
+    # front along the bottom wall is near the 1D estimate 1 + 0.7965 t = 3.79 (measured 3.89 svph, 3.99 sph)
+    assert sn["shock_x_top"] > 6.5 and sn["shock_x_top_y"] >= 2.75
+    assert abs(sn["shock_x_bottom"] - (1 + 0.7965 * sn["t"])) < 0.5 and sn["shock_x_bottom_y"] <= 0.25
+    assert sn["interface_overlap"] > 0.3  # rolled up: heavy gas above light gas (t = 0: -0.1)
