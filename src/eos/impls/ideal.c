@@ -41,14 +41,26 @@ static PetscErrorCode SVPHEOSSetFromOptions_Ideal(SVPHEOS eos, PetscOptionItems 
   PetscInt       n = nmat, ncount = nmat + 1;
   PetscReal     *g, *count;
   PetscBool      set;
+  char           help[512] = "Ratio of specific heats gamma (> 1): one value for every material, or one per material";
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc2(nmat, &g, nmat + 1, &count));
   PetscCall(PetscArraycpy(g, ig->gamma, nmat));
+  if (nmat > 1) { /* -help prints only the first default of an array option: list them all in the text */
+    size_t l;
+    PetscCall(PetscStrlen(help, &l));
+    PetscCall(PetscSNPrintf(help + l, sizeof(help) - l, " (%" PetscInt_FMT " materials, default", nmat));
+    for (PetscInt k = 0; k < nmat; k++) {
+      PetscCall(PetscStrlen(help, &l));
+      if (l + 40 >= sizeof(help)) break;
+      PetscCall(PetscSNPrintf(help + l, sizeof(help) - l, "%s%g", k ? "," : " ", (double)g[k]));
+    }
+    PetscCall(PetscStrlcat(help, ")", sizeof(help)));
+  }
   /* how many values were given (PetscOptionsRealArray() stops silently at its capacity) */
   PetscCall(PetscOptionsGetRealArray(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_eos_gamma", count, &ncount, &set));
   PetscOptionsHeadBegin(PetscOptionsObject, "Ideal-gas EOS");
-  PetscCall(PetscOptionsRealArray("-svph_eos_gamma", "Ratio of specific heats gamma (> 1): one value for every material, or one per material", "SVPHEOS", g, &n, &set));
+  PetscCall(PetscOptionsRealArray("-svph_eos_gamma", help, "SVPHEOS", g, &n, &set));
   PetscOptionsHeadEnd();
   if (set) {
     PetscCheck(ncount == 1 || ncount == nmat, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_eos_gamma: %s%" PetscInt_FMT " values for %" PetscInt_FMT " materials; give one value (every material) or %" PetscInt_FMT, ncount > nmat ? "at least " : "", ncount, nmat, nmat);
