@@ -88,7 +88,7 @@ static PetscErrorCode SVPHProblemSetUp_Sedov(SVPHProblem pr, SVPH svph)
     svph->bc[d][0] = svph->bc[d][1] = SVPH_BC_WALL;
   }
   sd->esector = sd->E / PetscPowRealInt(2.0, sd->dim);
-  sd->u0      = svph->eos->ops.u_from_p(svph->eos, sd->rho0, sd->p0);
+  sd->u0      = svph->eos->ops.u_from_p(svph->eos, 0, sd->rho0, sd->p0);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

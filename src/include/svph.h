@@ -48,6 +48,7 @@ typedef const char *SVPHProblemType;
 #define SVPHPROBLEMNOH     "noh"
 #define SVPHPROBLEMPOINTS  "points"
 #define SVPHPROBLEMSEDOV "sedov"
+#define SVPHPROBLEMTRIPLEPOINT "triplepoint"
 
 /* The compatible predictor-corrector, registered as a TS type */
 #define TSSVPH "svph"
