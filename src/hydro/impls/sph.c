@@ -25,6 +25,12 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
+  /* the pair viscosity is timed inside SVPH_Force: an event per pair cost ~20 % of the loop; SVPH_Viscosity
+     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
+  if (visc) {
+    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+  }
   PetscCall(PetscArrayzero(svph->G, nl * dd));
   PetscCall(PetscArrayzero(svph->rhodot, nl));
   PetscCall(PetscArrayzero(svph->udot, nl));
@@ -49,20 +55,16 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
       Wi = SVPHKernelAt(svph->kernel, dim, &p->H[i * dd], xij, gi);
       Wj = SVPHKernelAt(svph->kernel, dim, &p->H[j * dd], xij, gj);
       if (Wi == 0.0 && Wj == 0.0) continue;
-      if (visc) {
-        PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
-        if (SVPHDot(dim, xij, vij) < 0.0) {
-          PetscReal hi = p->h[i], hj = p->h[j];
-          if (aniso) { /* ASPH: each particle's smoothing scale along the pair, |x_ij| / |H x_ij| */
-            PetscReal e[SVPH_MAX_DIM], r = PetscSqrtReal(SVPHDot(dim, xij, xij));
-            SVPHMatVec(dim, &p->H[i * dd], xij, e);
-            hi = r / PetscSqrtReal(SVPHDot(dim, e, e));
-            SVPHMatVec(dim, &p->H[j * dd], xij, e);
-            hj = r / PetscSqrtReal(SVPHDot(dim, e, e));
-          }
-          svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], hi, hj, p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
+      if (visc && SVPHDot(dim, xij, vij) < 0.0) {
+        PetscReal hi = p->h[i], hj = p->h[j];
+        if (aniso) { /* ASPH: each particle's smoothing scale along the pair, |x_ij| / |H x_ij| */
+          PetscReal e[SVPH_MAX_DIM], r = PetscSqrtReal(SVPHDot(dim, xij, xij));
+          SVPHMatVec(dim, &p->H[i * dd], xij, e);
+          hi = r / PetscSqrtReal(SVPHDot(dim, e, e));
+          SVPHMatVec(dim, &p->H[j * dd], xij, e);
+          hj = r / PetscSqrtReal(SVPHDot(dim, e, e));
         }
-        PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+        svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], hi, hj, p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
       }
       {
         const PetscReal ai = p->P[i] / (p->rho[i] * p->rho[i]), aj = p->P[j] / (p->rho[j] * p->rho[j]);

@@ -153,6 +153,12 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscCall(PetscArrayzero(s->sumAdv, nl * dim));
   ia->n = 0;
   FaceStencilReset(s);
+  /* the face viscosity is timed inside SVPH_FacePressure (an event per face cost real time); SVPH_Viscosity
+     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
+  if (visc) {
+    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+  }
   PetscCall(PetscLogEventBegin(SVPH_FacePressure, 0, 0, 0, 0));
   for (PetscInt f = 0; f < t->nface; f++) {
     const PetscInt   a = t->fa[f], b = t->fb[f], o = b >= 0 ? b : a, q = SVPHPartner(p, b);
@@ -171,7 +177,6 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
       if (svph->fcellpressure > 0.0) Pf = (1.0 - svph->fcellpressure) * Pf + svph->fcellpressure * 0.5 * (p->Pcell[a] + p->Pcell[o]);
       if (visc) {
         SVPHFaceState fs;
-        PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
         fs.dim    = dim;
         fs.kernel = svph->kernel;
         fs.xf     = xf;
@@ -195,7 +200,6 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
           fs.hf = 0.5 * (p->h[a] + p->h[o]);
           qf    = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
         }
-        PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
       }
     }
     /* the face force on a; b (or its periodic source) gets -F (5.1) */

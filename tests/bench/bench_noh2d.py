@@ -1,0 +1,157 @@
+#!/usr/bin/python3
+"""2D Noh benchmark: particle-steps per second and time shares of svph, sph and asph (README "Performance (2D)").
+
+Runs the ``svph`` executable on the cylindrical Noh scene (``options/noh-cyl-2d-lattice.opts``, or
+``--scene paved``) at ``-svph_noh_nr`` 56, 113, 226 (lattice: about (pi/4) nr^2 = 2 460, 10 030,
+40 100 particles; the report's ``n_particles`` is printed), a fixed number of steps
+(``-ts_max_steps``), ``--repeat`` times, the methods (and builds) alternated innermost so that they
+see the same machine load, and prints one row per (nr, method, build): particles, steps, the median
+solve wall time (the report's ``wall_s``, TSSolve only), the median particle-steps per second, the
+cost per particle-step in microseconds, the ratio of that cost to sph's (same nr and build), and the
+median shares of the wall time in
+
+* ``tess``   the Voronoi tessellation (``SVPHVorBuild``, which holds ``SVPHVorCGAL``/``SVPHVorPlex``),
+* ``search`` the neighbour search (``SVPHNeighbors``: bin builds and queries, wherever they are nested),
+* ``face``   the face (svph) or pair (sph, asph) sums: face pressure with its viscosity, forces and
+             accelerations, the density sums and the energy update
+             (``SVPHFacePressure + SVPHForce + SVPHDensity + SVPHEnergy``, inclusive of the viscosity
+             nested in them, less ``SVPHNeighbors``; the bin builds, outside these events, are
+             subtracted too, a ~1 % effect),
+* ``rest``   everything else (smoothing / ideal H, ghosts, EOS, time step, integrator, ...).
+
+The event timings cover the whole run (set-up state update and final scoring included: sph and asph
+tessellate only there, for the report's Voronoi diagnostics), so the shares are of ``wall_s`` or of
+the logged total when that is larger (``rest`` is then 0).
+
+``--full`` adds the reference run: 50 x 50 lattice to t = 0.6 (the options file as is), median wall
+time (TSSolve) and ``errors.rho.L1`` per method.
+
+Usage::
+
+    /usr/bin/python3 tests/bench/bench_noh2d.py [--nr 56 113 226] [--methods svph sph asph] [--steps 40]
+                                                [--repeat 3] [--scene lattice|paved] [--full]
+                                                [--build-dir [LABEL=]DIR ...] [--json FILE] [-- extra options]
+"""
+import argparse
+import json
+import os
+import pathlib
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def run_once(exe, opts, method, nr, steps, extra, workdir):
+    """One run; returns its report dict. steps None: run to the options file's final time."""
+    report = pathlib.Path(workdir) / "report.json"
+    if report.exists():
+        report.unlink()
+    args = [str(exe), "-options_file", str(opts), "-svph_method_type", method, "-svph_noh_nr", str(nr),
+            "-svph_report_json", str(report), "-options_left", "0", *extra]
+    if steps is not None:
+        args += ["-ts_max_steps", str(steps)]
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    proc = subprocess.run(args, capture_output=True, text=True, cwd=workdir, env=env)
+    if proc.returncode != 0 or not report.exists():
+        sys.stderr.write(f"bench_noh2d: {' '.join(args)} failed (rc {proc.returncode})\n{proc.stdout}\n{proc.stderr}\n")
+        raise SystemExit(1)
+    return json.loads(report.read_text())
+
+
+def shares(r):
+    """Fractions per column (see the module docstring) of wall_s, or of the logged total if larger."""
+    t, wall = r["timings"], r["wall_s"]
+    g = lambda k: t.get(k, 0.0)
+    tess, search = g("SVPHVorBuild"), g("SVPHNeighbors")
+    face = max(0.0, g("SVPHFacePressure") + g("SVPHForce") + g("SVPHDensity") + g("SVPHEnergy") - search)
+    rest = max(0.0, wall - tess - search - face)
+    total = tess + search + face + rest
+    return {k: (v / total if total > 0 else 0.0) for k, v in {"tess": tess, "search": search, "face": face, "rest": rest}.items()}
+
+
+def parse_build(spec):
+    label, _, path = spec.rpartition("=")
+    path = pathlib.Path(path).resolve()
+    return (label or path.name), path / "svph"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--nr", type=int, nargs="+", default=[56, 113, 226], help="values of -svph_noh_nr")
+    parser.add_argument("--methods", nargs="+", default=["svph", "sph", "asph"], help="values of -svph_method_type")
+    parser.add_argument("--steps", type=int, default=40, help="-ts_max_steps of every rate run")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per case; medians are reported")
+    parser.add_argument("--scene", choices=["lattice", "paved"], default="lattice")
+    parser.add_argument("--full", action="store_true", help="also the 50 x 50 lattice run to t = 0.6 (wall, L1 rho)")
+    parser.add_argument("--build-dir", action="append", default=None,
+                        help="[LABEL=]DIR holding svph; repeat to compare builds (default: $SVPH_BUILD_DIR or build/)")
+    parser.add_argument("--json", metavar="FILE", help="also write the rows (and full runs) as JSON to FILE")
+    parser.add_argument("extra", nargs="*", help="extra PETSc options, after --")
+    args = parser.parse_args(argv)
+    if args.repeat < 1 or args.steps < 1:
+        parser.error("--repeat and --steps must be >= 1")
+    builds = [parse_build(b) for b in (args.build_dir or [os.environ.get("SVPH_BUILD_DIR", str(ROOT / "build"))])]
+    for label, exe in builds:
+        if not exe.exists():
+            parser.error(f"{exe} does not exist: run `make build`")
+    opts = ROOT / "options" / f"noh-cyl-2d-{args.scene}.opts"
+
+    cases = [(nr, m) for nr in sorted(args.nr) for m in args.methods]
+    reports = {(nr, m, label): [] for nr, m in cases for label, _ in builds}
+    full = {(m, label): [] for m in args.methods for label, _ in builds} if args.full else {}
+    with tempfile.TemporaryDirectory(prefix="bench_noh2d-") as work:
+        # repeats outermost, methods and builds innermost: all see the same load drift
+        for _ in range(args.repeat):
+            for nr, m in cases:
+                for label, exe in builds:
+                    r = run_once(exe, opts, m, nr, args.steps, args.extra, work)
+                    reports[(nr, m, label)].append(r)
+                    sys.stderr.write(f"bench_noh2d: nr {nr} {m} {label}: {r['wall_s']:.3f} s\n")
+            for (m, label), lst in full.items():
+                exe = dict(builds)[label]
+                r = run_once(exe, ROOT / "options" / "noh-cyl-2d-lattice.opts", m, 50, None, args.extra, work)
+                lst.append(r)
+                sys.stderr.write(f"bench_noh2d: full 50x50 {m} {label}: {r['wall_s']:.3f} s\n")
+
+    rows = []
+    out = {"scene": args.scene, "steps": args.steps, "repeat": args.repeat, "rows": rows, "full": []}
+    for nr, m in cases:
+        for label, _ in builds:
+            rs = reports[(nr, m, label)]
+            sh = [shares(r) for r in rs]
+            rate = statistics.median(r["particle_steps_per_s"] for r in rs)
+            rows.append({"nr": nr, "n_particles": rs[-1]["n_particles"], "method": m, "build": label, "steps": rs[-1]["steps"],
+                         "wall_s": statistics.median(r["wall_s"] for r in rs), "particle_steps_per_s": rate,
+                         "us_per_particle_step": 1e6 / rate if rate > 0 else float("nan"),
+                         "shares": {k: statistics.median(s[k] for s in sh) for k in sh[0]}})
+    ref = {(r["nr"], r["build"]): r["us_per_particle_step"] for r in rows if r["method"] == "sph"}
+    for r in rows:
+        r["ratio_to_sph"] = r["us_per_particle_step"] / ref[(r["nr"], r["build"])] if (r["nr"], r["build"]) in ref else None
+
+    wl = max(5, max(len(label) for label, _ in builds))
+    print(f"2D cylindrical Noh ({args.scene}), {args.steps} steps, median of {args.repeat} runs; shares of the solve time")
+    print(f"{'N':>6} {'method':<6} {'build':<{wl}} {'steps':>5} {'wall s':>8} {'p-steps/s':>10} {'us/p-step':>9} {'/sph':>5} "
+          f"{'tess':>6} {'search':>6} {'face':>6} {'rest':>6}")
+    for r in rows:
+        s, ratio = r["shares"], r["ratio_to_sph"]
+        print(f"{r['n_particles']:>6} {r['method']:<6} {r['build']:<{wl}} {r['steps']:>5} {r['wall_s']:>8.3f} "
+              f"{r['particle_steps_per_s']:>10.4g} {r['us_per_particle_step']:>9.2f} {'' if ratio is None else f'{ratio:.2f}':>5} "
+              + " ".join(f"{100 * s[k]:>5.1f}%" for k in ("tess", "search", "face", "rest")), flush=True)
+    if full:
+        print(f"50 x 50 lattice to t = 0.6, median of {args.repeat} runs")
+        print(f"{'method':<6} {'build':<{wl}} {'N':>6} {'steps':>5} {'wall s':>8} {'L1(rho)':>8}")
+        for (m, label), rs in full.items():
+            f = {"method": m, "build": label, "n_particles": rs[-1]["n_particles"], "steps": rs[-1]["steps"],
+                 "wall_s": statistics.median(r["wall_s"] for r in rs), "rho_L1": rs[-1]["errors"]["rho"]["L1"]}
+            out["full"].append(f)
+            print(f"{m:<6} {label:<{wl}} {f['n_particles']:>6} {f['steps']:>5} {f['wall_s']:>8.2f} {f['rho_L1']:>8.4f}")
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
+    return out
+
+
+if __name__ == "__main__":
+    main()
