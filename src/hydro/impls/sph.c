@@ -14,6 +14,9 @@ typedef struct {
   SVPHIdealH     ih;
 } Method_SPH;
 
+/* particles i per batched pair search (one log event per batch, as the SVPH face loop) */
+#define SPH_PAIR_BATCH 64
+
 static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
 {
   SVPHParticles     p   = svph->p;
@@ -21,7 +24,8 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   SVPHInteractions *ia  = &svph->ia;
   const PetscBool   visc  = svph->visc->active;
   const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
-  const PetscInt   *order;
+  const PetscInt   *order, *boff = NULL, *bidx = NULL;
+  PetscReal         bx[SPH_PAIR_BATCH * SVPH_MAX_DIM], br[SPH_PAIR_BATCH];
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
@@ -40,8 +44,18 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   PetscCall(SVPHNeighborsLocalOrder(svph, &order));
   for (PetscInt ii = 0; ii < nl; ii++) {
     const PetscInt i = order[ii];
-    PetscInt       n, *idx;
-    PetscCall(SVPHNeighborsScatter(svph, &p->x[i * dim], svph->kernel->kappa * p->h[i], &n, &idx)); /* W_i or W_j can be nonzero */
+    PetscInt       n;
+    const PetscInt *idx;
+    if (ii % SPH_PAIR_BATCH == 0) { /* the scatter searches (W_i or W_j can be nonzero) of the next batch of i, one log event */
+      const PetscInt nb = PetscMin(SPH_PAIR_BATCH, nl - ii);
+      for (PetscInt b = 0; b < nb; b++) {
+        for (PetscInt d = 0; d < dim; d++) bx[b * dim + d] = p->x[order[ii + b] * dim + d];
+        br[b] = svph->kernel->kappa * p->h[order[ii + b]];
+      }
+      PetscCall(SVPHNeighborsBatch(svph, nb, bx, br, PETSC_TRUE, &boff, &bidx));
+    }
+    idx = &bidx[boff[ii % SPH_PAIR_BATCH]];
+    n   = boff[ii % SPH_PAIR_BATCH + 1] - boff[ii % SPH_PAIR_BATCH];
     PetscCall(SVPHInteractionsReserve(ia, dim, ia->n + n));
     for (PetscInt k = 0; k < n; k++) {
       const PetscInt j = idx[k], q = SVPHPartner(p, j);

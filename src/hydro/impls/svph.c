@@ -311,16 +311,20 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
       PetscInt         n, *idx, side[2] = {a, q};
+      PetscReal        Mf = 0.0, Vf = 0.0;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
-        PetscReal      Mf = 0.0, Vf = 0.0, g, r[SVPH_MAX_DIM];
+        PetscReal      g, r[SVPH_MAX_DIM];
         if (i < 0) continue;
-        for (PetscInt k = 0; k < n; k++) {
-          const PetscInt j = idx[k];
-          if (p->mat[j] != p->mat[i]) continue;
-          Mf += s->w[k] * p->m[j] / p->vol[j]; /* w = V_j W_fj */
-          Vf += s->w[k];
+        if (sd == 0 || p->mat[i] != p->mat[a]) { /* the partner of the same material has the same sums */
+          Mf = Vf = 0.0;
+          for (PetscInt k = 0; k < n; k++) {
+            const PetscInt j = idx[k];
+            if (p->mat[j] != p->mat[i]) continue;
+            Mf += s->w[k] * p->m[j] / p->vol[j]; /* w = V_j W_fj */
+            Vf += s->w[k];
+          }
         }
         /* the distance from the particle (for a periodic partner: from its image across the face) */
         for (PetscInt d = 0; d < dim; d++) r[d] = xf[d] - (sd == 0 || t->fb[f] < nl ? p->x[i * dim + d] : p->x[t->fb[f] * dim + d]);
