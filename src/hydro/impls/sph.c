@@ -17,29 +17,23 @@ typedef struct {
 /* particles i per batched pair search (one log event per batch, as the SVPH face loop) */
 #define SPH_PAIR_BATCH 64
 
-static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
+/* The pair loop: forces, rates and G of every pair, appended to svph->ia. Called with a literal dim
+   (and always inlined) so that the short loops and the kernel evaluations are unrolled; the
+   arithmetic is the same. */
+#if defined(__GNUC__)
+  #define SPH_ALWAYS_INLINE __attribute__((always_inline))
+#else
+  #define SPH_ALWAYS_INLINE
+#endif
+static inline SPH_ALWAYS_INLINE PetscErrorCode SPHPairs(const PetscInt dim, SVPH svph, const PetscBool visc, const PetscBool aniso)
 {
-  SVPHParticles     p   = svph->p;
-  const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
-  SVPHInteractions *ia  = &svph->ia;
-  const PetscBool   visc  = svph->visc->active;
-  const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
+  SVPHParticles     p  = svph->p;
+  const PetscInt    nl = p->nlocal, dd = dim * dim;
+  SVPHInteractions *ia = &svph->ia;
   const PetscInt   *order, *boff = NULL, *bidx = NULL;
   PetscReal         bx[SPH_PAIR_BATCH * SVPH_MAX_DIM], br[SPH_PAIR_BATCH];
 
   PetscFunctionBeginUser;
-  PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
-  /* the pair viscosity is timed inside SVPH_Force: an event per pair cost ~20 % of the loop; SVPH_Viscosity
-     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
-  if (visc) {
-    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
-    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
-  }
-  PetscCall(PetscArrayzero(svph->G, nl * dd));
-  PetscCall(PetscArrayzero(svph->rhodot, nl));
-  PetscCall(PetscArrayzero(svph->udot, nl));
-  PetscCall(PetscArrayzero(svph->qmax, nl));
-  ia->n = 0;
   /* i along the bin rows: successive searches are near each other and share their candidates */
   PetscCall(SVPHNeighborsLocalOrder(svph, &order));
   for (PetscInt ii = 0; ii < nl; ii++) {
@@ -104,6 +98,33 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
       }
     }
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
+{
+  SVPHParticles     p   = svph->p;
+  const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
+  SVPHInteractions *ia  = &svph->ia;
+  const PetscBool   visc  = svph->visc->active;
+  const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
+  /* the pair viscosity is timed inside SVPH_Force: an event per pair cost ~20 % of the loop; SVPH_Viscosity
+     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
+  if (visc) {
+    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+  }
+  PetscCall(PetscArrayzero(svph->G, nl * dd));
+  PetscCall(PetscArrayzero(svph->rhodot, nl));
+  PetscCall(PetscArrayzero(svph->udot, nl));
+  PetscCall(PetscArrayzero(svph->qmax, nl));
+  ia->n = 0;
+  if (dim == 1) PetscCall(SPHPairs(1, svph, visc, aniso));
+  else if (dim == 2) PetscCall(SPHPairs(2, svph, visc, aniso));
+  else PetscCall(SPHPairs(3, svph, visc, aniso));
   PetscCall(SVPHAccelerationsFromInteractions(svph));
   for (PetscInt i = 0; i < nl; i++)
     for (PetscInt d = 0; d < dim; d++) svph->xdot[i * dim + d] = p->v[i * dim + d];
