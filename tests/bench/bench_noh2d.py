@@ -23,6 +23,11 @@ The event timings cover the whole run (set-up state update and final scoring inc
 tessellate only there, for the report's Voronoi diagnostics), so the shares are of ``wall_s`` or of
 the logged total when that is larger (``rest`` is then 0).
 
+On a shared machine the wall time includes the waits for a core: ``cpu us`` is the solve's estimated
+CPU time per particle-step (``wall_s`` times the CPU share, user + system over elapsed from the
+child's rusage, of the run beyond a 0-step run of the same case), a steadier measure of the cost
+when other jobs run; ``/sph`` after it is its ratio.
+
 ``--full`` adds the reference run: 50 x 50 lattice to t = 0.6 (the options file as is), median wall
 time (TSSolve) and ``errors.rho.L1`` per method.
 
@@ -36,10 +41,12 @@ import argparse
 import json
 import os
 import pathlib
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -54,11 +61,25 @@ def run_once(exe, opts, method, nr, steps, extra, workdir):
     if steps is not None:
         args += ["-ts_max_steps", str(steps)]
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    ru0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     proc = subprocess.run(args, capture_output=True, text=True, cwd=workdir, env=env)
+    ru1, t1 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     if proc.returncode != 0 or not report.exists():
         sys.stderr.write(f"bench_noh2d: {' '.join(args)} failed (rc {proc.returncode})\n{proc.stdout}\n{proc.stderr}\n")
         raise SystemExit(1)
-    return json.loads(report.read_text())
+    r = json.loads(report.read_text())
+    r["cpu_s"] = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
+    r["elapsed_s"] = t1 - t0
+    return r
+
+
+def cpu_solve(r, r0):
+    """The solve's CPU time: wall_s times the CPU share (user + system over elapsed) of the process
+    beyond that of the same case run for 0 steps (start-up, set-up, report), which discounts the
+    waits for a core on a shared machine."""
+    dc, de = r["cpu_s"] - r0["cpu_s"], r["elapsed_s"] - r0["elapsed_s"]
+    share = min(1.0, max(0.0, dc / de)) if de > 0 else 1.0
+    return r["wall_s"] * share, share
 
 
 def shares(r):
@@ -107,7 +128,9 @@ def main(argv=None):
         for _ in range(args.repeat):
             for nr, m in cases:
                 for label, exe in builds:
+                    r0 = run_once(exe, opts, m, nr, 0, args.extra, work)
                     r = run_once(exe, opts, m, nr, args.steps, args.extra, work)
+                    r["cpu_solve_s"], r["cpu_share"] = cpu_solve(r, r0)
                     reports[(nr, m, label)].append(r)
                     sys.stderr.write(f"bench_noh2d: nr {nr} {m} {label}: {r['wall_s']:.3f} s\n")
             for (m, label), lst in full.items():
@@ -123,22 +146,27 @@ def main(argv=None):
             rs = reports[(nr, m, label)]
             sh = [shares(r) for r in rs]
             rate = statistics.median(r["particle_steps_per_s"] for r in rs)
+            cpu_us = statistics.median(1e6 * r["cpu_solve_s"] / (r["n_particles"] * r["steps"]) for r in rs)
             rows.append({"nr": nr, "n_particles": rs[-1]["n_particles"], "method": m, "build": label, "steps": rs[-1]["steps"],
                          "wall_s": statistics.median(r["wall_s"] for r in rs), "particle_steps_per_s": rate,
-                         "us_per_particle_step": 1e6 / rate if rate > 0 else float("nan"),
+                         "us_per_particle_step": 1e6 / rate if rate > 0 else float("nan"), "cpu_us_per_particle_step": cpu_us,
+                         "cpu_share": statistics.median(r["cpu_share"] for r in rs),
                          "shares": {k: statistics.median(s[k] for s in sh) for k in sh[0]}})
-    ref = {(r["nr"], r["build"]): r["us_per_particle_step"] for r in rows if r["method"] == "sph"}
-    for r in rows:
-        r["ratio_to_sph"] = r["us_per_particle_step"] / ref[(r["nr"], r["build"])] if (r["nr"], r["build"]) in ref else None
+    for key in ("us_per_particle_step", "cpu_us_per_particle_step"):
+        ref = {(r["nr"], r["build"]): r[key] for r in rows if r["method"] == "sph"}
+        for r in rows:
+            r[key.replace("us_per_particle_step", "ratio_to_sph")] = r[key] / ref[(r["nr"], r["build"])] if (r["nr"], r["build"]) in ref else None
 
     wl = max(5, max(len(label) for label, _ in builds))
     print(f"2D cylindrical Noh ({args.scene}), {args.steps} steps, median of {args.repeat} runs; shares of the solve time")
     print(f"{'N':>6} {'method':<6} {'build':<{wl}} {'steps':>5} {'wall s':>8} {'p-steps/s':>10} {'us/p-step':>9} {'/sph':>5} "
-          f"{'tess':>6} {'search':>6} {'face':>6} {'rest':>6}")
+          f"{'cpu us':>7} {'/sph':>5} {'tess':>6} {'search':>6} {'face':>6} {'rest':>6}")
+    fr = lambda x: "" if x is None else f"{x:.2f}"
     for r in rows:
-        s, ratio = r["shares"], r["ratio_to_sph"]
+        s = r["shares"]
         print(f"{r['n_particles']:>6} {r['method']:<6} {r['build']:<{wl}} {r['steps']:>5} {r['wall_s']:>8.3f} "
-              f"{r['particle_steps_per_s']:>10.4g} {r['us_per_particle_step']:>9.2f} {'' if ratio is None else f'{ratio:.2f}':>5} "
+              f"{r['particle_steps_per_s']:>10.4g} {r['us_per_particle_step']:>9.2f} {fr(r['ratio_to_sph']):>5} "
+              f"{r['cpu_us_per_particle_step']:>7.2f} {fr(r['cpu_ratio_to_sph']):>5} "
               + " ".join(f"{100 * s[k]:>5.1f}%" for k in ("tess", "search", "face", "rest")), flush=True)
     if full:
         print(f"50 x 50 lattice to t = 0.6, median of {args.repeat} runs")
