@@ -40,7 +40,7 @@ RUN_PREFIX  := $(if $(strip $(NP)),$(OMPI_ENV) $(MPIEXEC) -n $(NP))
 # Keep the nested (cmake-driven) make output free of "Entering directory" noise.
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all help deps build reconfigure run test test-all bench bench-tess clean
+.PHONY: all help deps build reconfigure run test test-all bench bench-tess bench-2d clean
 
 all: build
 
@@ -54,6 +54,7 @@ help:
 	@echo "  test-all    pytest, all tests"
 	@echo "  bench       $(PYTHON) tests/bench/bench_sod.py"
 	@echo "  bench-tess  $(PYTHON) tests/bench/bench_tess.py"
+	@echo "  bench-2d    $(PYTHON) tests/bench/bench_noh2d.py --full (2D Noh: svph/sph/asph rates, shares; BENCH_ARGS=...)"
 	@echo "  clean       rm -rf $(BUILD_DIR)"
 	@echo "variables: PYTHON=$(PYTHON) BUILD_DIR=$(BUILD_DIR) BUILD_TYPE=$(BUILD_TYPE) JOBS=$(JOBS)"
 	@echo "           MPICC=$(MPICC) MPICXX=$(MPICXX) CMAKE_ARGS=... OPTS_FILE=... RUN_OPTS=... NP=..."
@@ -95,6 +96,9 @@ bench: build
 
 bench-tess: build
 	$(PYTEST_ENV) $(PYTHON) tests/bench/bench_tess.py
+
+bench-2d: build
+	$(PYTEST_ENV) $(PYTHON) tests/bench/bench_noh2d.py --full $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -13,7 +13,9 @@ each, and prints one row per (N, method, build): the steps, the median solve wal
              (``SVPHFacePressure + SVPHForce + SVPHDensity + SVPHEnergy``, less the searches and the
              viscosity nested in them; the bin builds, which sit in the state update, are subtracted
              here too, a ~1 % effect),
-* ``visc``   the viscosity (``SVPHViscosity``),
+* ``visc``   the viscosity (``SVPHViscosity``; since the per-pair and per-face viscosity events were
+             dropped, for their cost, the viscosity is timed inside its loop and shows under ``face``,
+             and this column is ~0 except for older builds),
 * ``rest``   everything else (ghosts, smoothing, EOS, time step, integrator, ...),
 
 all read from the JSON report (``-svph_report_json``: ``wall_s``, ``particle_steps_per_s``,
