@@ -51,8 +51,9 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def run_once(exe, opts, method, nr, steps, extra, workdir):
-    """One run; returns its report dict. steps None: run to the options file's final time."""
+def run_once(exe, opts, method, nr, steps, extra, workdir, check=True):
+    """One run; returns its report dict. steps None: run to the options file's final time. check False:
+    a failed run returns {"error": its first PETSc error line, "elapsed_s": ...} instead of exiting."""
     report = pathlib.Path(workdir) / "report.json"
     if report.exists():
         report.unlink()
@@ -64,6 +65,9 @@ def run_once(exe, opts, method, nr, steps, extra, workdir):
     ru0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     proc = subprocess.run(args, capture_output=True, text=True, cwd=workdir, env=env)
     ru1, t1 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+    if (proc.returncode != 0 or not report.exists()) and not check:
+        err = [l for l in proc.stderr.splitlines() if "PETSC ERROR" in l and "---" not in l]
+        return {"error": err[1].split("ERROR: ", 1)[-1] if len(err) > 1 else f"rc {proc.returncode}", "elapsed_s": t1 - t0}
     if proc.returncode != 0 or not report.exists():
         sys.stderr.write(f"bench_noh2d: {' '.join(args)} failed (rc {proc.returncode})\n{proc.stdout}\n{proc.stderr}\n")
         raise SystemExit(1)
@@ -135,9 +139,9 @@ def main(argv=None):
                     sys.stderr.write(f"bench_noh2d: nr {nr} {m} {label}: {r['wall_s']:.3f} s\n")
             for (m, label), lst in full.items():
                 exe = dict(builds)[label]
-                r = run_once(exe, ROOT / "options" / "noh-cyl-2d-lattice.opts", m, 50, None, args.extra, work)
+                r = run_once(exe, ROOT / "options" / "noh-cyl-2d-lattice.opts", m, 50, None, args.extra, work, check=False)
                 lst.append(r)
-                sys.stderr.write(f"bench_noh2d: full 50x50 {m} {label}: {r['wall_s']:.3f} s\n")
+                sys.stderr.write(f"bench_noh2d: full 50x50 {m} {label}: {r.get('wall_s', r['elapsed_s']):.3f} s {r.get('error', '')}\n")
 
     rows = []
     out = {"scene": args.scene, "steps": args.steps, "repeat": args.repeat, "rows": rows, "full": []}
@@ -172,8 +176,14 @@ def main(argv=None):
         print(f"50 x 50 lattice to t = 0.6, median of {args.repeat} runs")
         print(f"{'method':<6} {'build':<{wl}} {'N':>6} {'steps':>5} {'wall s':>8} {'L1(rho)':>8}")
         for (m, label), rs in full.items():
-            f = {"method": m, "build": label, "n_particles": rs[-1]["n_particles"], "steps": rs[-1]["steps"],
-                 "wall_s": statistics.median(r["wall_s"] for r in rs), "rho_L1": rs[-1]["errors"]["rho"]["L1"]}
+            ok = [r for r in rs if "error" not in r]
+            if not ok:  # e.g. the final scoring's tessellation fails on a particle pushed through a wall
+                f = {"method": m, "build": label, "error": rs[-1]["error"], "elapsed_s": statistics.median(r["elapsed_s"] for r in rs)}
+                out["full"].append(f)
+                print(f"{m:<6} {label:<{wl}} failed after {f['elapsed_s']:.1f} s elapsed: {f['error']}")
+                continue
+            f = {"method": m, "build": label, "n_particles": ok[-1]["n_particles"], "steps": ok[-1]["steps"],
+                 "wall_s": statistics.median(r["wall_s"] for r in ok), "rho_L1": ok[-1]["errors"]["rho"]["L1"]}
             out["full"].append(f)
             print(f"{m:<6} {label:<{wl}} {f['n_particles']:>6} {f['steps']:>5} {f['wall_s']:>8.2f} {f['rho_L1']:>8.4f}")
     if args.json:
