@@ -14,28 +14,42 @@ typedef struct {
   SVPHIdealH     ih;
 } Method_SPH;
 
-static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
+/* particles i per batched pair search (one log event per batch, as the SVPH face loop) */
+#define SPH_PAIR_BATCH 64
+
+/* The pair loop: forces, rates and G of every pair, appended to svph->ia. Called with a literal dim
+   (and always inlined) so that the short loops and the kernel evaluations are unrolled; the
+   arithmetic is the same. */
+#if defined(__GNUC__)
+  #define SPH_ALWAYS_INLINE __attribute__((always_inline))
+#else
+  #define SPH_ALWAYS_INLINE
+#endif
+static inline SPH_ALWAYS_INLINE PetscErrorCode SPHPairs(const PetscInt dim, SVPH svph, const PetscBool visc, const PetscBool aniso)
 {
-  SVPHParticles     p   = svph->p;
-  const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
-  SVPHInteractions *ia  = &svph->ia;
-  const PetscBool   visc  = svph->visc->active;
-  const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
-  const PetscInt   *order;
+  SVPHParticles     p  = svph->p;
+  const PetscInt    nl = p->nlocal, dd = dim * dim;
+  SVPHInteractions *ia = &svph->ia;
+  const PetscInt   *order, *boff = NULL, *bidx = NULL;
+  PetscReal         bx[SPH_PAIR_BATCH * SVPH_MAX_DIM], br[SPH_PAIR_BATCH];
 
   PetscFunctionBeginUser;
-  PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
-  PetscCall(PetscArrayzero(svph->G, nl * dd));
-  PetscCall(PetscArrayzero(svph->rhodot, nl));
-  PetscCall(PetscArrayzero(svph->udot, nl));
-  PetscCall(PetscArrayzero(svph->qmax, nl));
-  ia->n = 0;
   /* i along the bin rows: successive searches are near each other and share their candidates */
   PetscCall(SVPHNeighborsLocalOrder(svph, &order));
   for (PetscInt ii = 0; ii < nl; ii++) {
     const PetscInt i = order[ii];
-    PetscInt       n, *idx;
-    PetscCall(SVPHNeighborsScatter(svph, &p->x[i * dim], svph->kernel->kappa * p->h[i], &n, &idx)); /* W_i or W_j can be nonzero */
+    PetscInt       n;
+    const PetscInt *idx;
+    if (ii % SPH_PAIR_BATCH == 0) { /* the scatter searches (W_i or W_j can be nonzero) of the next batch of i, one log event */
+      const PetscInt nb = PetscMin(SPH_PAIR_BATCH, nl - ii);
+      for (PetscInt b = 0; b < nb; b++) {
+        for (PetscInt d = 0; d < dim; d++) bx[b * dim + d] = p->x[order[ii + b] * dim + d];
+        br[b] = svph->kernel->kappa * p->h[order[ii + b]];
+      }
+      PetscCall(SVPHNeighborsBatch(svph, nb, bx, br, PETSC_TRUE, &boff, &bidx));
+    }
+    idx = &bidx[boff[ii % SPH_PAIR_BATCH]];
+    n   = boff[ii % SPH_PAIR_BATCH + 1] - boff[ii % SPH_PAIR_BATCH];
     PetscCall(SVPHInteractionsReserve(ia, dim, ia->n + n));
     for (PetscInt k = 0; k < n; k++) {
       const PetscInt j = idx[k], q = SVPHPartner(p, j);
@@ -49,20 +63,16 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
       Wi = SVPHKernelAt(svph->kernel, dim, &p->H[i * dd], xij, gi);
       Wj = SVPHKernelAt(svph->kernel, dim, &p->H[j * dd], xij, gj);
       if (Wi == 0.0 && Wj == 0.0) continue;
-      if (visc) {
-        PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
-        if (SVPHDot(dim, xij, vij) < 0.0) {
-          PetscReal hi = p->h[i], hj = p->h[j];
-          if (aniso) { /* ASPH: each particle's smoothing scale along the pair, |x_ij| / |H x_ij| */
-            PetscReal e[SVPH_MAX_DIM], r = PetscSqrtReal(SVPHDot(dim, xij, xij));
-            SVPHMatVec(dim, &p->H[i * dd], xij, e);
-            hi = r / PetscSqrtReal(SVPHDot(dim, e, e));
-            SVPHMatVec(dim, &p->H[j * dd], xij, e);
-            hj = r / PetscSqrtReal(SVPHDot(dim, e, e));
-          }
-          svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], hi, hj, p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
+      if (visc && SVPHDot(dim, xij, vij) < 0.0) {
+        PetscReal hi = p->h[i], hj = p->h[j];
+        if (aniso) { /* ASPH: each particle's smoothing scale along the pair, |x_ij| / |H x_ij| */
+          PetscReal e[SVPH_MAX_DIM], r = PetscSqrtReal(SVPHDot(dim, xij, xij));
+          SVPHMatVec(dim, &p->H[i * dd], xij, e);
+          hi = r / PetscSqrtReal(SVPHDot(dim, e, e));
+          SVPHMatVec(dim, &p->H[j * dd], xij, e);
+          hj = r / PetscSqrtReal(SVPHDot(dim, e, e));
         }
-        PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+        svph->visc->ops.pair(svph->visc, dim, xij, vij, &p->H[i * dd], &p->H[j * dd], hi, hj, p->cs[i], p->cs[j], p->rho[i], p->rho[j], &Pii, &Pij);
       }
       {
         const PetscReal ai = p->P[i] / (p->rho[i] * p->rho[i]), aj = p->P[j] / (p->rho[j] * p->rho[j]);
@@ -88,6 +98,33 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
       }
     }
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
+{
+  SVPHParticles     p   = svph->p;
+  const PetscInt    dim = svph->dim, nl = p->nlocal, dd = dim * dim;
+  SVPHInteractions *ia  = &svph->ia;
+  const PetscBool   visc  = svph->visc->active;
+  const PetscBool   aniso = ((Method_SPH *)svph->method->data)->tensor;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
+  /* the pair viscosity is timed inside SVPH_Force: an event per pair cost ~20 % of the loop; SVPH_Viscosity
+     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
+  if (visc) {
+    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+  }
+  PetscCall(PetscArrayzero(svph->G, nl * dd));
+  PetscCall(PetscArrayzero(svph->rhodot, nl));
+  PetscCall(PetscArrayzero(svph->udot, nl));
+  PetscCall(PetscArrayzero(svph->qmax, nl));
+  ia->n = 0;
+  if (dim == 1) PetscCall(SPHPairs(1, svph, visc, aniso));
+  else if (dim == 2) PetscCall(SPHPairs(2, svph, visc, aniso));
+  else PetscCall(SPHPairs(3, svph, visc, aniso));
   PetscCall(SVPHAccelerationsFromInteractions(svph));
   for (PetscInt i = 0; i < nl; i++)
     for (PetscInt d = 0; d < dim; d++) svph->xdot[i * dim + d] = p->v[i * dim + d];

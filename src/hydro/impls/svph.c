@@ -153,6 +153,12 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   PetscCall(PetscArrayzero(s->sumAdv, nl * dim));
   ia->n = 0;
   FaceStencilReset(s);
+  /* the face viscosity is timed inside SVPH_FacePressure (an event per face cost real time); SVPH_Viscosity
+     is logged once (zero length) per evaluation that computes it, so its count still says it ran */
+  if (visc) {
+    PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
+  }
   PetscCall(PetscLogEventBegin(SVPH_FacePressure, 0, 0, 0, 0));
   for (PetscInt f = 0; f < t->nface; f++) {
     const PetscInt   a = t->fa[f], b = t->fb[f], o = b >= 0 ? b : a, q = SVPHPartner(p, b);
@@ -172,7 +178,6 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
       if (svph->face_pressure_bound) Pf = PetscMin(PetscMax(Pf, PetscMin(p->P[a], p->P[o])), PetscMax(p->P[a], p->P[o]));
       if (visc) {
         SVPHFaceState fs;
-        PetscCall(PetscLogEventBegin(SVPH_Viscosity, 0, 0, 0, 0));
         fs.dim    = dim;
         fs.kernel = svph->kernel;
         fs.xf     = xf;
@@ -196,7 +201,6 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
           fs.hf = 0.5 * (p->h[a] + p->h[o]);
           qf    = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
         }
-        PetscCall(PetscLogEventEnd(SVPH_Viscosity, 0, 0, 0, 0));
       }
     }
     /* the face force on a; b (or its periodic source) gets -F (5.1) */
@@ -308,16 +312,20 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
       PetscInt         n, *idx, side[2] = {a, q};
+      PetscReal        Mf = 0.0, Vf = 0.0;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
-        PetscReal      Mf = 0.0, Vf = 0.0, g, r[SVPH_MAX_DIM];
+        PetscReal      g, r[SVPH_MAX_DIM];
         if (i < 0) continue;
-        for (PetscInt k = 0; k < n; k++) {
-          const PetscInt j = idx[k];
-          if (p->mat[j] != p->mat[i]) continue;
-          Mf += s->w[k] * p->m[j] / p->vol[j]; /* w = V_j W_fj */
-          Vf += s->w[k];
+        if (sd == 0 || p->mat[i] != p->mat[a]) { /* the partner of the same material has the same sums */
+          Mf = Vf = 0.0;
+          for (PetscInt k = 0; k < n; k++) {
+            const PetscInt j = idx[k];
+            if (p->mat[j] != p->mat[i]) continue;
+            Mf += s->w[k] * p->m[j] / p->vol[j]; /* w = V_j W_fj */
+            Vf += s->w[k];
+          }
         }
         /* the distance from the particle (for a periodic partner: from its image across the face) */
         for (PetscInt d = 0; d < dim; d++) r[d] = xf[d] - (sd == 0 || t->fb[f] < nl ? p->x[i * dim + d] : p->x[t->fb[f] * dim + d]);
