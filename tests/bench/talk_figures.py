@@ -1,0 +1,375 @@
+#!/usr/bin/python3
+"""The talk's 2D figures and the relaxation experiment, from runs of the ``svph`` executable.
+
+Figures (PNGs written to ``--docs``, default ``docs/``):
+
+* ``noh-cyl-maps.png``    cylindrical Noh (50 x 50, t = 0.6) density maps: the Voronoi cells filled by rho,
+                          rows paved / lattice, columns SVPH scalar (MG) / SVPH tensor / SPH (MG).
+* ``noh-cyl-radial.png``  the same runs as rho(r) scatter plots against the exact Noh solution
+                          (rho = 16 for r < t/3, 1 + t/r outside, gamma 5/3); report numbers in the titles.
+* ``noh-cyl-relax.png``   the relaxation experiment: lattice SVPH (scalar MG viscosity) with centroidal
+                          relaxation -svph_fcentroidal 0.005 vs 0, the cells near the origin coloured by the
+                          cell irregularity |c - x| / sqrt(V) (c the cell centroid, x its generator, V its area).
+* ``triple-point.png``    hook: the triple point (options/triple-point-2d.opts, SPH and SVPH at t = 3.5 and 7,
+                          density and material); skipped with a message while that scene is missing.
+
+Every run is cached in ``--out`` (the JSON report, the particle CSV and the final Voronoi VTU), so a second
+call only redraws; ``--force`` reruns. At most ``--jobs`` (default 2) runs at a time. A table of all the
+numbers is printed at the end (and written as ``--out``/numbers.json).
+
+    SVPH_BUILD_DIR=b /usr/bin/python3 tests/bench/talk_figures.py --out /tmp/talk2d [--only noh relax triple]
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import meshio  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+T_NOH, GAMMA = 0.6, 5.0 / 3.0
+
+
+# ----------------------------------------------------------------------------------------------- runs
+class Run:
+    """One svph run: options file + extra options, cached under out/name."""
+
+    def __init__(self, name, opts, extra=(), label=None):
+        self.name, self.opts, self.extra, self.label = name, opts, list(extra), label or name
+
+    def files(self, out):
+        d = pathlib.Path(out) / self.name
+        return d, d / "report.json", d / "particles.csv", d / "cells"
+
+    def done(self, out):
+        d, rep, csv, _ = self.files(out)
+        return rep.exists() and csv.exists() and self.final_vtu(out) is not None
+
+    def final_vtu(self, out):
+        d = self.files(out)[0]
+        v = sorted(d.glob("cells_*.vtu"))
+        return v[-1] if v else None
+
+    def execute(self, exe, out, force=False):
+        d, rep, csv, prefix = self.files(out)
+        if self.done(out) and not force:
+            return f"{self.name}: cached"
+        d.mkdir(parents=True, exist_ok=True)
+        for f in d.glob("cells_*.vtu"):
+            f.unlink()
+        args = [str(exe), "-options_file", str(ROOT / "options" / self.opts), *map(str, self.extra),
+                "-svph_report_json", str(rep), "-svph_particles_view", f"ascii:{csv}:ascii_csv",
+                "-svph_voronoi_vtu", str(prefix), "-options_left", "0"]
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+        t0 = time.time()
+        proc = subprocess.run(args, capture_output=True, text=True, cwd=d, env=env)
+        (d / "log.txt").write_text(" ".join(args) + "\n" + proc.stdout + "\n" + proc.stderr)
+        if proc.returncode != 0 or not rep.exists():
+            return f"{self.name}: FAILED (rc {proc.returncode}), see {d / 'log.txt'}"
+        return f"{self.name}: ran in {time.time() - t0:.0f} s"
+
+    # results
+    def report(self, out):
+        return json.loads(self.files(out)[1].read_text())
+
+    def particles(self, out):
+        return np.atleast_1d(np.genfromtxt(self.files(out)[2], delimiter=",", names=True))
+
+    def cells(self, out):
+        """(polygons list, cell data dict) of the final VTU (the cells in file order)."""
+        m = meshio.read(self.final_vtu(out))
+        polys = []
+        for block in m.cells:
+            polys.extend(m.points[np.asarray(c), :2] for c in block.data)
+        data = {k: np.concatenate(v) for k, v in m.cell_data.items()}
+        return polys, data
+
+
+def run_all(runs, exe, out, jobs, force):
+    todo = [r for r in runs if force or not r.done(out)]
+    for r in runs:
+        if r not in todo:
+            print(f"  {r.name}: cached", flush=True)
+    if not todo:
+        return
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as ex:
+        for msg in ex.map(lambda r: r.execute(exe, out, force), todo):
+            print("  " + msg, flush=True)
+
+
+# ------------------------------------------------------------------------------------------ geometry
+def polygon_area_centroid(p):
+    x, y = p[:, 0], p[:, 1]
+    xs, ys = np.roll(x, -1), np.roll(y, -1)
+    cr = x * ys - xs * y
+    a = 0.5 * cr.sum()
+    if abs(a) < 1e-300:
+        return 0.0, p.mean(axis=0)
+    return abs(a), np.array([((x + xs) * cr).sum(), ((y + ys) * cr).sum()]) / (6.0 * a)
+
+
+def irregularity(polys, gen):
+    """Per cell |centroid - generator| / sqrt(area)."""
+    out = np.empty(len(polys))
+    for k, p in enumerate(polys):
+        a, c = polygon_area_centroid(p)
+        out[k] = np.linalg.norm(c - gen[k]) / np.sqrt(a) if a > 0 else np.nan
+    return out
+
+
+def noh_exact(r, t=T_NOH):
+    return np.where(r < t / 3.0, ((GAMMA + 1) / (GAMMA - 1)) ** 2, 1.0 + t / np.maximum(r, 1e-12))
+
+
+def numbers(run, out):
+    rep = run.report(out)
+    g = rep.get("diagnostics", {})
+    row = {"run": run.name, "n": rep.get("n_particles"), "wall_s": rep.get("wall_s"),
+           "shock_radius": g.get("shock_radius"), "plateau_mean": g.get("plateau_mean"),
+           "plateau_std_over_mean": g.get("plateau_std_over_mean"),
+           "sector_spread": g.get("shock_radius_sector_spread"),
+           "L1_rho": rep.get("errors", {}).get("rho", {}).get("L1")}
+    return row
+
+
+def fmt(v, f="{:.4g}"):
+    return "-" if v is None else (f.format(v) if isinstance(v, float) else str(v))
+
+
+def savefig(fig, path, dpi):
+    fig.savefig(path, dpi=dpi, pil_kwargs={"optimize": True})
+    plt.close(fig)
+    print(f"  wrote {path} ({path.stat().st_size / 1024:.0f} kB)")
+
+
+def draw_cells(ax, polys, value, cmap, norm, lw=0.15, edge="k"):
+    pc = PolyCollection(polys, array=value, cmap=cmap, norm=norm, edgecolors=edge, linewidths=lw)
+    ax.add_collection(pc)
+    return pc
+
+
+# ----------------------------------------------------------------------------------------------- Noh
+NOH_GRID = [  # (row label, options file), (column label, extra options)
+    [("paved", "noh-cyl-2d-paved.opts"), ("lattice", "noh-cyl-2d-lattice.opts")],
+    [("SVPH scalar", ["-svph_visc_type", "mg"]), ("SVPH tensor", ["-svph_visc_type", "tensor"]),
+     ("SPH", ["-svph_method_type", "sph"])],
+]
+
+
+def noh_runs():
+    runs = {}
+    for seed, opts in NOH_GRID[0]:
+        for col, extra in NOH_GRID[1]:
+            name = f"noh-{seed}-{col.lower().replace(' ', '-')}"
+            runs[(seed, col)] = Run(name, opts, extra, f"{col}, {seed}")
+    return runs
+
+
+def noh_figures(runs, out, docs, dpi):
+    rows, cols = [s for s, _ in NOH_GRID[0]], [c for c, _ in NOH_GRID[1]]
+    table = []
+    # maps
+    fig, axs = plt.subplots(len(rows), len(cols), figsize=(7.2, 5.0), layout="constrained", squeeze=False)
+    norm = plt.Normalize(0.0, 18.0)
+    for i, seed in enumerate(rows):
+        for j, col in enumerate(cols):
+            ax, r = axs[i, j], runs[(seed, col)]
+            if not r.done(out):
+                ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
+                continue
+            polys, data = r.cells(out)
+            pc = draw_cells(ax, polys, data["density"], "viridis", norm, lw=0.08)
+            n = numbers(r, out)
+            ax.set_xlim(0, 0.42); ax.set_ylim(0, 0.42); ax.set_aspect("equal")
+            ax.set_title(f"{r.label}\nr_s {fmt(n['shock_radius'])}, spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=7)
+            ax.tick_params(labelsize=6)
+            th = np.linspace(0, np.pi / 2, 60)
+            ax.plot(0.2 * np.cos(th), 0.2 * np.sin(th), "w--", lw=0.5)
+    fig.colorbar(pc, ax=axs, shrink=0.8, label="density")
+    fig.suptitle(f"Cylindrical Noh, 50 x 50, t = {T_NOH}: Voronoi cells filled by rho (dashed: exact r_s = 0.2)", fontsize=8)
+    savefig(fig, docs / "noh-cyl-maps.png", dpi)
+    # radial
+    fig, axs = plt.subplots(len(rows), len(cols), figsize=(7.2, 4.6), layout="constrained", squeeze=False, sharex=True, sharey=True)
+    rr = np.linspace(1e-3, 0.42, 400)
+    for i, seed in enumerate(rows):
+        for j, col in enumerate(cols):
+            ax, r = axs[i, j], runs[(seed, col)]
+            if not r.done(out):
+                ax.set_title(f"{r.label}: missing", fontsize=7)
+                continue
+            p = r.particles(out)
+            rad = np.hypot(p["x"], p["y"])
+            ax.plot(rad, p["rho"], ".", ms=1.2, mew=0, color="C0", alpha=0.6)
+            ax.plot(rr, noh_exact(rr), "k-", lw=0.8)
+            n = numbers(r, out)
+            table.append(n)
+            ax.set_title(f"{r.label}: plateau {fmt(n['plateau_mean'], '{:.3g}')} ({fmt(n['plateau_std_over_mean'], '{:.2g}')}),\n"
+                         f"L1 {fmt(n['L1_rho'], '{:.3g}')}, r_s {fmt(n['shock_radius'], '{:.4f}')}", fontsize=7)
+            ax.set_xlim(0, 0.42); ax.set_ylim(0, 20)
+            ax.tick_params(labelsize=6)
+            if i == len(rows) - 1:
+                ax.set_xlabel("r", fontsize=7)
+            if j == 0:
+                ax.set_ylabel("rho", fontsize=7)
+    fig.suptitle(f"Cylindrical Noh, 50 x 50, t = {T_NOH}: rho(r) of every particle, exact solution (black)", fontsize=8)
+    savefig(fig, docs / "noh-cyl-radial.png", dpi)
+    return table
+
+
+# ---------------------------------------------------------------------------------------- relaxation
+RELAX_F = 0.005
+
+
+def relax_runs():
+    """f_c = 0 is the file default: the same run as the Noh grid's lattice SVPH scalar (shared cache)."""
+    return {0.0: Run("noh-lattice-svph-scalar", "noh-cyl-2d-lattice.opts", ["-svph_visc_type", "mg"], "lattice SVPH, f_c = 0"),
+            RELAX_F: Run(f"relax-lattice-svph-fc{RELAX_F:g}", "noh-cyl-2d-lattice.opts", ["-svph_fcentroidal", RELAX_F],
+                         f"lattice SVPH, f_c = {RELAX_F:g}")}
+
+
+def regularity(run, out, rs=0.2):
+    """Cell irregularity |c - x| / sqrt(V): mean over all cells, inside r_s (post-shock) and outside."""
+    polys, data = run.cells(out)
+    gen = data["position"][:, :2]
+    irr = irregularity(polys, gen)
+    rad = np.hypot(gen[:, 0], gen[:, 1])
+    inner = rad < rs
+    return polys, gen, irr, {"irr_mean": float(np.nanmean(irr)), "irr_inner": float(np.nanmean(irr[inner])),
+                             "irr_outer": float(np.nanmean(irr[~inner])), "irr_max": float(np.nanmax(irr))}
+
+
+def relax_figure(runs, out, docs, dpi):
+    fs = sorted(runs)
+    fig, axs = plt.subplots(1, len(fs), figsize=(7.2, 3.8), layout="constrained", squeeze=False)
+    norm = plt.Normalize(0.0, 0.25)
+    table = []
+    for j, f in enumerate(fs):
+        ax, r = axs[0, j], runs[f]
+        if not r.done(out):
+            ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
+            continue
+        polys, gen, irr, reg = regularity(r, out)
+        n = numbers(r, out); n.update(reg); table.append(n)
+        pc = draw_cells(ax, polys, irr, "magma_r", norm, lw=0.25)
+        ax.plot(gen[:, 0], gen[:, 1], "o", ms=0.8, mew=0, color="k")
+        ax.set_xlim(0, 0.3); ax.set_ylim(0, 0.3); ax.set_aspect("equal")
+        th = np.linspace(0, np.pi / 2, 60)
+        ax.plot(0.2 * np.cos(th), 0.2 * np.sin(th), "c--", lw=0.6)
+        ax.set_title(f"{r.label}: |c-x|/sqrt(V) mean {reg['irr_mean']:.3f} (r<r_s {reg['irr_inner']:.3f})\n"
+                     f"r_s {fmt(n['shock_radius'], '{:.4f}')}, plateau {fmt(n['plateau_mean'], '{:.3g}')} "
+                     f"({fmt(n['plateau_std_over_mean'], '{:.2g}')}), spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.colorbar(pc, ax=axs, shrink=0.8, label="|centroid - generator| / sqrt(V)")
+    fig.suptitle(f"Centroidal relaxation, lattice Noh SVPH (scalar MG), t = {T_NOH}: cells near the origin (dashed: r = 0.2)", fontsize=8)
+    savefig(fig, docs / "noh-cyl-relax.png", dpi)
+    return table
+
+
+# -------------------------------------------------------------------------------------- triple point
+TRIPLE_OPTS = "triple-point-2d.opts"
+TRIPLE_TIMES = (3.5, 7.0)
+TRIPLE_METHODS = ("sph", "svph")
+
+
+def triple_runs():
+    return {(m, t): Run(f"triple-{m}-t{t:g}", TRIPLE_OPTS, ["-svph_problem_type", "triplepoint", "-svph_method_type", m, "-ts_max_time", t],
+                        f"{m.upper()}, t = {t:g}") for m in TRIPLE_METHODS for t in TRIPLE_TIMES}
+
+
+def triple_available():
+    return (ROOT / "options" / TRIPLE_OPTS).exists()
+
+
+def triple_figure(runs, out, docs, dpi):
+    """Density (log) and material maps: rows SPH / SVPH, columns t = 3.5 rho, t = 3.5 material, t = 7 rho, t = 7 material."""
+    fig, axs = plt.subplots(len(TRIPLE_METHODS), 2 * len(TRIPLE_TIMES), figsize=(9.0, 2.8), layout="constrained", squeeze=False)
+    table = []
+    for i, m in enumerate(TRIPLE_METHODS):
+        for k, t in enumerate(TRIPLE_TIMES):
+            r = runs[(m, t)]
+            a_rho, a_mat = axs[i, 2 * k], axs[i, 2 * k + 1]
+            if not r.done(out):
+                for a in (a_rho, a_mat):
+                    a.set_axis_off(); a.set_title(f"{r.label}: missing", fontsize=6)
+                continue
+            polys, data = r.cells(out)
+            table.append(numbers(r, out))
+            rho = data["density"]
+            pr = draw_cells(a_rho, polys, np.log10(rho), "viridis", plt.Normalize(np.log10(rho.min()), np.log10(rho.max())), lw=0)
+            mat = data.get("material", np.zeros(len(polys)))
+            pm = draw_cells(a_mat, polys, mat.astype(float), "Set1", plt.Normalize(0, 8), lw=0)
+            for a, what in ((a_rho, "log10 rho"), (a_mat, "material")):
+                lo = np.min([p.min(axis=0) for p in polys], axis=0); hi = np.max([p.max(axis=0) for p in polys], axis=0)
+                a.set_xlim(lo[0], hi[0]); a.set_ylim(lo[1], hi[1]); a.set_aspect("equal")
+                a.set_title(f"{r.label}: {what}", fontsize=6); a.tick_params(labelsize=5)
+    fig.suptitle("Triple point (SPH top, SVPH bottom)", fontsize=8)
+    savefig(fig, docs / "triple-point.png", dpi)
+    return table
+
+
+# ---------------------------------------------------------------------------------------------- main
+def print_table(rows):
+    keys = ["run", "n", "wall_s", "shock_radius", "plateau_mean", "plateau_std_over_mean", "sector_spread", "L1_rho",
+            "irr_mean", "irr_inner", "irr_outer"]
+    keys = [k for k in keys if any(k in r for r in rows)]
+    w = [max(len(k), *(len(fmt(r.get(k))) for r in rows)) for k in keys]
+    print("  ".join(k.ljust(n) for k, n in zip(keys, w)))
+    for r in rows:
+        print("  ".join(fmt(r.get(k)).ljust(n) for k, n in zip(keys, w)))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", required=True, help="work directory for the runs (cached)")
+    ap.add_argument("--docs", default=str(ROOT / "docs"), help="where the PNGs go (default docs/)")
+    ap.add_argument("--build-dir", default=os.environ.get("SVPH_BUILD_DIR", str(ROOT / "b")))
+    ap.add_argument("--only", nargs="*", default=["noh", "relax", "triple"], choices=["noh", "relax", "triple"])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--dpi", type=int, default=110)
+    ap.add_argument("--force", action="store_true", help="rerun even if cached")
+    ap.add_argument("--no-run", action="store_true", help="only draw from what is cached")
+    args = ap.parse_args(argv)
+    exe = pathlib.Path(args.build_dir) / "svph"
+    out, docs = pathlib.Path(args.out), pathlib.Path(args.docs)
+    out.mkdir(parents=True, exist_ok=True); docs.mkdir(parents=True, exist_ok=True)
+
+    plan = {}
+    if "noh" in args.only:
+        plan["noh"] = noh_runs()
+    if "relax" in args.only:
+        plan["relax"] = relax_runs()
+    if "triple" in args.only:
+        if triple_available():
+            plan["triple"] = triple_runs()
+        else:
+            print(f"talk_figures: options/{TRIPLE_OPTS} is missing: the triple point figure is skipped")
+    if not args.no_run:
+        allruns = list({r.name: r for d in plan.values() for r in d.values()}.values())
+        print(f"talk_figures: {len(allruns)} runs in {out} (exe {exe})")
+        run_all(allruns, exe, out, args.jobs, args.force)
+
+    table = []
+    if "noh" in plan:
+        table += noh_figures(plan["noh"], out, docs, args.dpi)
+    if "relax" in plan:
+        table += relax_figure(plan["relax"], out, docs, args.dpi)
+    if "triple" in plan:
+        table += triple_figure(plan["triple"], out, docs, args.dpi)
+    print()
+    print_table(table)
+    (out / "numbers.json").write_text(json.dumps(table, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
