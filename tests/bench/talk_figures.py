@@ -146,9 +146,16 @@ def fmt(v, f="{:.4g}"):
     return "-" if v is None else (f.format(v) if isinstance(v, float) else str(v))
 
 
-def savefig(fig, path, dpi):
-    fig.savefig(path, dpi=dpi, pil_kwargs={"optimize": True})
+def savefig(fig, path, dpi, colors=256):
+    """PNG through a 256-colour palette (the cell maps are 3-4 times smaller than as RGBA)."""
+    import io
+
+    from PIL import Image
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="png")
     plt.close(fig)
+    buf.seek(0)
+    Image.open(buf).convert("RGB").quantize(colors=colors, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
     print(f"  wrote {path} ({path.stat().st_size / 1024:.0f} kB)")
 
 
@@ -188,19 +195,20 @@ def noh_figures(runs, out, docs, dpi):
                 ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
                 continue
             polys, data = r.cells(out)
-            pc = draw_cells(ax, polys, data["density"], "viridis", norm, lw=0.08)
+            pc = draw_cells(ax, polys, data["density"], "viridis", norm, lw=0)
             n = numbers(r, out)
             ax.set_xlim(0, 0.42); ax.set_ylim(0, 0.42); ax.set_aspect("equal")
             ax.set_title(f"{r.label}\nr_s {fmt(n['shock_radius'])}, spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=7)
             ax.tick_params(labelsize=6)
             th = np.linspace(0, np.pi / 2, 60)
             ax.plot(0.2 * np.cos(th), 0.2 * np.sin(th), "w--", lw=0.5)
-    fig.colorbar(pc, ax=axs, shrink=0.8, label="density")
+    cb = fig.colorbar(pc, ax=axs, shrink=0.6)
+    cb.set_label("density", fontsize=7); cb.ax.tick_params(labelsize=6)
     fig.suptitle(f"Cylindrical Noh, 50 x 50, t = {T_NOH}: Voronoi cells filled by rho (dashed: exact r_s = 0.2)", fontsize=8)
     savefig(fig, docs / "noh-cyl-maps.png", dpi)
     # radial
-    fig, axs = plt.subplots(len(rows), len(cols), figsize=(7.2, 4.6), layout="constrained", squeeze=False, sharex=True, sharey=True)
-    rr = np.linspace(1e-3, 0.42, 400)
+    fig, axs = plt.subplots(len(rows), len(cols), figsize=(7.6, 4.6), layout="constrained", squeeze=False, sharex=True, sharey=True)
+    rr, sc = np.linspace(1e-3, 0.42, 400), None
     for i, seed in enumerate(rows):
         for j, col in enumerate(cols):
             ax, r = axs[i, j], runs[(seed, col)]
@@ -209,9 +217,12 @@ def noh_figures(runs, out, docs, dpi):
                 continue
             p = r.particles(out)
             rad = np.hypot(p["x"], p["y"])
-            ax.plot(rad, p["rho"], ".", ms=1.2, mew=0, color="C0", alpha=0.6)
+            o = np.random.default_rng(0).permutation(len(rad))  # no angle drawn on top of the others
+            sc = ax.scatter(rad[o], p["rho"][o], s=1.5, c=np.degrees(np.arctan2(p["y"], p["x"]))[o], cmap="coolwarm", vmin=0, vmax=90,
+                            linewidths=0, alpha=0.7)
             ax.plot(rr, noh_exact(rr), "k-", lw=0.8)
             n = numbers(r, out)
+            n.update(regularity(r, out)[3])
             table.append(n)
             ax.set_title(f"{r.label}: plateau {fmt(n['plateau_mean'], '{:.3g}')} ({fmt(n['plateau_std_over_mean'], '{:.2g}')}),\n"
                          f"L1 {fmt(n['L1_rho'], '{:.3g}')}, r_s {fmt(n['shock_radius'], '{:.4f}')}", fontsize=7)
@@ -221,20 +232,30 @@ def noh_figures(runs, out, docs, dpi):
                 ax.set_xlabel("r", fontsize=7)
             if j == 0:
                 ax.set_ylabel("rho", fontsize=7)
-    fig.suptitle(f"Cylindrical Noh, 50 x 50, t = {T_NOH}: rho(r) of every particle, exact solution (black)", fontsize=8)
+    if sc is not None:
+        cb = fig.colorbar(sc, ax=axs, shrink=0.6)
+        cb.set_label("polar angle (deg)", fontsize=7); cb.ax.tick_params(labelsize=6)
+    fig.suptitle(f"Cylindrical Noh, 50 x 50, t = {T_NOH}: rho(r) of every particle (coloured by angle), exact solution (black)", fontsize=8)
     savefig(fig, docs / "noh-cyl-radial.png", dpi)
     return table
 
 
 # ---------------------------------------------------------------------------------------- relaxation
-RELAX_F = 0.005
+RELAX_F = 0.005           # the talk's value
+RELAX_FS = (0.0, RELAX_F, 0.05)  # and a 10x stronger one, to see the trend
 
 
 def relax_runs():
-    """f_c = 0 is the file default: the same run as the Noh grid's lattice SVPH scalar (shared cache)."""
-    return {0.0: Run("noh-lattice-svph-scalar", "noh-cyl-2d-lattice.opts", ["-svph_visc_type", "mg"], "lattice SVPH, f_c = 0"),
-            RELAX_F: Run(f"relax-lattice-svph-fc{RELAX_F:g}", "noh-cyl-2d-lattice.opts", ["-svph_fcentroidal", RELAX_F],
-                         f"lattice SVPH, f_c = {RELAX_F:g}")}
+    """Lattice SVPH, scalar (MG) and tensor viscosity, f_c = 0 and RELAX_F. f_c = 0 is the file default: the same
+    runs as the Noh grid's lattice SVPH scalar / tensor (shared cache)."""
+    runs = {}
+    for visc, vname in (("mg", "scalar"), ("tensor", "tensor")):
+        runs[(vname, 0.0)] = Run(f"noh-lattice-svph-{vname}", "noh-cyl-2d-lattice.opts", ["-svph_visc_type", visc],
+                                 f"SVPH {vname}, lattice, f_c = 0")
+        for f in RELAX_FS[1:]:
+            runs[(vname, f)] = Run(f"relax-lattice-svph-{vname}-fc{f:g}", "noh-cyl-2d-lattice.opts",
+                                   ["-svph_visc_type", visc, "-svph_fcentroidal", f], f"SVPH {vname}, lattice, f_c = {f:g}")
+    return runs
 
 
 def regularity(run, out, rs=0.2):
@@ -249,29 +270,33 @@ def regularity(run, out, rs=0.2):
 
 
 def relax_figure(runs, out, docs, dpi):
-    fs = sorted(runs)
-    fig, axs = plt.subplots(1, len(fs), figsize=(7.2, 3.8), layout="constrained", squeeze=False)
+    viscs = sorted({v for v, _ in runs}, key=lambda v: v != "scalar")
+    fs = sorted({f for _, f in runs})
+    fig, axs = plt.subplots(len(viscs), len(fs), figsize=(2.55 * len(fs) + 0.6, 2.75 * len(viscs) + 0.3), layout="constrained", squeeze=False)
     norm = plt.Normalize(0.0, 0.25)
-    table = []
-    for j, f in enumerate(fs):
-        ax, r = axs[0, j], runs[f]
-        if not r.done(out):
-            ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
-            continue
-        polys, gen, irr, reg = regularity(r, out)
-        n = numbers(r, out); n.update(reg); table.append(n)
-        pc = draw_cells(ax, polys, irr, "magma_r", norm, lw=0.25)
-        ax.plot(gen[:, 0], gen[:, 1], "o", ms=0.8, mew=0, color="k")
-        ax.set_xlim(0, 0.3); ax.set_ylim(0, 0.3); ax.set_aspect("equal")
-        th = np.linspace(0, np.pi / 2, 60)
-        ax.plot(0.2 * np.cos(th), 0.2 * np.sin(th), "c--", lw=0.6)
-        ax.set_title(f"{r.label}: |c-x|/sqrt(V) mean {reg['irr_mean']:.3f} (r<r_s {reg['irr_inner']:.3f})\n"
-                     f"r_s {fmt(n['shock_radius'], '{:.4f}')}, plateau {fmt(n['plateau_mean'], '{:.3g}')} "
-                     f"({fmt(n['plateau_std_over_mean'], '{:.2g}')}), spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=7)
-        ax.tick_params(labelsize=6)
-    fig.colorbar(pc, ax=axs, shrink=0.8, label="|centroid - generator| / sqrt(V)")
-    fig.suptitle(f"Centroidal relaxation, lattice Noh SVPH (scalar MG), t = {T_NOH}: cells near the origin (dashed: r = 0.2)", fontsize=8)
-    savefig(fig, docs / "noh-cyl-relax.png", dpi)
+    table, pc = [], None
+    for i, v in enumerate(viscs):
+        for j, f in enumerate(fs):
+            ax, r = axs[i, j], runs[(v, f)]
+            if not r.done(out):
+                ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
+                continue
+            polys, gen, irr, reg = regularity(r, out)
+            n = numbers(r, out); n["run"] = r.name if f else r.name + " (f_c 0)"; n.update(reg); table.append(n)
+            pc = draw_cells(ax, polys, irr, "magma_r", norm, lw=0.2)
+            ax.plot(gen[:, 0], gen[:, 1], "o", ms=0.6, mew=0, color="k")
+            ax.set_xlim(0, 0.3); ax.set_ylim(0, 0.3); ax.set_aspect("equal")
+            th = np.linspace(0, np.pi / 2, 60)
+            ax.plot(0.2 * np.cos(th), 0.2 * np.sin(th), "c--", lw=0.6)
+            ax.set_title(f"{r.label}\n|c-x|/sqrt(V) {reg['irr_mean']:.4f} (r<r_s {reg['irr_inner']:.4f})\n"
+                         f"r_s {fmt(n['shock_radius'], '{:.4f}')}, plateau {fmt(n['plateau_mean'], '{:.3g}')} "
+                         f"({fmt(n['plateau_std_over_mean'], '{:.2g}')}), spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=6)
+            ax.tick_params(labelsize=6)
+    if pc is not None:
+        cb = fig.colorbar(pc, ax=axs, shrink=0.6)
+        cb.set_label("|centroid - generator| / sqrt(V)", fontsize=7); cb.ax.tick_params(labelsize=6)
+    fig.suptitle(f"Centroidal relaxation, lattice Noh SVPH, t = {T_NOH}: cells near the origin (dashed: r = 0.2)", fontsize=8)
+    savefig(fig, docs / "noh-cyl-relax.png", 0.9 * dpi, colors=64)
     return table
 
 
