@@ -259,13 +259,20 @@ def relax_runs():
 
 
 def regularity(run, out, rs=0.2):
-    """Cell irregularity |c - x| / sqrt(V): mean over all cells, inside r_s (post-shock) and outside."""
+    """Cell irregularity |c - x| / sqrt(V): mean over all cells, inside r_s (post-shock) and outside, and the
+    mean over the initial cells (irr0: the seeding's own, e.g. ring segments' centroids lie outside their
+    generators)."""
+    first = sorted(run.files(out)[0].glob("cells_*.vtu"))[0]
+    m0 = meshio.read(first)
+    p0 = [m0.points[np.asarray(c), :2] for b in m0.cells for c in b.data]
+    g0 = np.concatenate(m0.cell_data["position"])[:, :2]
+    irr0 = float(np.nanmean(irregularity(p0, g0)))
     polys, data = run.cells(out)
     gen = data["position"][:, :2]
     irr = irregularity(polys, gen)
     rad = np.hypot(gen[:, 0], gen[:, 1])
     inner = rad < rs
-    return polys, gen, irr, {"irr_mean": float(np.nanmean(irr)), "irr_inner": float(np.nanmean(irr[inner])),
+    return polys, gen, irr, {"irr0": irr0, "irr_mean": float(np.nanmean(irr)), "irr_inner": float(np.nanmean(irr[inner])),
                              "irr_outer": float(np.nanmean(irr[~inner])), "irr_max": float(np.nanmax(irr))}
 
 
@@ -307,7 +314,11 @@ TRIPLE_METHODS = ("sph", "svph")
 
 
 def triple_runs():
-    return {(m, t): Run(f"triple-{m}-t{t:g}", TRIPLE_OPTS, ["-svph_problem_type", "triplepoint", "-svph_method_type", m, "-ts_max_time", t],
+    """One run per (method, time): the file's scene with -svph_method_type and -ts_max_time (and
+    -svph_problem_type triplepoint if the file does not set it)."""
+    text = (ROOT / "options" / TRIPLE_OPTS).read_text()
+    scene = [] if "triplepoint" in text else ["-svph_problem_type", "triplepoint"]
+    return {(m, t): Run(f"triple-{m}-t{t:g}", TRIPLE_OPTS, [*scene, "-svph_method_type", m, "-ts_max_time", t],
                         f"{m.upper()}, t = {t:g}") for m in TRIPLE_METHODS for t in TRIPLE_TIMES}
 
 
@@ -316,28 +327,30 @@ def triple_available():
 
 
 def triple_figure(runs, out, docs, dpi):
-    """Density (log) and material maps: rows SPH / SVPH, columns t = 3.5 rho, t = 3.5 material, t = 7 rho, t = 7 material."""
-    fig, axs = plt.subplots(len(TRIPLE_METHODS), 2 * len(TRIPLE_TIMES), figsize=(9.0, 2.8), layout="constrained", squeeze=False)
+    """Density (log10) and material maps of the cells: rows SPH rho, SPH material, SVPH rho, SVPH material;
+    columns the times. Report numbers (whatever diagnostics the scene reports) go to the table."""
+    fig, axs = plt.subplots(2 * len(TRIPLE_METHODS), len(TRIPLE_TIMES), figsize=(7.6, 6.4), layout="constrained", squeeze=False)
     table = []
     for i, m in enumerate(TRIPLE_METHODS):
         for k, t in enumerate(TRIPLE_TIMES):
             r = runs[(m, t)]
-            a_rho, a_mat = axs[i, 2 * k], axs[i, 2 * k + 1]
+            a_rho, a_mat = axs[2 * i, k], axs[2 * i + 1, k]
             if not r.done(out):
                 for a in (a_rho, a_mat):
-                    a.set_axis_off(); a.set_title(f"{r.label}: missing", fontsize=6)
+                    a.set_axis_off(); a.set_title(f"{r.label}: missing", fontsize=7)
                 continue
             polys, data = r.cells(out)
             table.append(numbers(r, out))
-            rho = data["density"]
-            pr = draw_cells(a_rho, polys, np.log10(rho), "viridis", plt.Normalize(np.log10(rho.min()), np.log10(rho.max())), lw=0)
+            lrho = np.log10(data["density"])
+            draw_cells(a_rho, polys, lrho, "viridis", plt.Normalize(lrho.min(), lrho.max()), lw=0)
             mat = data.get("material", np.zeros(len(polys)))
-            pm = draw_cells(a_mat, polys, mat.astype(float), "Set1", plt.Normalize(0, 8), lw=0)
-            for a, what in ((a_rho, "log10 rho"), (a_mat, "material")):
-                lo = np.min([p.min(axis=0) for p in polys], axis=0); hi = np.max([p.max(axis=0) for p in polys], axis=0)
+            draw_cells(a_mat, polys, mat.astype(float), "Set1", plt.Normalize(0, 8), lw=0)
+            lo = np.min([p.min(axis=0) for p in polys], axis=0)
+            hi = np.max([p.max(axis=0) for p in polys], axis=0)
+            for a, what in ((a_rho, f"log10 rho [{lrho.min():.2f}, {lrho.max():.2f}]"), (a_mat, "material")):
                 a.set_xlim(lo[0], hi[0]); a.set_ylim(lo[1], hi[1]); a.set_aspect("equal")
-                a.set_title(f"{r.label}: {what}", fontsize=6); a.tick_params(labelsize=5)
-    fig.suptitle("Triple point (SPH top, SVPH bottom)", fontsize=8)
+                a.set_title(f"{r.label}: {what}", fontsize=7); a.tick_params(labelsize=6)
+    fig.suptitle("Triple point: density and material, SPH (top two rows) and SVPH (bottom two)", fontsize=8)
     savefig(fig, docs / "triple-point.png", dpi)
     return table
 
@@ -345,7 +358,7 @@ def triple_figure(runs, out, docs, dpi):
 # ---------------------------------------------------------------------------------------------- main
 def print_table(rows):
     keys = ["run", "n", "wall_s", "shock_radius", "plateau_mean", "plateau_std_over_mean", "sector_spread", "L1_rho",
-            "irr_mean", "irr_inner", "irr_outer"]
+            "irr0", "irr_mean", "irr_inner", "irr_outer"]
     keys = [k for k in keys if any(k in r for r in rows)]
     w = [max(len(k), *(len(fmt(r.get(k))) for r in rows)) for k in keys]
     print("  ".join(k.ljust(n) for k, n in zip(keys, w)))
