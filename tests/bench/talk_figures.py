@@ -403,8 +403,9 @@ def main(argv=None):
         table += relax_figure(plan["relax"], out, docs, args.dpi)
     if "triple" in plan:
         table += triple_figure(plan["triple"], out, docs, args.dpi)
-    print()
-    print_table(table)
+    if table:
+        print()
+        print_table(table)
     (out / "numbers.json").write_text(json.dumps(table, indent=1))
     return 0
 
