@@ -88,6 +88,7 @@ struct Vor2D {
   std::vector<PetscInt>                  parent;  /* union-find over faces */
   std::vector<PetscInt>                  vid;     /* per merged face: vertex id, or -1 */
   std::vector<PV>                        poly, tmp;
+  std::vector<double>                    side;    /* per clip side: unscaled normal (-ey, ex), 1/length, a (the fast test) */
   std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
   /* output */
   std::vector<PetscInt>  cstart, cslot, cedge, ev, ea, eb;
@@ -117,13 +118,45 @@ Pt ClipPoint(const PetscReal *c, PetscInt nclip, PetscInt s, Pt p, Pt q)
   return Pt{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
 }
 
-/* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
-void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, double tol)
+/* Per side of the clip polygon: what the fast outside test needs, computed once per tessellation */
+void ClipSides(Vor2D &V, const PetscReal *c, PetscInt nclip)
 {
+  V.side.resize(5 * nclip);
   for (PetscInt s = 0; s < nclip; s++) {
-    const size_t n   = V.poly.size();
-    bool         any = false;
-    for (size_t k = 0; k < n && !any; k++) any = SideDistance(clip, nclip, s, V.poly[k].p) < -tol;
+    const PetscReal *a = &c[2 * s], *b = &c[2 * ((s + 1) % nclip)];
+    const double     ex = b[0] - a[0], ey = b[1] - a[1];
+    double          *d  = &V.side[5 * s];
+    d[0] = -ey, d[1] = ex, d[2] = 1.0 / std::sqrt(ex * ex + ey * ey), d[3] = a[0], d[4] = a[1];
+  }
+}
+
+/* Is vertex p beyond side s (SideDistance < -tol)? A multiply instead of SideDistance's division
+   and square root; only inside a band of half a tol around the threshold (where the two
+   roundings could disagree) is the exact SideDistance consulted, so the answer is the exact one. */
+inline bool Beyond(const Vor2D &V, const PetscReal *clip, PetscInt nclip, PetscInt s, const Pt &p, double tol, double band)
+{
+  const double *d  = &V.side[5 * s];
+  const double  dd = (d[1] * (p.y - d[4]) + d[0] * (p.x - d[3])) * d[2];
+  if (dd < -tol - band) return true;
+  if (dd > -tol + band) return false;
+  return SideDistance(clip, nclip, s, p) < -tol;
+}
+
+/* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
+void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, double tol, const PetscReal *xi)
+{
+  const double band = 0.5 * tol; /* tol = 64 eps diam: far wider than the two roundings can differ near a side */
+  double       R    = 0.0;     /* the cell lies in the disk of radius R about its generator */
+  for (const PV &v : V.poly) R = std::max(R, std::hypot(v.p.x - xi[0], v.p.y - xi[1]));
+  R *= 1.0 + 1e-12;
+  for (PetscInt s = 0; s < nclip; s++) {
+    const size_t  n   = V.poly.size();
+    bool          any = false;
+    const double *d   = &V.side[5 * s];
+    /* no vertex can be beyond side s if the disk is inside it by more than the band (the cells
+       clipped by earlier sides only shrink, so the disk stays a bound) */
+    if ((d[1] * (xi[1] - d[4]) + d[0] * (xi[0] - d[3])) * d[2] - R > -tol + 2.0 * band) continue;
+    for (size_t k = 0; k < n && !any; k++) any = Beyond(V, clip, nclip, s, V.poly[k].p, tol, band);
     if (!any) continue;
     V.tmp.clear();
     for (size_t k = 0; k < n; k++) {
@@ -207,6 +240,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   /* 1. triangulate generators + frame */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
   Triangulate(V, n, x, nclip, clip);
+  ClipSides(V, clip, nclip);
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 4) { /* duplicates: name the first pair */
     std::vector<char> seen(n, 0);
@@ -318,7 +352,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     } while (++fc != done);
     while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
-    ClipCell(V, i, clip, nclip, tol);
+    ClipCell(V, i, clip, nclip, tol, &x[2 * i]);
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g): its Voronoi cell is empty after clipping to the domain (outside it?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
     /* start at the lexicographically smallest vertex */
     size_t s0 = 0;
