@@ -275,7 +275,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   t->nvoid = 0;
   if (svph->voids) {
     PetscCall(VoidGenerators(svph, &vc, nclip, clip));
-    if (t->nvoid) PetscCall(SVPHVoronoi2DCompute(t->vor, n + t->nvoid, nl, t->xgen, t->ggen, nclip, clip, t->clip_tol, &vc));
+    if (t->nvoid) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, nclip, clip, t->clip_tol, &vc)); /* insert the voids only */
   }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");

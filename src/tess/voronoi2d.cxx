@@ -94,6 +94,7 @@ struct Vor2D {
   std::vector<PetscInt>  cstart, cslot, cedge, ev, ea, eb;
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
+  PetscInt               ntri    = 0; /* generators in dt (the frame not counted) */
 
   PetscInt Find(PetscInt f)
   {
@@ -234,12 +235,18 @@ void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, cons
   V.dt.insert(V.pts.begin(), V.pts.end());
 }
 
-PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *out)
+PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, PetscInt nkeep, SVPHVoronoi2DCells *out)
 {
   PetscFunctionBeginUser;
-  /* 1. triangulate generators + frame */
+  /* 1. triangulate generators + frame (or insert the generators after the first nkeep into the last triangulation) */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
-  Triangulate(V, n, x, nclip, clip);
+  if (nkeep > 0) {
+    PetscCheck(nkeep == V.ntri && nkeep <= n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Appending to a triangulation of %" PetscInt_FMT " generators, not %" PetscInt_FMT, V.ntri, nkeep);
+    const size_t n0 = V.pts.size();
+    for (PetscInt i = nkeep; i < n; i++) V.pts.push_back(std::make_pair(Point(x[2 * i], x[2 * i + 1]), i));
+    V.dt.insert(V.pts.begin() + n0, V.pts.end());
+  } else Triangulate(V, n, x, nclip, clip);
+  V.ntri = n;
   ClipSides(V, clip, nclip);
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 4) { /* duplicates: name the first pair */
@@ -440,7 +447,28 @@ PetscErrorCode SVPHVoronoi2DCompute(void *ctx, PetscInt n, PetscInt nl, const Pe
 {
   PetscFunctionBeginUser;
   try {
-    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, cells));
+    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, 0, cells));
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "2D Voronoi tessellation (CGAL) failed: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHVoronoi2DComputeAppend - as SVPHVoronoi2DCompute(), for generators whose first nkeep are those of
+   the previous compute on the same tessellator, unchanged (the void generators' second pass): only
+   x[2 nkeep ..) are inserted into the kept triangulation. The frame of the previous call must still
+   enclose them (points inside its clip polygon do).
+
+   Level: developer
+
+.seealso: `SVPHVoronoi2DCompute()`
+@*/
+PetscErrorCode SVPHVoronoi2DComputeAppend(void *ctx, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *cells)
+{
+  PetscFunctionBeginUser;
+  try {
+    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, nkeep, cells));
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "2D Voronoi tessellation (CGAL) failed: %s", e.what());
   }
@@ -455,6 +483,7 @@ PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *ctx, PetscInt n, const PetscReal 
   PetscFunctionBeginUser;
   try {
     Triangulate(V, n, x, 0, NULL);
+    V.ntri = -1; /* not a tessellation: nothing to append to */
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "Delaunay triangulation (CGAL) failed: %s", e.what());
   }

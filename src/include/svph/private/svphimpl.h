@@ -172,6 +172,7 @@ typedef struct {
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
