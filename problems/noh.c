@@ -164,13 +164,7 @@ static PetscErrorCode SVPHProblemParticles_Noh(SVPHProblem pr, SVPH svph)
     PetscCheck(nc == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Noh cylindrical: %" PetscInt_FMT " points made, %" PetscInt_FMT " expected", nc, n);
   }
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt i = 0; i < n; i++) {
     if (nh->geom == NOH_CYLINDRICAL) {
       const PetscReal r = PetscSqrtReal(X[2 * i] * X[2 * i] + X[2 * i + 1] * X[2 * i + 1]);
@@ -189,13 +183,7 @@ static PetscErrorCode SVPHProblemParticles_Noh(SVPHProblem pr, SVPH svph)
     gid[i] = i;
     mat[i] = 0;
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscCall(PetscFree2(X, M));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -424,13 +424,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
   svph->n_global = n;
   pt->eps0       = svph->eos->ops.u_from_p(svph->eos, 0, pt->rho0, pt->p0);
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt i = 0; i < n; i++) {
     for (PetscInt d = 0; d < dim; d++) {
       x[i * dim + d] = X[i * dim + d];
@@ -442,13 +436,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
     gid[i] = i;
     mat[i] = 0;
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscCall(PetscFree(X));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

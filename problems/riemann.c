@@ -140,13 +140,7 @@ static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt side = 0; side < 2; side++) {
     const PetscInt  nxs = side ? r->nxr : r->nxl, nys = side ? r->nyr : r->nyl;
     const PetscReal xs = side ? r->x0 : r->xmin, dx = (side ? r->xmax - r->x0 : r->x0 - r->xmin) / nxs, dy = r->ly / nys;
@@ -164,13 +158,7 @@ static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
         mat[c]       = 0;
       }
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -193,13 +181,7 @@ static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
   nL = (PetscInt)PetscFloorReal(0.5 + (r->equal_mass ? n * ML / (ML + MR) : n * (r->x0 - r->xmin) / (r->xmax - r->xmin)));
   nL = PetscMin(PetscMax(nL, 1), n - 1);
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt i = 0; i < n; i++) {
     const PetscBool left = (PetscBool)(i < nL);
     const PetscReal dx   = left ? (r->x0 - r->xmin) / nL : (r->xmax - r->x0) / (n - nL);
@@ -211,13 +193,7 @@ static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
     gid[i] = i;
     mat[i] = 0;
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

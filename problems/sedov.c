@@ -131,13 +131,7 @@ static PetscErrorCode SVPHProblemParticles_Sedov(SVPHProblem pr, SVPH svph)
   }
   PetscCheck(wsum > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_spike_scale %g: no particle lies within the spike support kappa s h = %g (the nearest is at %g); increase the scale", (double)sd->scale, (double)(kappa * sd->scale * h), (double)(0.5 * sd->dx * PetscSqrtReal((PetscReal)dim)));
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt i = 0; i < n; i++) {
     SedovPosition(sd, i, &x[dim * i]);
     for (PetscInt d = 0; d < dim; d++) v[dim * i + d] = 0.0;
@@ -147,13 +141,7 @@ static PetscErrorCode SVPHProblemParticles_Sedov(SVPHProblem pr, SVPH svph)
     gid[i] = i;
     mat[i] = 0;
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscCall(PetscFree(w));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

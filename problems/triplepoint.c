@@ -100,13 +100,7 @@ static PetscErrorCode SVPHProblemParticles_TriplePoint(SVPHProblem pr, SVPH svph
 
   PetscFunctionBeginUser;
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, tp->n, 0));
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt k = 0; k < TP_NMAT; k++) {
     const TPRegion *r  = &tp->reg[k];
     const PetscReal dx = (r->hi[0] - r->lo[0]) / r->nx, dy = (r->hi[1] - r->lo[1]) / r->ny;
@@ -126,13 +120,7 @@ static PetscErrorCode SVPHProblemParticles_TriplePoint(SVPHProblem pr, SVPH svph
         tp->M0[k] += m[c];
       }
   }
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)&v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)&m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)&u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)&rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)&gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)&mat));
+  PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -320,6 +320,47 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHProblemGetFields - the swarm fields a problem's particles op fills: positions and velocities
+   (dim per particle), mass, specific energy, density, global id and material id
+
+   Not Collective
+
+   Level: developer
+
+.seealso: `SVPHProblemRestoreFields()`, `SVPHProblemRegister()`
+@*/
+PetscErrorCode SVPHProblemGetFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **u, PetscReal **rho, PetscInt **gid, PetscInt **mat)
+{
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)x));
+  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)v));
+  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)m));
+  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)u));
+  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)rho));
+  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)gid));
+  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)mat));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHProblemRestoreFields - returns the fields of SVPHProblemGetFields()
+
+   Level: developer
+@*/
+PetscErrorCode SVPHProblemRestoreFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **u, PetscReal **rho, PetscInt **gid, PetscInt **mat)
+{
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)x));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)v));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)m));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)u));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)rho));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)gid));
+  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)mat));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode SVPHSwarmCreate(SVPH svph)
 {
   const PetscInt dim = svph->dim;

@@ -374,6 +374,8 @@ PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHProblemGetFields(SVPH, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscInt **, PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHProblemRestoreFields(SVPH, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscInt **, PetscInt **);
 
 PETSC_EXTERN PetscErrorCode TSCreate_SVPH(TS);
 PETSC_EXTERN PetscErrorCode SVPHReportBuild(SVPH);
