@@ -257,6 +257,40 @@ static PetscErrorCode SVPHWrapPeriodic(SVPH svph, Vec X)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Specular reflection at walls after a step: a particle beyond a wall side of the box (round-off, or
+   a particle sliding out along it) is mirrored back, x_d -> 2 w - x_d, with its normal velocity
+   turned inwards. Its kinetic and thermal energy are unchanged (energy stays exact); the momentum
+   change m (v' - v) is booked as wall impulse, so the reported momentum drift stays meaningful. */
+static PetscErrorCode SVPHReflectWalls(SVPH svph, Vec X)
+{
+  const PetscInt dim = svph->dim, bs = 2 * dim + 2;
+  PetscBool      any = PETSC_FALSE;
+  PetscScalar   *x;
+  PetscInt       n;
+
+  PetscFunctionBeginUser;
+  for (PetscInt d = 0; d < dim; d++) any = (PetscBool)(any || svph->bc[d][0] == SVPH_BC_WALL || svph->bc[d][1] == SVPH_BC_WALL);
+  if (!any) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(VecGetLocalSize(X, &n));
+  PetscCall(VecGetArray(X, &x));
+  for (PetscInt i = 0; i < n / bs; i++)
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscScalar *xd = &x[i * bs + d], *vd = &x[i * bs + dim + d];
+      for (PetscInt side = 0; side < 2; side++) {
+        const PetscReal w = side ? svph->hi[d] : svph->lo[d], out = side ? *xd - w : w - *xd; /* > 0: beyond */
+        if (svph->bc[d][side] != SVPH_BC_WALL || !(out > 0.0)) continue;
+        *xd = 2.0 * w - *xd;
+        if (side ? *vd > 0.0 : *vd < 0.0) {
+          svph->Ib[d] += -2.0 * svph->p->m[i] * *vd;
+          *vd = -*vd;
+        }
+        svph->nreflect++;
+      }
+    }
+  PetscCall(VecRestoreArray(X, &x));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode SVPHPostStep(TS ts)
 {
   SVPH svph;
@@ -266,6 +300,7 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscCall(TSGetApplicationContext(ts, &svph));
   PetscCall(TSGetSolution(ts, &X));
   PetscCall(SVPHWrapPeriodic(svph, X));
+  PetscCall(SVPHReflectWalls(svph, X));
   PetscCall(SVPHStateFinish(svph, X));
   svph->steps++;
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_FALSE));
@@ -296,6 +331,7 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
       PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %g has u = %g, rho = %g at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
       ok = PETSC_FALSE;
     }
+    if (!svph->method->needs_tess) continue; /* no tessellation inside the step: SVPHReflectWalls() mends it */
     if (dim == 2 && svph->nclip) {
       for (PetscInt sd = 0; sd < svph->nclip && ok; sd++) {
         const PetscReal *a = &svph->clip[2 * sd], *b = &svph->clip[2 * ((sd + 1) % svph->nclip)];

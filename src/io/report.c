@@ -143,7 +143,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   PetscCall(Append(&buf, &len, &cap, ", \"conservation\": {\"mass_rel\": %s, \"momentum_abs\": %s, \"energy_rel\": %s, \"energy_exact\": %s, \"boundary_work\": %.10g, \"boundary_impulse\": [", r1, r2, r3, exact ? "true" : "false", (double)svph->Wb));
   for (PetscInt d = 0; d < dim; d++) PetscCall(Append(&buf, &len, &cap, "%s%.10g", d ? ", " : "", (double)svph->Ib[d]));
   PetscCall(Append(&buf, &len, &cap, "], \"mass\": %.17g, \"energy\": %.17g, \"energy0\": %.17g}", (double)M, (double)E, (double)svph->E0));
-  PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT, svph->hclamp, svph->retries));
+  PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT, svph->hclamp, svph->retries, svph->nreflect));
   if (svph->tess.ncell) { /* the final tessellation (SVPH tessellates every step; SPH for scoring) */
     PetscInt  nf, no, nm;
     PetscReal V;
