@@ -335,7 +335,10 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
     if (dim == 2 && svph->nclip) {
       for (PetscInt sd = 0; sd < svph->nclip && ok; sd++) {
         const PetscReal *a = &svph->clip[2 * sd], *b = &svph->clip[2 * ((sd + 1) % svph->nclip)];
-        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], dist = (ex * (xi[1] - a[1]) - ey * (xi[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey);
+        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], cr = ex * (xi[1] - a[1]) - ey * (xi[0] - a[0]);
+        PetscReal        dist;
+        if (cr >= 0.0) continue; /* inside this side: no square root needed */
+        dist = cr / PetscSqrtReal(ex * ex + ey * ey);
         if (dist < -tol) {
           PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[1], (double)-dist, sd, (double)t));
           ok = PETSC_FALSE;
