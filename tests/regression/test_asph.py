@@ -44,14 +44,12 @@ def tmp(tmp_path_factory):
     return tmp_path_factory.mktemp("asph")
 
 
-@pytest.mark.parametrize("bc,dist,jitter", [
-    ("periodic", "random", 0.25), ("wall", "jittered", 0.1),
-    pytest.param("wall", "jittered", 0.25, marks=pytest.mark.xfail(strict=True, reason=(
-        "ASPH drives a particle through a wall (0.0002 beyond y = 0 by step 40) on test_2d_basics.py's jittered "
-        "lattice (jitter 0.25): the image's approach shrinks h normal to the wall (-svph_hminratio 1 runs)")))])
+@pytest.mark.parametrize("bc,dist,jitter", [("periodic", "random", 0.25), ("wall", "jittered", 0.1), ("wall", "jittered", 0.25)])
 def test_conservation_2d(tmp, bc, dist, jitter):
     """The checks of test_2d_basics.py with ASPH: 40 steps on random points in a periodic box and on a
-    jittered lattice between walls; mass exact, momentum and energy <= 1e-12."""
+    jittered lattice between walls; mass exact, momentum and energy <= 1e-12. At jitter 0.25 ASPH drives a
+    particle past y = 0 (0.0002 by step 40: the image's approach shrinks h normal to the wall); the walls
+    mirror it back after the step (wall impulse booked), so the run completes and still conserves."""
     r = run(tmp, f"cons-{bc}-{jitter}", "-svph_problem_type", "points", "-svph_problem_n", 400, "-svph_points_distribution", dist,
             "-svph_points_bc", bc, "-svph_method_type", "asph", "-ts_max_steps", 40, "-ts_max_time", 10,
             *(("-svph_points_jitter", jitter) if dist == "jittered" else ()))
@@ -59,6 +57,8 @@ def test_conservation_2d(tmp, bc, dist, jitter):
     assert r["steps"] == 40 and r["method"] == "asph"
     assert c["energy_exact"] is True
     assert c["mass_rel"] == 0 and c["momentum_abs"] <= 1e-12 and c["energy_rel"] <= 1e-12, c
+    if bc == "wall" and jitter == 0.25:
+        assert r["wall_reflections"] > 0, r["wall_reflections"]
 
 
 SOD100 = ("-options_file", ROOT / "options" / "sod-2d.opts", "-svph_riemann_nx", 100, "-svph_riemann_ny", 4,
