@@ -237,27 +237,6 @@ static PetscBool SVPHProblemInErrorRegion_Noh(SVPHProblem pr, PetscInt dim, cons
   return (PetscBool)(x[0] >= 0.05 && x[0] <= 0.35);
 }
 
-/* The radius where a binned density profile (bins of width w: volume V[k], sum V rho VR[k], sum V r
-   Vr[k]) crosses thr, scanning inwards from the outside: the outermost non-empty bin at or above thr,
-   interpolated linearly towards the next non-empty bin outside it; -1 if no bin reaches thr. */
-static PetscReal NohCrossing(PetscInt nb, const PetscReal V[], const PetscReal VR[], const PetscReal Vr[], PetscReal thr)
-{
-  PetscInt kout = -1;
-
-  for (PetscInt k = nb - 1; k >= 0; k--) {
-    if (V[k] <= 0.0) continue;
-    if (VR[k] / V[k] >= thr) {
-      const PetscReal rk = Vr[k] / V[k], dk = VR[k] / V[k];
-      if (kout < 0) return rk;
-      {
-        const PetscReal ro = Vr[kout] / V[kout], d_o = VR[kout] / V[kout];
-        return rk + (dk - thr) / (dk - d_o) * (ro - rk);
-      }
-    }
-    kout = k;
-  }
-  return -1.0;
-}
 
 /* Cylindrical: the shock radius where the radially binned (bins of dr = R/nr, volume-weighted)
    density crosses (plateau_mean + rho_pre(r_s))/2 (the half height of the measured jump; also with
@@ -301,13 +280,13 @@ static PetscErrorCode NohDiagnosticsCyl(Problem_Noh *nh, SVPH svph, char *buf, s
   pmean = gl[nsum - 3] > 0 ? gl[nsum - 2] / gl[nsum - 3] : 0.0;
   thr16 = 0.5 * (rpost + rpre);
   thr   = pmean > rpre ? 0.5 * (pmean + rpre) : thr16; /* the measured plateau: the scalar viscosity leaves it well below rho_post */
-  rall  = NohCrossing(nb, gl, gl + nb, gl + 2 * nb, thr);
-  r16   = NohCrossing(nb, gl, gl + nb, gl + 2 * nb, thr16);
+  rall  = SVPHProfileCrossing(nb, gl, gl + nb, gl + 2 * nb, thr);
+  r16   = SVPHProfileCrossing(nb, gl, gl + nb, gl + 2 * nb, thr16);
   sec[0] = 0;
   for (PetscInt s = 0; s < ns; s++) {
     const PetscReal *sc = gl + 3 * nb * (1 + s);
     size_t           m;
-    rsec[s] = NohCrossing(nb, sc, sc + nb, sc + 2 * nb, thr);
+    rsec[s] = SVPHProfileCrossing(nb, sc, sc + nb, sc + 2 * nb, thr);
     if (rsec[s] >= 0.0) {
       smin = PetscMin(smin, rsec[s]);
       smax = PetscMax(smax, rsec[s]);

@@ -176,7 +176,6 @@ static PetscBool SVPHProblemInErrorRegion_Sedov(SVPHProblem pr, PetscInt dim, co
 static PetscReal SedovCrossing(PetscInt nb, const PetscReal V[], const PetscReal VR[], const PetscReal Vr[], PetscReal rho0, PetscReal *peak, PetscReal *rpeak)
 {
   PetscReal pk = -1.0, thr;
-  PetscInt  kout = -1;
 
   *rpeak = -1.0;
   for (PetscInt k = 0; k < nb; k++)
@@ -187,19 +186,7 @@ static PetscReal SedovCrossing(PetscInt nb, const PetscReal V[], const PetscReal
   *peak = pk;
   if (!(pk > rho0)) return -1.0;
   thr = 0.5 * (pk + rho0);
-  for (PetscInt k = nb - 1; k >= 0; k--) {
-    if (V[k] <= 0.0) continue;
-    if (VR[k] / V[k] >= thr) {
-      const PetscReal rk = Vr[k] / V[k], dk = VR[k] / V[k];
-      if (kout < 0) return rk;
-      {
-        const PetscReal ro = Vr[kout] / V[kout], d_o = VR[kout] / V[kout];
-        return rk + (dk - thr) / (dk - d_o) * (ro - rk);
-      }
-    }
-    kout = k;
-  }
-  return -1.0;
+  return SVPHProfileCrossing(nb, V, VR, Vr, thr);
 }
 
 /* Diagnostics: the shock radius from the radially binned (bins of dx, volume-weighted) density,

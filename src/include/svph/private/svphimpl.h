@@ -374,6 +374,7 @@ PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
+PETSC_EXTERN PetscReal      SVPHProfileCrossing(PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], PetscReal); /* problems/profile.c */
 PETSC_EXTERN PetscErrorCode SVPHProblemGetFields(SVPH, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscInt **, PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHProblemRestoreFields(SVPH, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscReal **, PetscInt **, PetscInt **);
 
