@@ -100,6 +100,9 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Energy, 0, 0, 0, 0));
+  /* the boundary work and impulse of this attempt; TS svph books them only if the step is accepted */
+  svph->Wb_try = 0.0;
+  for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) svph->Ib_try[d] = 0.0;
   for (PetscInt i = 0; i < nl; i++) {
     for (PetscInt d = 0; d < dim; d++) vh[i * dim + d] = Xn[i * bs + dim + d] + 0.5 * dt * svph->a[i * dim + d];
     un[i] = Xn[i * bs + 2 * dim];
@@ -113,8 +116,8 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
     const PetscInt   a = ia->a[k], b = ia->b[k], q = SVPHPartner(p, b);
     const PetscReal *F = &ia->F[k * dim];
     if (b < 0) { /* open face: no partner, no thermal work; the kinetic work is boundary work */
-      svph->Wb += dt * SVPHDot(dim, F, &vh[a * dim]);
-      for (PetscInt d = 0; d < dim; d++) svph->Ib[d] += dt * F[d];
+      svph->Wb_try += dt * SVPHDot(dim, F, &vh[a * dim]);
+      for (PetscInt d = 0; d < dim; d++) svph->Ib_try[d] += dt * F[d];
       continue;
     }
     {
@@ -125,8 +128,8 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
       du[a] += w * dua;
       if (q >= 0) du[q] += (1.0 - w) * dua * p->m[a] / p->m[q];
       else { /* wall image: the real particle's work through the wall face */
-        svph->Wb += dt * (SVPHDot(dim, F, &vh[a * dim]) + w * dua * p->m[a]);
-        for (PetscInt d = 0; d < dim; d++) svph->Ib[d] += dt * F[d];
+        svph->Wb_try += dt * (SVPHDot(dim, F, &vh[a * dim]) + w * dua * p->m[a]);
+        for (PetscInt d = 0; d < dim; d++) svph->Ib_try[d] += dt * F[d];
       }
     }
   }

@@ -74,6 +74,10 @@ static PetscErrorCode TSStep_SVPH(TS ts)
     if (dtmin == 0.0) dtmin = 1e-12 * PetscAbsReal(tmax);
     PetscCheck(dt >= dtmin, PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: the time step collapsed to %g (< -svph_dt_min %g) at step %" PetscInt_FMT ", t = %g%s%s", (double)dt, (double)dtmin, ts->steps, (double)t, svph->domain_msg[0] ? "; last domain error: " : "", svph->domain_msg);
   }
+  if (svph->compatible) { /* book the accepted attempt's boundary work and impulse (a rejected one's are dropped) */
+    svph->Wb += svph->Wb_try;
+    for (PetscInt d = 0; d < svph->dim; d++) svph->Ib[d] += svph->Ib_try[d];
+  }
   PetscCall(VecCopy(s->Dstar, s->Dprev));
   ts->time_step = dt;
   ts->ptime += dt;

@@ -22,3 +22,14 @@ def test_face_pressure_bound(run_svph, case, unbounded, bounded):
         l1[bound] = r["errors"]["rho"]["L1"]
     assert l1[0] == pytest.approx(unbounded, rel=0.02) and l1[1] == pytest.approx(bounded, rel=0.02), l1
     assert l1[1] < l1[0]
+
+
+@pytest.mark.parametrize("method", ["svph", "sph"])
+def test_retried_steps_book_once(run_svph, method):
+    """Planar Noh at cfl 1.5: many steps are rejected (negative u) and retried with dt/2. The wall's
+    impulse and work must be booked for the accepted attempt only: momentum (wall impulse booked) and
+    energy conserved to round-off. (Booking every attempt gave momentum errors of 0.46-1.55 here.)"""
+    r = run_svph("noh-planar-1d.opts", "-svph_method_type", method, "-svph_cfl", 1.5).report
+    c = r["conservation"]
+    assert r["domain_retries"] > 10, r["domain_retries"]
+    assert c["momentum_abs"] <= 1e-12 and c["energy_rel"] <= 1e-12, c

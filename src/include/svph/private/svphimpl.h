@@ -302,6 +302,7 @@ struct _p_SVPH {
 
   /* diagnostics */
   PetscReal      M0, E0, P0[SVPH_MAX_DIM], Wb, Ib[SVPH_MAX_DIM];
+  PetscReal      Wb_try, Ib_try[SVPH_MAX_DIM]; /* of the step attempt in progress (SVPHCompatibleEnergy) */
   PetscInt       hclamp, steps, retries, nreflect; /* nreflect: particles mirrored back at walls (SVPHReflectWalls) */
   char           domain_msg[512]; /* the last domain error (SVPHFunctionDomainError) */
   PetscLogDouble t_solve0, wall;
