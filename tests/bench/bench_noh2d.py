@@ -49,6 +49,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from bench_2d import parse_build, shares  # noqa: E402  (one definition of the time shares and of --build-dir)
 
 
 def run_once(exe, opts, method, nr, steps, extra, workdir, check=True):
@@ -84,23 +86,6 @@ def cpu_solve(r, r0):
     dc, de = r["cpu_s"] - r0["cpu_s"], r["elapsed_s"] - r0["elapsed_s"]
     share = min(1.0, max(0.0, dc / de)) if de > 0 else 1.0
     return r["wall_s"] * share, share
-
-
-def shares(r):
-    """Fractions per column (see the module docstring) of wall_s, or of the logged total if larger."""
-    t, wall = r["timings"], r["wall_s"]
-    g = lambda k: t.get(k, 0.0)
-    tess, search = g("SVPHVorBuild"), g("SVPHNeighbors")
-    face = max(0.0, g("SVPHFacePressure") + g("SVPHForce") + g("SVPHDensity") + g("SVPHEnergy") - search)
-    rest = max(0.0, wall - tess - search - face)
-    total = tess + search + face + rest
-    return {k: (v / total if total > 0 else 0.0) for k, v in {"tess": tess, "search": search, "face": face, "rest": rest}.items()}
-
-
-def parse_build(spec):
-    label, _, path = spec.rpartition("=")
-    path = pathlib.Path(path).resolve()
-    return (label or path.name), path / "svph"
 
 
 def main(argv=None):
