@@ -1,51 +1,48 @@
-"""Shared fixtures: run the svph executable on an options file and read its JSON report."""
-import json
-import os
-import subprocess
+"""Shared fixtures. Every test that runs the svph executable goes through svph.runner.run (the one
+runner of tests, benchmarks and studies): exit status 0, a report without NaN/Inf and no unused
+(misspelt) option, unless the test asks for check=False and asserts on the outcome itself."""
 import pathlib
+import sys
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-BUILD = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build"))
-EXE = BUILD / "svph"
+sys.path.insert(0, str(ROOT / "python"))
+
+from svph import runner  # noqa: E402
+
+BUILD = runner.build_dir()
+EXE = runner.executable()
 
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: long studies, excluded from the quick CI subset")
-
-
-class Run:
-    """The outcome of one svph run: exit code, output and the parsed JSON report (if written)."""
-
-    def __init__(self, proc, report):
-        self.returncode = proc.returncode
-        self.stdout = proc.stdout
-        self.stderr = proc.stderr
-        self.report = report
-
-    def __repr__(self):
-        return f"Run(rc={self.returncode}, stderr={self.stderr[-2000:]!r})"
+    config.addinivalue_line("markers", "mpi: runs under mpiexec")
 
 
 @pytest.fixture
 def run_svph(tmp_path):
-    """run_svph(opts_file or None, *extra, check=True) -> Run; the report is written to a temp file."""
+    """run_svph(opts_file or None, *extra, check=True, csv=False, np=1, allow_unused=()) -> runner.Result"""
+    count = [0]
 
-    def _run(opts=None, *extra, check=True, timeout=600):
-        rep = tmp_path / f"report{len(list(tmp_path.iterdir()))}.json"
-        args = [str(EXE)]
-        if opts:
-            args += ["-options_file", str(ROOT / "options" / opts)]
-        args += [str(a) for a in extra] + ["-svph_report_json", str(rep)]
-        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-        proc = subprocess.run(args, capture_output=True, text=True, cwd=tmp_path, timeout=timeout, env=env)
-        report = json.loads(rep.read_text()) if rep.exists() else None
-        r = Run(proc, report)
-        if check:
-            assert proc.returncode == 0, r
-            assert report is not None, r
-            assert "nan" not in rep.read_text().lower(), r
-        return r
+    def _run(opts=None, *extra, **kw):
+        count[0] += 1
+        kw.setdefault("tag", f"run{count[0]}")
+        return runner.run(*extra, options_file=opts, cwd=tmp_path, **kw)
+
+    return _run
+
+
+@pytest.fixture(scope="module")
+def module_runs(tmp_path_factory):
+    """module_runs(*args, options_file=..., csv=...) -> runner.Result, each distinct run once per module."""
+    cache, d = {}, tmp_path_factory.mktemp("runs")
+
+    def _run(*args, **kw):
+        key = (tuple(map(str, args)), tuple(sorted((k, str(v)) for k, v in kw.items())))
+        if key not in cache:
+            kw.setdefault("tag", f"r{len(cache)}")
+            cache[key] = runner.run(*args, cwd=d, **kw)
+        return cache[key]
 
     return _run

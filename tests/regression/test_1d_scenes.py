@@ -5,6 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from svph import runner
+
 
 def l1(rep):
     return rep["errors"]["rho"]["L1"]
@@ -88,7 +90,9 @@ def test_particles_hdf5(run_svph, tmp_path):
 
 def test_pays_only_for_what_it_uses(run_svph):
     """No viscosity work with -svph_visc_type none; no CGAL in 1D; no halo exchange on one rank."""
-    none = run_svph("sod-1d.opts", "-svph_visc_type", "none", "-svph_problem_n", "100", "-ts_max_time", "0.02").report
+    # the file's viscosity coefficients are not read when there is no viscosity
+    none = run_svph("sod-1d.opts", "-svph_visc_type", "none", "-svph_problem_n", "100", "-ts_max_time", "0.02",
+                    allow_unused=("-svph_visc_cl", "-svph_visc_cq", "-svph_visc_eps2")).report
     mg = run_svph("sod-1d.opts", "-svph_visc_type", "mg", "-svph_problem_n", "100", "-ts_max_time", "0.02").report
     assert none["event_counts"]["SVPHViscosity"] == 0
     assert mg["event_counts"]["SVPHViscosity"] > 0
@@ -115,8 +119,13 @@ def test_view_and_help(run_svph):
 
 
 def test_unused_option_reported(run_svph):
-    r = run_svph("sod-1d.opts", "-svph_problem_n", "50", "-ts_max_time", "0.01", "-svph_typo_option", "3")
-    assert "svph_typo_option" in r.stdout + r.stderr
+    """A misspelt option is reported by the executable and refused by the test runner."""
+    args = ("sod-1d.opts", "-svph_problem_n", "50", "-ts_max_time", "0.01", "-svph_xsvpx", "3")
+    with pytest.raises(runner.RunError, match="never used.*-svph_xsvpx"):
+        run_svph(*args)
+    r = run_svph(*args, check=False)
+    assert r.returncode == 0 and r.unused == ["-svph_xsvpx"]
+    assert run_svph(*args, allow_unused=("-svph_xsvpx",)).report["steps"] > 0
 
 
 @pytest.mark.parametrize("args,needle", [

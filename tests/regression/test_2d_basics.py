@@ -70,9 +70,11 @@ def test_periodic_wrap(run_svph, tmp_path):
 def test_wall_crossing_is_named(run_svph):
     """Known limitation (issue 4): on this violent start without centroidal relaxation an SVPH
     generator reaches a wall (the wall face pushes with the interpolated face pressure, which stays
-    finite). The run must stop with a PETSc error naming the particle, never hang or write NaN."""
+    finite). The run must stop with a PETSc error naming the particle, never hang or write NaN.
+    Measured: particle 331 crosses y = 0 at step 31 (t = 0.0824); TS svph halves dt down to
+    -svph_dt_min and then stops with the last domain error. (When issue 11 makes this start survive,
+    this test becomes a completion-and-conservation test of the same scene.)"""
     r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10, check=False)
-    if r.returncode != 0:
-        assert "has crossed a wall" in r.stderr and "particle" in r.stderr, r  # TS svph halved dt, then named it
-    else:
-        assert r.report["conservation"]["energy_rel"] <= 1e-12
+    assert r.returncode != 0 and r.report is None, r
+    assert "the time step collapsed" in r.stderr and "at step 31" in r.stderr, r
+    assert "particle 331 has crossed a wall: coordinate 1 = -5.49" in r.stderr, r

@@ -12,31 +12,15 @@ Measured (this file's settings):
 * A uniform lattice at rest (quintic, n_h 1, periodic): |v| grows from round-off to 0.5 in 400 steps
   (t = 8) with ASPH, stays 1e-13 with SPH's ideal H and with -svph_hminratio 1 (isotropic), and
   grows slowly (1e-9 at t = 17) with the cubic B-spline at n_h 2."""
-import json
-import os
-import pathlib
-import subprocess
-
 import numpy as np
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
+from svph import runner
 
 
 def run(tmp, tag, *args, csv=False):
-    rep, out = tmp / f"{tag}.json", tmp / f"{tag}.csv"
-    cmd = [str(EXE), *map(str, args), "-svph_report_json", str(rep)]
-    if csv:
-        cmd += ["-svph_particles_view", f"ascii:{out}:ascii_csv"]
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp, timeout=900, env=env)
-    assert p.returncode == 0, p.stderr[-3000:]
-    assert "There are no unused options" in p.stdout, p.stdout[-2000:]
-    text = rep.read_text()
-    assert "nan" not in text.lower(), text
-    r = json.loads(text)
-    return (r, np.loadtxt(out, delimiter=",", skiprows=1)) if csv else r
+    r = runner.run(*args, cwd=tmp, tag=tag, csv=csv, timeout=900)
+    return (r.report, np.loadtxt(r.csv, delimiter=",", skiprows=1)) if csv else r.report
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +45,7 @@ def test_conservation_2d(tmp, bc, dist, jitter):
         assert r["wall_reflections"] > 0, r["wall_reflections"]
 
 
-SOD100 = ("-options_file", ROOT / "options" / "sod-2d.opts", "-svph_riemann_nx", 100, "-svph_riemann_ny", 4,
+SOD100 = ("-options_file", runner.ROOT / "options" / "sod-2d.opts", "-svph_riemann_nx", 100, "-svph_riemann_ny", 4,
           "-svph_riemann_equal_mass", "false")
 
 
@@ -85,7 +69,7 @@ def test_sod_2d_spacing_rho_matches_1d(tmp, sod100):
     """At 100 columns on the extruded 1D lattice ASPH's L1(rho) is within 20 % of the 1D SPH run's
     (measured 1.07x; 2D SPH 1.53x, the xfail of test_sod_2d.py), and L1 of rho, v and P are below
     0.9x 2D SPH's (measured 0.70, 0.83, 0.79)."""
-    one = run(tmp, "sod1d-sph", "-options_file", ROOT / "options" / "sod-1d.opts", "-svph_method_type", "sph",
+    one = run(tmp, "sod1d-sph", "-options_file", runner.ROOT / "options" / "sod-1d.opts", "-svph_method_type", "sph",
               "-svph_riemann_equal_mass", "false", "-svph_problem_n", 100)
     a, s = sod100["asph"][0]["errors"], sod100["sph"][0]["errors"]
     assert a["rho"]["L1"] < 1.2 * one["errors"]["rho"]["L1"], (a["rho"], one["errors"]["rho"])
@@ -98,7 +82,7 @@ def test_sod_2d_spacing_rho_matches_1d(tmp, sod100):
                    "L1(rho) 5.4e-2 at 400 columns vs 1.05e-2 for SPH and 3.20e-3 for 1D SPH")
 def test_sod_2d_400_bias_fixed(tmp):
     """The file's scene at 400 columns: ASPH's L1(rho) within 20 % of the 1D SPH run's 3.20e-3."""
-    r = run(tmp, "sod400-asph", "-options_file", ROOT / "options" / "sod-2d.opts", "-svph_method_type", "asph")
+    r = run(tmp, "sod400-asph", "-options_file", runner.ROOT / "options" / "sod-2d.opts", "-svph_method_type", "asph")
     assert r["errors"]["rho"]["L1"] < 1.2 * 3.20e-3
 
 
@@ -127,7 +111,7 @@ def test_noh_cyl_quick(tmp, seeding):
     """The cylindrical Noh quick run (nr 20, n_h 1.25, t = 0.6; the 2013 comparison's ASPH, 8.4): the
     bounds of test_noh_cyl_2d.py's quick test. Measured: shock radius 0.245 paved, 0.239 lattice
     (SPH 0.233, 0.229; exact 0.2, dr 0.05), plateau 11.2, 11.9 (SPH 13.0, 13.1)."""
-    r = run(tmp, f"noh-{seeding}", "-options_file", ROOT / "options" / f"noh-cyl-2d-{seeding}.opts",
+    r = run(tmp, f"noh-{seeding}", "-options_file", runner.ROOT / "options" / f"noh-cyl-2d-{seeding}.opts",
             "-svph_method_type", "asph", "-svph_noh_nr", 20, "-svph_nperh", 1.25)
     c, g = r["conservation"], r["diagnostics"]
     assert abs(r["t_final"] - 0.6) < 1e-12

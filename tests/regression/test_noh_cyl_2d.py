@@ -7,16 +7,12 @@ The quick tests run the scenes at nr = 20 (dr = 0.05, ~310 particles) to t = 0.6
 paved, tensor viscosity: the issue's headline numbers, ~50 s) is in the quick set too; the other full
 50 x 50 runs (about 1950 particles, ~1 min each) are marked slow. Bounds are set from measured values
 with the margins stated next to them."""
-import json
 import math
-import os
-import pathlib
-import subprocess
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
+from svph import runner
+
 NR_QUICK = 20
 QUICK = ()
 SEEDINGS = ["paved", "lattice"]
@@ -34,20 +30,13 @@ def runs(tmp_path_factory):
 
     def _run(method, seeding, nr, *extra, check=True):
         key = (method, seeding, str(nr)) + tuple(map(str, extra))
-        if key not in cache:
+        if key not in cache or not check:
             tag = "-".join(key).replace("/", "_")
-            rep = d / f"{tag}.json"
-            cmd = [str(EXE), "-options_file", str(ROOT / "options" / f"noh-cyl-2d-{seeding}.opts"),
-                   "-svph_method_type", method, "-svph_noh_nr", str(nr), *map(str, extra), "-svph_report_json", str(rep)]
-            env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-            p = subprocess.run(cmd, capture_output=True, text=True, cwd=d, timeout=3000, env=env)
+            r = runner.run("-svph_method_type", method, "-svph_noh_nr", nr, *extra, options_file=f"noh-cyl-2d-{seeding}.opts",
+                           cwd=d, tag=tag, timeout=3000, check=check)
             if not check:
-                return p
-            assert p.returncode == 0, p.stderr[-3000:]
-            assert "There are no unused options" in p.stdout, p.stdout[-2000:]
-            text = rep.read_text()
-            assert "nan" not in text.lower(), text
-            cache[key] = json.loads(text)
+                return r
+            cache[key] = r.report
         return cache[key]
 
     return _run

@@ -8,16 +8,11 @@ density, bins of dx) and shock_radius (the outer half-height crossing of the bin
 3.3 % (SPH) outside it: the smeared front (peak 2.9 vs the exact 4) pushes the half-height point out.
 The quick tests run nx = 20 (400 particles, a few seconds each); the 50 x 50 runs (SVPH ~50 s, SPH
 ~20 s) are marked slow. Bounds are the measured values with the margins stated at each assertion."""
-import json
-import os
-import pathlib
-import subprocess
-
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
-OPTS = ROOT / "options" / "sedov-cyl-2d.opts"
+from svph import runner
+
+OPTS = "sedov-cyl-2d.opts"
 RS = 0.8
 T_END = 0.4807603309  # sqrt(alpha rho0 0.8^4 / E), alpha(5/3, 2) = 0.5642834
 METHODS = ["svph", "sph"]
@@ -29,17 +24,10 @@ def runs(tmp_path_factory):
 
     def _run(*extra, check=True):
         key = tuple(map(str, extra))
+        if not check:
+            return runner.run(*key, options_file=OPTS, cwd=d, tag="fail", check=False)
         if key not in cache:
-            rep = d / f"r{len(cache)}.json"
-            cmd = [str(EXE), "-options_file", str(OPTS), *key, "-svph_report_json", str(rep), "-options_left"]
-            env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-            p = subprocess.run(cmd, capture_output=True, text=True, cwd=d, timeout=3000, env=env)
-            if not check:
-                return p
-            assert p.returncode == 0, p.stderr[-3000:]
-            text = rep.read_text()
-            assert "nan" not in text.lower(), text
-            cache[key] = json.loads(text)
+            cache[key] = runner.run(*key, options_file=OPTS, cwd=d, tag=f"r{len(cache)}", timeout=3000).report
         return cache[key]
 
     return _run

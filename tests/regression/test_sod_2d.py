@@ -7,18 +7,12 @@ against the exact 1D solution along x. At test resolution (100 columns) in two l
   column carries one state (no y dependence).
 
 Both run to t = 0.2 for SVPH and SPH and conserve mass, momentum and energy to round-off."""
-import json
-import os
-import pathlib
-import subprocess
-
 import numpy as np
 import pytest
 
 import svph
+from svph import runner
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
 NX = 100
 METHODS = ["svph", "sph"]
 LAYOUTS = {  # -svph_riemann_ny, the lattices (nx_l, ny_l, nx_r, ny_r), the 1D scene's matching option
@@ -37,17 +31,8 @@ def runs(tmp_path_factory):
 
     def _run(tag, opts, *args, csv=False):
         if tag not in cache:
-            rep, out = d / f"{tag}.json", d / f"{tag}.csv"
-            cmd = [str(EXE), "-options_file", str(ROOT / "options" / opts), *map(str, args), "-svph_report_json", str(rep)]
-            if csv:
-                cmd += ["-svph_particles_view", f"ascii:{out}:ascii_csv"]
-            env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-            p = subprocess.run(cmd, capture_output=True, text=True, cwd=d, timeout=600, env=env)
-            assert p.returncode == 0, p.stderr[-3000:]
-            assert "There are no unused options" in p.stdout, p.stdout[-2000:]
-            text = rep.read_text()
-            assert "nan" not in text.lower(), text
-            cache[tag] = (json.loads(text), out if csv else None)
+            r = runner.run(*args, options_file=opts, cwd=d, tag=tag, csv=csv, timeout=600)
+            cache[tag] = (r.report, r.csv)
         return cache[tag]
 
     return _run
@@ -78,7 +63,7 @@ def particles(rep, csv):
 
 def test_same_method_settings_as_1d():
     """sod-2d.opts differs from sod-1d.opts only in the problem's layout, not in the method."""
-    one, two = (svph.parse_options_file(str(ROOT / "options" / f)) for f in ("sod-1d.opts", "sod-2d.opts"))
+    one, two = (svph.parse_options_file(str(runner.ROOT / "options" / f)) for f in ("sod-1d.opts", "sod-2d.opts"))
     layout = ("svph_riemann_dim", "svph_riemann_nx", "svph_riemann_ny", "svph_riemann_ly", "svph_riemann_equal_mass", "svph_problem_n")
     strip = lambda o: {k: v for k, v in o.items() if k not in layout}
     assert strip(one) == strip(two)

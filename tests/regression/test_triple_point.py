@@ -6,36 +6,22 @@ every material is conserved exactly, momentum and total energy to 1e-12, every p
 its own material's (gamma_k - 1) rho u, the initial pressures are the tabulated ones, the light gas's
 shock runs ahead of the heavy gas's, and bad input is a clear error. Slow tests: the full resolution
 (5200 particles) to t = 7 for svph and sph, energy drift <= 1e-12."""
-import json
-import os
-import pathlib
-import subprocess
-
 import numpy as np
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-EXE = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build")) / "svph"
-OPTS = str(ROOT / "options" / "triple-point-2d.opts")
+from svph import runner
+
+OPTS = "triple-point-2d.opts"
 METHODS = ["svph", "sph"]
 GAMMA = [1.5, 1.5, 1.4]                  # method.md 9.5, without [S13]'s all-1.5 defect
 P0 = [1.0, 0.1, 0.1]
 RHO0 = [1.0, 0.125, 1.0]
 QUICK = ("-svph_triplepoint_refine", 0.5, "-ts_max_time", 0.6)
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 
 
 def run(d, tag, *args, csv=False, timeout=600):
-    rep, out = d / f"{tag}.json", d / f"{tag}.csv"
-    cmd = [str(EXE), "-options_file", OPTS, *map(str, args), "-svph_report_json", str(rep)]
-    if csv:
-        cmd += ["-svph_particles_view", f"ascii:{out}:ascii_csv"]
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=d, timeout=timeout, env=ENV)
-    assert p.returncode == 0, p.stderr[-3000:]
-    assert "There are no unused options" in p.stdout, p.stdout[-2000:]
-    text = rep.read_text()
-    assert "nan" not in text.lower(), text
-    return json.loads(text), out if csv else None
+    r = runner.run(*args, options_file=OPTS, cwd=d, tag=tag, csv=csv, timeout=timeout)
+    return r.report, r.csv
 
 
 @pytest.fixture(scope="module")
@@ -143,17 +129,14 @@ def test_quick_shocks(runs, method):
     (["-svph_problem_n", "100"], "-svph_problem_n 100 contradicts the triple-point lattices"),
 ])
 def test_bad_input(tmp_path, args, needle):
-    p = subprocess.run([str(EXE), "-options_file", OPTS, "-ts_max_steps", "0", *args], capture_output=True, text=True,
-                       cwd=tmp_path, timeout=120, env=ENV)
+    p = runner.run("-ts_max_steps", 0, *args, options_file=OPTS, cwd=tmp_path, timeout=120, check=False)
     assert p.returncode != 0
     assert needle in p.stderr + p.stdout, (p.stderr + p.stdout)[-2000:]
 
 
 def test_view(tmp_path):
     """-svph_view names the problem's lattices and every material's gamma."""
-    p = subprocess.run([str(EXE), "-options_file", OPTS, "-ts_max_steps", "0", "-svph_view"], capture_output=True, text=True,
-                       cwd=tmp_path, timeout=120, env=ENV)
-    assert p.returncode == 0, p.stderr[-2000:]
+    p = runner.run("-ts_max_steps", 0, "-svph_view", options_file=OPTS, cwd=tmp_path, timeout=120)
     for s in ("Triple point: [0, 7] x [0, 3], walls; 5200 particles",
               "material 1 (top): [1., 7.] x [1.5, 3.], rho 0.125, P 0.1, lattice 40 x 10, ids from 1200",
               "EOS: ideal gas, 3 materials, gamma = 1.5 (material 0), 1.5 (material 1), 1.4 (material 2)"):

@@ -77,9 +77,21 @@ def check_tessellation(v, points, poly, nlocal=None):
             assert np.dot(points[ea[e]] - mid, n) < 0 < np.dot(points[eb[e]] - mid, n)
         else:
             assert [u[0] for u in users] == [ea[e]]
-    # the generator of each cell is nearer to its own cell's vertices than any other generator
-    # (the Voronoi property), checked on the unclipped vertices of interior cells
-    return True
+    # the Voronoi property, on every vertex of every cell (clipped vertices too: they lie in the
+    # unclipped cell): no generator of the whole set is nearer to the vertex than the cell's own, and
+    # the cells that share a vertex have equidistant generators
+    from scipy.spatial import cKDTree
+
+    scale = np.ptp(np.asarray(points), axis=0).max()
+    dnear = cKDTree(points).query(vx)[0]
+    owners = {}
+    for k, cyc in enumerate(v["cells"]):
+        d = np.hypot(*(points[k] - vx[cyc]).T)
+        assert (d <= dnear[cyc] + 1e-12 * scale).all(), (k, (d - dnear[cyc]).max())
+        for p, dp in zip(cyc, d):
+            owners.setdefault(int(p), []).append(dp)
+    spread = max(max(ds) - min(ds) for ds in owners.values())
+    assert spread <= 1e-12 * scale, spread
 
 
 @pytest.mark.parametrize("n", [10, 100, 1000, 10000])
@@ -227,3 +239,20 @@ def test_point_outside_is_an_error():
     x = np.vstack([random_in(UNIT, 20, seed=2), [[1.2, 0.5]]])
     with pytest.raises(svph.Error, match="Particle 20 at"):
         svph.voronoi2d(x)
+
+
+def test_check_tessellation_has_teeth():
+    """The checker itself: a tessellation with one interior vertex moved by 1e-6, or with two
+    generators swapped, is refused (so a tessellator bug cannot pass check_tessellation)."""
+    x = random_in(UNIT, 200, seed=12)
+    v = svph.voronoi2d(x)
+    check_tessellation(v, x, UNIT)
+    interior = np.flatnonzero(inside(v["vertices"], UNIT, 1e-3))
+    moved = dict(v, vertices=v["vertices"].copy())
+    moved["vertices"][interior[0]] += [1e-6, 0.0]
+    with pytest.raises(AssertionError):
+        check_tessellation(moved, x, UNIT)
+    swapped = x.copy()
+    swapped[[3, 4]] = swapped[[4, 3]]
+    with pytest.raises(AssertionError):
+        check_tessellation(v, swapped, UNIT)

@@ -177,8 +177,11 @@ def test_outside_particle_is_named(run_svph):
     """A particle pushed out of the clip box (open boundary, no confinement) is a clear error."""
     r = run_svph(None, "-svph_problem_type", "points", "-svph_problem_n", 400, "-svph_points_bc", "open",
                  "-ts_max_steps", 20, check=False)
-    if r.returncode != 0:
-        assert "lies outside the domain" in r.stderr and "Particle" in r.stderr
+    # measured: particle 273 leaves through x = 0 at step < 20 (the random set is seeded, so this is
+    # deterministic); a completed run, a NaN or a crash without the message fails here
+    assert r.returncode != 0 and r.report is None, r
+    assert "Particle 273 at (-5.65" in r.stderr and "lies outside the domain" in r.stderr, r
+    assert "beyond side 3" in r.stderr, r
 
 
 def test_particle_snapshots_2d(run_svph, tmp_path):
