@@ -232,5 +232,5 @@ def test_noh_run():
 def test_run_options_file():
     r = svph.run(str(ROOT / "options" / "sod-1d.opts"), svph_problem_n=100, svph_method_type="sph")
     assert r["method"] == "sph" and r["n_particles"] == 100 and r["problem"] == "riemann"
-    assert r["errors"]["rho"]["L1"] < 0.05
+    assert r["errors"]["rho"]["L1"] < 1.3 * 1.180e-2  # measured 1.180e-2 (the executable gives the same; N 50: 1.9e-2)
     assert PETSc.Options().getAll().get("svph_problem_n") is None

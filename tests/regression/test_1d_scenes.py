@@ -32,14 +32,26 @@ def test_standard_ts_types_selectable(run_svph):
     r = run_svph("sod-1d.opts", "-ts_type", "rk", "-ts_rk_type", "2b", "-svph_problem_n", "200").report
     assert r["ts_type"] == "rk"
     assert r["conservation"]["energy_exact"] is False
-    assert l1(r) < 1e-2
+    assert l1(r) < 9.6e-3  # measured 7.41e-3 (TS svph at N 200: 7.58e-3)
 
 
-@pytest.mark.parametrize("method,bound", [("svph", 5e-3), ("sph", 7e-3)])
+# measured L1(rho) at 400: svph 3.877e-3, sph 3.195e-3. The svph bound is 1.11x, tight enough that SVPH
+# without the RK-corrected face pressure (4.67e-3) or with Spheral's normalisation (4.84e-3) fails it;
+# the sph bound (1.28x) fails SPH at N 200 (5.96e-3).
+@pytest.mark.parametrize("method,bound", [("svph", 4.3e-3), ("sph", 4.1e-3)])
 def test_sod_accuracy_400(run_svph, method, bound):
     r = run_svph("sod-1d.opts", "-svph_method_type", method).report
     assert r["n_particles"] == 400 and abs(r["t_final"] - 0.2) < 1e-14
     assert l1(r) <= bound
+
+
+def test_sod_rk_correction_helps(run_svph):
+    """The linearly consistent (RK-corrected) face pressure is more accurate than the plain SVPH sum
+    and than Spheral's 1/M0 normalisation (method.md 4.5): measured 3.88e-3 < 4.67e-3, 4.84e-3."""
+    rk = l1(run_svph("sod-1d.opts").report)
+    plain = l1(run_svph("sod-1d.opts", "-svph_linear_consistent", "0").report)
+    spheral = l1(run_svph("sod-1d.opts", "-svph_rk_normalization", "spheral").report)
+    assert rk < 0.9 * plain and rk < 0.9 * spheral, (rk, plain, spheral)
 
 
 @pytest.mark.parametrize("method", ["svph", "sph"])
@@ -57,11 +69,17 @@ def test_talk_sod_no_pressure_blip(run_svph):
 
 
 def test_noh_planar(run_svph):
+    """Measured (100 particles): SVPH plateau 3.9947, shock 0.19805, L1(rho) 0.0588; SPH 3.948, 0.2044,
+    0.108; SVPH at 50 particles L1 0.125. Bounds: plateau within 0.5 %, shock within half a spacing,
+    L1 1.3x: SPH and the half resolution fail them; and SVPH beats SPH (the talk's claim)."""
     r = run_svph("noh-planar-1d.opts").report
     d = r["diagnostics"]
-    assert abs(d["plateau_mean"] - 4.0) <= 0.05 * 4.0
-    assert abs(d["shock_position"] - 0.6 / 3.0) <= 2 * (1.0 / 100)
-    assert r["errors"]["rho"]["L1"] < 0.2
+    assert abs(d["plateau_mean"] - 4.0) <= 0.005 * 4.0, d
+    assert abs(d["shock_position"] - 0.6 / 3.0) <= 0.5 * (1.0 / 100), d
+    assert r["errors"]["rho"]["L1"] < 0.077
+    sph = run_svph("noh-planar-1d.opts", "-svph_method_type", "sph").report
+    assert r["errors"]["rho"]["L1"] < 0.7 * sph["errors"]["rho"]["L1"], sph["errors"]["rho"]
+    assert abs(sph["diagnostics"]["plateau_mean"] - 4.0) > abs(d["plateau_mean"] - 4.0)
 
 
 def test_particles_csv(run_svph, tmp_path):
@@ -152,32 +170,45 @@ def test_missing_options_file(run_svph):
     assert "no-such-file.opts" in r.stderr
 
 
+# (name, options, measured L1(rho) at 400); the default SVPH run measures 3.877e-3
 SWITCHES = [
-    ("fcentroidal", ["-svph_fcentroidal", "0.005"]),
-    ("fcellpressure", ["-svph_fcellpressure", "0.5"]),
-    ("xsvph", ["-svph_xsvph"]),
-    ("facesum", ["-svph_density_update", "facesum"]),
-    ("integrate", ["-svph_density_update", "integrate"]),
-    ("spheral-norm", ["-svph_rk_normalization", "spheral"]),
-    ("no-rk", ["-svph_linear_consistent", "0"]),
-    ("sph-voronoisum", ["-svph_method_type", "sph", "-svph_sph_density", "voronoisum"]),
+    ("fcentroidal", ["-svph_fcentroidal", "0.005"], 4.025e-3),
+    ("fcellpressure", ["-svph_fcellpressure", "0.5"], 3.597e-3),
+    ("xsvph", ["-svph_xsvph"], 4.302e-3),
+    ("facesum", ["-svph_density_update", "facesum"], 5.432e-3),
+    ("integrate", ["-svph_density_update", "integrate"], 5.506e-3),
+    ("spheral-norm", ["-svph_rk_normalization", "spheral"], 4.843e-3),
+    ("no-rk", ["-svph_linear_consistent", "0"], 4.671e-3),
+    ("sph-voronoisum", ["-svph_method_type", "sph", "-svph_sph_density", "voronoisum"], 3.731e-3),
 ]
 
 
-@pytest.mark.parametrize("name,args", SWITCHES, ids=[s[0] for s in SWITCHES])
-def test_appendix_a_switches(run_svph, name, args):
+@pytest.mark.parametrize("name,args,measured", SWITCHES, ids=[s[0] for s in SWITCHES])
+def test_appendix_a_switches(run_svph, name, args, measured):
     """Every method.md Appendix-A switch runs classic Sod to t = 0.2, keeps energy and mass to
-    round-off with the compatible integrator, and stays a usable Sod solution (L1(rho) < 1e-2 at 400)."""
+    round-off with the compatible integrator, and stays within 1.3x of its measured L1(rho) at 400."""
     r = run_svph("sod-1d.opts", *args).report
     c = r["conservation"]
     assert c["mass_rel"] <= 1e-12 and c["momentum_abs"] <= 1e-12 and c["energy_rel"] <= 1e-12, c
     assert abs(r["t_final"] - 0.2) < 1e-14
-    assert l1(r) < 1e-2, (name, l1(r))
+    assert l1(r) < 1.3 * measured, (name, l1(r))
+
+
+def _cell_irregularity(res):
+    """Mean |c - x| / V over the final 1D cells of a wall-bounded run on [0, 1] (c the cell centroid)."""
+    x = np.sort(res.particles()["x"])
+    f = np.r_[0.0, 0.5 * (x[1:] + x[:-1]), 1.0]
+    return np.mean(np.abs(0.5 * (f[1:] + f[:-1]) - x) / (f[1:] - f[:-1]))
 
 
 def test_fcentroidal_moves_generators(run_svph):
-    """The centroidal filter changes the answer (it is wired in), and not by much at 0.005."""
-    base = l1(run_svph("sod-1d.opts", "-svph_problem_n", 200).report)
-    relax = l1(run_svph("sod-1d.opts", "-svph_problem_n", 200, "-svph_fcentroidal", "0.005").report)
-    assert relax != base
-    assert abs(relax - base) < 0.5 * base
+    """The centroidal filter pulls generators towards their cell centroids and diffuses a little.
+    Measured at N 200: mean |c - x|/V 3.50e-3 (f_c 0) -> 3.15e-3 (0.005) -> 2.76e-3 (0.05); L1(rho)
+    7.581e-3 -> 7.684e-3 (+1.4 %) -> 9.74e-3."""
+    base = run_svph("sod-1d.opts", "-svph_problem_n", 200, csv=True)
+    relax = run_svph("sod-1d.opts", "-svph_problem_n", 200, "-svph_fcentroidal", "0.005", csv=True)
+    strong = run_svph("sod-1d.opts", "-svph_problem_n", 200, "-svph_fcentroidal", "0.05", csv=True)
+    i0, i1, i2 = map(_cell_irregularity, (base, relax, strong))
+    assert i1 < 0.95 * i0 and i2 < 0.9 * i1, (i0, i1, i2)
+    e0, e1, e2 = (l1(r.report) for r in (base, relax, strong))
+    assert 1.005 * e0 < e1 < 1.05 * e0 and e2 > 1.15 * e0, (e0, e1, e2)

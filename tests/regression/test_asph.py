@@ -117,7 +117,8 @@ def test_noh_cyl_quick(tmp, seeding):
     assert abs(r["t_final"] - 0.6) < 1e-12
     assert c["mass_rel"] < 1e-13 and c["momentum_abs"] < 1e-12 and c["energy_rel"] < 1e-11 and c["energy_exact"] is True, c
     assert abs(c["boundary_work"]) < 1e-12, c
-    assert abs(g["shock_radius"] - 0.2) < 0.05, g
-    assert 6.0 < g["plateau_mean"] < 17.6, g
+    l1, plateau, rs = {"paved": (2.730, 11.22, 0.2454), "lattice": (2.436, 11.88, 0.2395)}[seeding]  # measured
+    assert abs(g["shock_radius"] - 0.2) < 1.3 * (rs - 0.2), g
+    assert 0.9 * plateau < g["plateau_mean"] < 17.6, g
     assert all(x > 0 for x in g["shock_radius_sectors"]), g
-    assert r["errors"]["rho"]["L1"] < 6.0
+    assert r["errors"]["rho"]["L1"] < 1.3 * l1, r["errors"]["rho"]

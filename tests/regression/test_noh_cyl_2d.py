@@ -91,22 +91,37 @@ def test_problem_n_is_nr(runs):
 
 
 # ---------------------------------------------------------------- quick runs: nr = 20, t = 0.6
+# measured at nr 20 (method, seeding): L1(rho), plateau mean, shock radius
+QUICK_MEASURED = {
+    ("svph", "paved"): (1.590, 12.01, 0.2181), ("svph", "lattice"): (1.876, 12.04, 0.2227),
+    ("sph", "paved"): (2.198, 13.03, 0.2332), ("sph", "lattice"): (1.964, 13.06, 0.2295),
+}
+
+
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("seeding", SEEDINGS)
 def test_quick_run(runs, method, seeding):
     """The scene runs to t = 0.6; mass, momentum and energy conserved with the boundary work booked;
-    the shock within one spacing dr of t/3; the plateau well above the pre-shock density (4)."""
+    L1(rho) within 1.3x and the shock-radius error within 1.3x of the measured ones, the plateau no
+    more than 10 % below its measured value (and below 1.1 x 16)."""
     rep = runs(method, seeding, NR_QUICK, *QUICK)
     assert abs(rep["t_final"] - T_END) < 1e-12
     _check_conservation(rep)
-    g, dr = rep["diagnostics"], 1.0 / NR_QUICK
+    l1, plateau, rs = QUICK_MEASURED[(method, seeding)]
+    g = rep["diagnostics"]
     assert g["shock_radius_exact"] == pytest.approx(RS_EXACT)
-    assert abs(g["shock_radius"] - RS_EXACT) < dr, g
-    # measured (nr 20): svph paved 12.0, lattice 12.0; sph paved 13.0, lattice 13.1
-    assert g["plateau_mean"] > 2.5 * RHO_PRE, g
-    assert g["plateau_mean"] < 16.0 * 1.1, g
+    assert abs(g["shock_radius"] - RS_EXACT) < 1.3 * abs(rs - RS_EXACT), g
+    assert 0.9 * plateau < g["plateau_mean"] < 16.0 * 1.1, g
     assert all(r > 0 for r in g["shock_radius_sectors"]), g
-    assert rep["errors"]["rho"]["L1"] < 3.0  # measured 1.6-2.2
+    assert rep["errors"]["rho"]["L1"] < 1.3 * l1, rep["errors"]["rho"]
+
+
+def test_quick_svph_beats_sph_paved(runs):
+    """SVPH is more accurate than SPH on the paved seeding already at nr 20 (L1(rho) 1.59 vs 2.20,
+    shock radius 0.218 vs 0.233)."""
+    sv, sp = (runs(m, "paved", NR_QUICK, *QUICK) for m in ("svph", "sph"))
+    assert sv["errors"]["rho"]["L1"] < 0.85 * sp["errors"]["rho"]["L1"]
+    assert abs(sv["diagnostics"]["shock_radius"] - RS_EXACT) < abs(sp["diagnostics"]["shock_radius"] - RS_EXACT)
 
 
 @pytest.mark.parametrize("method", METHODS)

@@ -33,6 +33,13 @@ def runs(tmp_path_factory):
     return _run
 
 
+# measured L1 of (rho, v, P, eps), 20 x 20 and 50 x 50 (the file's settings)
+MEASURED_L1 = {
+    ("svph", 400): (0.3226, 0.1660, 0.06943, 6.768), ("sph", 400): (0.2786, 0.1079, 0.06713, 2.287),
+    ("svph", 2500): (0.227, None, None, None), ("sph", 2500): (0.200, None, None, None),
+}
+
+
 def _check_common(rep, n):
     assert rep["n_particles"] == n and rep["dim"] == 2
     assert abs(rep["t_final"] - T_END) < 1e-9
@@ -44,8 +51,11 @@ def _check_common(rep, n):
     assert g["shock_radius_exact"] == pytest.approx(RS, rel=1e-9)
     assert g["peak_density_exact"] == pytest.approx(4.0)
     assert g["energy_total"] == pytest.approx(g["energy_total_exact"], rel=1e-12)
-    for k in ("rho", "v", "P", "eps"):
-        assert all(rep["errors"][k][q] > 0 for q in ("L1", "L2", "Linf")), rep["errors"]
+    for k, measured in zip(("rho", "v", "P", "eps"), MEASURED_L1[(rep["method"], n)]):
+        e = rep["errors"][k]
+        assert 0 < e["L1"] <= e["L2"] <= e["Linf"], (k, e)  # volume-weighted norms over a unit-weight region
+        if measured is not None:
+            assert e["L1"] < 1.3 * measured, (k, e, measured)
     return g
 
 
@@ -76,15 +86,16 @@ def test_bad_input(runs, opt, val):
 
 @pytest.mark.parametrize("method", METHODS)
 def test_quick(runs, method):
-    """nx = 20 (dx = 0.05): conservation and the shock radius. Measured: peak radius svph 0.776,
-    half-height svph 0.836, sph 0.858; L1(rho) svph 0.32. Bounds: the peak within one dx (6 %),
-    the half-height within 1.5 dx, L1(rho) < 0.45."""
+    """nx = 20 (dx = 0.05): conservation, the shock radius and the errors (_check_common: L1 of every
+    field within 1.3x of the measured). Measured: peak radius svph 0.7760, sph 0.7770; half-height
+    svph 0.8361, sph 0.8580; binned peak density svph 2.00, sph 2.27 (exact 4). Bounds: each radius
+    error within 1.3x of the measured one, the peak density no more than 10 % lower."""
     rep = runs("-svph_method_type", method, "-svph_sedov_nx", 20)
     g = _check_common(rep, 400)
-    assert abs(g["peak_radius"] - RS) < 0.05, g
-    assert abs(g["shock_radius"] - RS) < 0.075, g
-    assert 1.5 < g["peak_density_binned"] < 4.0, g
-    assert rep["errors"]["rho"]["L1"] < 0.45, rep["errors"]
+    peak, half, rho_peak = {"svph": (0.7760, 0.8361, 2.00), "sph": (0.7770, 0.8580, 2.27)}[method]
+    assert abs(g["peak_radius"] - RS) < 1.3 * abs(peak - RS), g
+    assert abs(g["shock_radius"] - RS) < 1.3 * abs(half - RS), g
+    assert 0.9 * rho_peak < g["peak_density_binned"] < 4.0, g
 
 
 @pytest.mark.slow
@@ -93,11 +104,11 @@ def test_full(runs, method):
     """50 x 50: the issue's bound, shock radius within 3 % of the exact one, holds for the density
     peak radius (measured svph 0.7901, sph 0.7900: -1.2 %); the half-height crossing is 3.1 % (svph)
     and 3.3 % (sph) out and is held to 4 %. L1(rho) measured svph 0.227, sph 0.200 (bound 0.3);
-    sector spread svph 0.0055, sph 0.0046 (bound 0.02)."""
+    sector spread svph 0.0055, sph 0.0046 (bound 0.02). L1(rho) bound 1.3x the measured."""
     rep = runs("-svph_method_type", method)
     g = _check_common(rep, 2500)
     assert abs(g["peak_radius"] - RS) / RS < 0.03, g
     assert abs(g["shock_radius"] - RS) / RS < 0.04, g
     assert g["peak_density_binned"] > 2.5, g
     assert 0 <= g["shock_radius_sector_spread"] < 0.02, g
-    assert rep["errors"]["rho"]["L1"] < 0.3, rep["errors"]
+    # L1(rho) within 1.3x of the measured (in _check_common)

@@ -20,8 +20,9 @@ def test_face_pressure_bound(run_svph, case, unbounded, bounded):
         r = run_svph("sod-1d.opts", *extra, "-svph_face_pressure_bound", bound).report
         assert r["conservation"]["energy_rel"] <= 1e-12
         l1[bound] = r["errors"]["rho"]["L1"]
-    assert l1[0] == pytest.approx(unbounded, rel=0.02) and l1[1] == pytest.approx(bounded, rel=0.02), l1
-    assert l1[1] < l1[0]
+    # upper bounds at 1.3x the measured values (an improvement passes) and the ordering the bound buys
+    assert l1[0] < 1.3 * unbounded and l1[1] < 1.3 * bounded, l1
+    assert l1[1] < (0.8 if case == "leblanc" else 0.97) * l1[0], l1  # measured ratios 0.67 and 0.934
 
 
 @pytest.mark.parametrize("method", ["svph", "sph"])

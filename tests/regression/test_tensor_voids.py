@@ -55,9 +55,14 @@ def test_tensor_noh_planar_1d(run_svph, fslice):
 
 
 def test_tensor_fslice_matters(run_svph):
-    e = [run_svph("noh-planar-1d.opts", "-svph_visc_type", "tensor", "-svph_visc_fslice", f).report["errors"]["rho"]["L1"]
-         for f in (0.0, 1.0)]
-    assert e[0] != e[1]
+    """The slice blend f_s of the tensor viscosity (method.md 6.3) on planar Noh: measured L1(rho) 0.0524 (f_s 0),
+    0.0579 (0.5, the default), 0.228 (1: the gradient taken entirely along the line of centres over-damps
+    the approach; plateau 4.37 vs 3.995, an overshoot of 9 %)."""
+    r = {f: run_svph("noh-planar-1d.opts", "-svph_visc_type", "tensor", "-svph_visc_fslice", f).report for f in (0.0, 0.5, 1.0)}
+    e = {f: x["errors"]["rho"]["L1"] for f, x in r.items()}
+    assert e[0.5] < 1.3 * 0.0579 and e[0.0] < 1.3 * 0.0524, e
+    assert e[1.0] > 3.0 * e[0.0] and e[1.0] > 3.0 * e[0.5], e
+    assert r[1.0]["diagnostics"]["plateau_mean"] > 4.2 > r[0.5]["diagnostics"]["plateau_mean"], r[1.0]["diagnostics"]
 
 
 @pytest.mark.parametrize("bc,dist", [("periodic", "random"), ("wall", "jittered")])

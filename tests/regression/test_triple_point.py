@@ -113,12 +113,27 @@ def test_pressure_from_own_gamma(runs, method):
 @pytest.mark.parametrize("method", METHODS)
 def test_quick_shocks(runs, method):
     """The shock runs faster through the light top gas than through the heavy bottom gas, and the driver gas
-    pushes into both: the start of the roll-up."""
+    pushes into both: the start of the roll-up. The fronts far from the interface against the 1D two-gamma
+    Riemann estimates (x = 1 + s t, top s = 1.787, bottom 0.796: 2.072 and 1.478 at t = 0.6); measured
+    (k = 0.5): svph top 1.913 / bottom 1.499, sph 2.415 / 1.584 (SPH's wide kernels in the light gas put its
+    front ahead); left_xmax svph 1.369, sph 1.587; rho_max svph 2.37, sph 2.73. Each front error within
+    1.3x of the measured one."""
     dg = quick(runs, method)[0]["diagnostics"]
-    assert 1.0 < dg["shock_x_bottom"] < dg["shock_x_top"] - 0.2 < 7.0, dg
+    top, bottom = 1.0 + 1.787 * 0.6, 1.0 + 0.796 * 0.6
+    m_top, m_bottom = {"svph": (1.913, 1.499), "sph": (2.415, 1.584)}[method]
+    assert abs(dg["shock_x_top"] - top) < 1.3 * abs(m_top - top), dg
+    assert abs(dg["shock_x_bottom"] - bottom) < 1.3 * abs(m_bottom - bottom), dg
+    assert dg["shock_x_bottom"] < dg["shock_x_top"] - 0.2, dg
     assert dg["shock_x_top_y"] >= 2.75 and dg["shock_x_bottom_y"] <= 0.25
     assert 1.1 < dg["left_xmax"] < dg["shock_x_top"]
     assert dg["rho_min"] > 0 and dg["rho_max"] > 1.5  # the compressed bottom gas
+
+
+def test_quick_svph_fronts_closer(runs):
+    """SVPH's two fronts are both closer to the 1D estimates than SPH's (top 0.16 vs 0.34, bottom 0.021 vs 0.106)."""
+    sv, sp = (quick(runs, m)[0]["diagnostics"] for m in ("svph", "sph"))
+    for key, est in (("shock_x_top", 1.0 + 1.787 * 0.6), ("shock_x_bottom", 1.0 + 0.796 * 0.6)):
+        assert abs(sv[key] - est) < 0.7 * abs(sp[key] - est), (key, sv[key], sp[key])
 
 
 @pytest.mark.parametrize("args,needle", [

@@ -71,12 +71,13 @@ def test_uniform_density_h_unchanged():
 @pytest.mark.parametrize("stretch,ratio", [((2.0, 1.0), 0), ((1.0, 2.0), 1)], ids=["x", "y"])
 def test_asph_stretched_lattice(stretch, ratio):
     """On a lattice stretched 2:1 (dx = 2 dy, or the transpose) the ASPH H is elongated along the
-    stretched axis with the principal ratio 1.830 (measured; bounds +-0.03), and the geometric mean
+    stretched axis with the principal ratio 1.830 (measured; the ideal is 2: the bound is 1.3x the
+    measured distance from 2, so an improvement passes and an isotropic H fails), and the geometric mean
     of the principal scales is n_h sqrt(dx dy) (measured 0.99985). SPH's ideal H stays isotropic."""
     H, h, _ = lattice("asph", hi=stretch)
     lam, R = principal(H)
     r = lam[:, 1] / lam[:, 0]
-    assert np.all(np.abs(r - 1.830) < 0.03), (r.min(), r.max())
+    assert np.all(np.abs(r - 2.0) < 1.3 * (2.0 - 1.830)), (r.min(), r.max())
     assert np.abs(np.abs(R[:, ratio, 1]) - 1).max() < 1e-12  # the long axis is the stretched one
     geo = np.sqrt(lam[:, 0] * lam[:, 1]) / (NH * np.sqrt(0.1 * 0.05))
     assert np.abs(geo - 1).max() < 1e-3
