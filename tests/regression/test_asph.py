@@ -77,7 +77,7 @@ def test_sod_2d_spacing_rho_matches_1d(tmp, sod100):
         assert a[f]["L1"] < 0.9 * s[f]["L1"], (f, a[f], s[f])
 
 
-@pytest.mark.slow
+# ~10 s: in the quick set on purpose, so that a fix of the bias shows as an XPASS (a failure) in `make test`
 @pytest.mark.xfail(strict=True, reason="the tensor H destabilises the quintic n_h = 1 lattice (test_at_rest_lattice): "
                    "L1(rho) 5.4e-2 at 400 columns vs 1.05e-2 for SPH and 3.20e-3 for 1D SPH")
 def test_sod_2d_400_bias_fixed(tmp):

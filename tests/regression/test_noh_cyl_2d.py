@@ -3,9 +3,9 @@ quarter disk r <= 1, walls on the axes, the outer arc open (free faces) and clos
 (method.md 3.2), v = -r_hat, gamma 5/3; exact shock radius t/3, post-shock density 16, pre-shock 1 + t/r
 (4 just ahead of the shock at t = 0.6).
 
-The quick tests run the scenes at nr = 20 (dr = 0.05, ~310 particles) to t = 0.6; one 50 x 50 run (SVPH,
-paved, tensor viscosity: the issue's headline numbers, ~50 s) is in the quick set too; the other full
-50 x 50 runs (about 1950 particles, ~1 min each) are marked slow. Bounds are set from measured values
+The quick tests run the scenes at nr = 20 (dr = 0.05, ~310 particles) to t = 0.6; the full 50 x 50
+runs (about 1950 particles, 10 s to ~1 min each; test_full_paved_tensor holds the README's tensor
+numbers) are marked slow. Bounds are set from measured values
 with the margins stated next to them."""
 import math
 
@@ -145,6 +145,7 @@ def test_quick_tensor_more_symmetric(runs, seeding):
     assert 0 <= tensor["diagnostics"]["shock_radius_sector_spread"] < mg, (tensor["diagnostics"], mg)
 
 
+@pytest.mark.slow
 def test_full_paved_tensor(runs):
     """The issue's numbers: 50 x 50 paved, t = 0.6, tensor viscosity: the post-shock plateau (r in
     [0.25, 0.75] r_s) within 10 % of 16 and the shock radius within 3 % of 0.2. Measured: plateau 15.12

@@ -38,6 +38,13 @@ def runs(tmp_path_factory):
     return _run
 
 
+# measured L1 of (rho, v, P) at NX 100, per (method, layout)
+L1_MEASURED = {
+    ("svph", "mass"): (1.089e-2, 3.164e-2, 1.147e-2), ("svph", "spacing"): (1.218e-2, 2.729e-2, 1.407e-2),
+    ("sph", "mass"): (1.461e-2, 2.983e-2, 1.422e-2), ("sph", "spacing"): (1.530e-2, 2.925e-2, 1.815e-2),
+}
+
+
 def run2d(runs, method, layout):
     ny, _, em = LAYOUTS[layout]
     return runs(f"2d-{method}-{layout}", "sod-2d.opts", "-svph_method_type", method, "-svph_riemann_equal_mass", em,
@@ -86,8 +93,8 @@ def test_runs_to_final_time(runs, method, layout):
     assert abs(pp["ly"] - ny * 0.5 / lat[0]) < 1e-15
     assert abs(r["tessellation"]["volume"] - pp["ly"]) <= 1e-12 * pp["ly"]
     assert r["tessellation"]["n_open_faces"] == 0
-    for f in ("rho", "v", "P", "eps"):
-        assert np.isfinite(r["errors"][f]["L1"])
+    for f, measured in zip(("rho", "v", "P"), L1_MEASURED[(method, layout)]):
+        assert r["errors"][f]["L1"] < 1.3 * measured, (f, r["errors"][f], measured)
     d, _ = particles(r, csv)
     near = np.abs(d[:, 1] - r["diagnostics"]["x_contact"]) < 0.05  # the diagnostics read x, not y
     assert abs(r["diagnostics"]["x_contact"] - (0.5 + 0.2 * pp["vstar"])) < 1e-9
@@ -150,6 +157,29 @@ def test_conservation(runs, method, layout):
     assert abs(c["boundary_impulse"][1]) <= 1e-12 and c["boundary_impulse"][0] > 1e-4
     d, _ = particles(r, csv)
     assert abs(np.sum(d[:, 8] * d[:, 4])) <= 1e-12
+
+
+@pytest.fixture(scope="module")
+def file_runs(runs):
+    """The scene exactly as the file has it (400 columns, equal masses), both methods (SVPH ~15-40 s)."""
+    return {m: runs(f"file-{m}", "sod-2d.opts", "-svph_method_type", m, csv=True) for m in METHODS}
+
+
+@pytest.mark.slow
+def test_file_400_columns(file_runs):
+    """The README's Sod 2D numbers at 400 columns. Measured: L1(rho) svph 2.826e-3 (1D at 400: 3.88e-3),
+    sph 1.046e-2; contact pressure blip svph 0.00730, sph 0.01028; the largest std of rho over a lattice
+    column svph 3.0e-3 of the jump, sph 1.4e-2; energy drift 4e-14. Bounds 1.3x, and the orderings."""
+    out = {}
+    for m, (r, csv) in file_runs.items():
+        d, col = particles(r, csv)
+        pp = r["problem_params"]
+        srho = max(d[col == c, 5].std() for c in range(pp["nx_l"] + pp["nx_r"])) / (pp["rho_l"] - pp["rho_r"])
+        out[m] = (r["errors"]["rho"]["L1"], r["diagnostics"]["contact_pressure_dev_max"], srho)
+        assert r["conservation"]["energy_rel"] <= 1e-13 and r["conservation"]["mass_rel"] <= 1e-13, r["conservation"]
+    for m, measured in {"svph": (2.826e-3, 7.30e-3, 3.0e-3), "sph": (1.046e-2, 1.028e-2, 1.42e-2)}.items():
+        assert all(x < 1.3 * y for x, y in zip(out[m], measured)), (m, out[m], measured)
+    assert out["svph"][0] < 0.5 * out["sph"][0] and out["svph"][1] < 0.85 * out["sph"][1], out
 
 
 @pytest.mark.parametrize("args,needle", [

@@ -28,9 +28,9 @@ def run(d, tag, *args, csv=False, timeout=600):
 def runs(tmp_path_factory):
     cache, d = {}, tmp_path_factory.mktemp("triple")
 
-    def _run(tag, *args, csv=False):
+    def _run(tag, *args, csv=False, timeout=600):
         if tag not in cache:
-            cache[tag] = run(d, tag, *args, csv=csv)
+            cache[tag] = run(d, tag, *args, csv=csv, timeout=timeout)
         return cache[tag]
 
     return _run
@@ -164,11 +164,16 @@ def test_one_gamma_for_all(runs):
     assert rep["problem_params"]["gamma_per_material"] == [1.4, 1.4, 1.4]
 
 
+def full(runs, method, *args):
+    tag = "full-" + "-".join([method, *map(str, args)])
+    return runs(tag, "-svph_method_type", method, "-svph_triplepoint_snapshot_time", 3.5, *args, timeout=7200)[0]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("method", METHODS)
-def test_full_to_t7(tmp_path, method):
+def test_full_to_t7(runs, method):
     """method.md's resolution to t = 7 without failure; energy drift <= 1e-12 (the issue's requirement)."""
-    rep, _ = run(tmp_path, f"full-{method}", "-svph_method_type", method, "-svph_triplepoint_snapshot_time", 3.5, timeout=7200)
+    rep = full(runs, method)
     assert rep["t_final"] == pytest.approx(7.0, rel=1e-12)
     # SPH's mirror-image wall pairs book work (W_b 3.8e-5 of E 10.05 at t = 7): only SVPH keeps E itself
     assert_conserved(rep, raw=(method == "svph"))
@@ -179,3 +184,25 @@ def test_full_to_t7(tmp_path, method):
     assert sn["shock_x_top"] > 6.5 and sn["shock_x_top_y"] >= 2.75
     assert abs(sn["shock_x_bottom"] - (1 + 0.7965 * sn["t"])) < 0.5 and sn["shock_x_bottom_y"] <= 0.25
     assert sn["interface_overlap"] > 0.3  # rolled up: heavy gas above light gas (t = 0: -0.1)
+
+
+@pytest.mark.slow
+def test_full_svph_rolls_up_further(runs):
+    """The talk's "SPH has difficulty rolling up the vortex": SVPH's interface overlap (heavy gas carried
+    above light gas) exceeds SPH's at t = 3.5 (measured 0.96 vs 0.69) and at t = 7 (2.15 vs 1.67)."""
+    sv, sp = full(runs, "svph"), full(runs, "sph")
+    assert sv["diagnostics"]["snapshot"]["interface_overlap"] > 1.2 * sp["diagnostics"]["snapshot"]["interface_overlap"]
+    assert sv["diagnostics"]["interface_overlap"] > 1.15 * sp["diagnostics"]["interface_overlap"]
+
+
+@pytest.mark.slow
+def test_full_svph_without_relaxation_stops_named(tmp_path):
+    """The README's relaxation experiment: without centroidal relaxation (f_c 0) SVPH stops at t = 4.631
+    (measured, step 449) with particle 1591 carried down the right wall onto it; the stop is a clear error
+    naming the particle and the wall, never a hang. (When a method change lets this run finish, the README
+    and this test change together.)"""
+    r = runner.run("-svph_fcentroidal", 0, options_file=OPTS, cwd=tmp_path, timeout=7200, check=False)
+    assert r.returncode != 0 and r.report is None, r
+    assert "the time step collapsed" in r.stderr and "particle 1591 has crossed a wall: coordinate 0 = 7.0000" in r.stderr, r
+    t = float(r.stderr.split("at t = ")[-1].split()[0])
+    assert abs(t - 4.631) < 0.01, t

@@ -102,6 +102,7 @@ def test_random_unit_square(n):
     assert v["merged"] == 0
 
 
+@pytest.mark.slow
 def test_random_1e5_volumes():
     x = np.random.default_rng(5).random((100_000, 2))
     v = svph.voronoi2d(x)
