@@ -222,7 +222,7 @@ static PetscErrorCode SVPHProblemDiagnostics_Sedov(SVPHProblem pr, SVPH svph, ch
     }
     pmax = PetscMax(pmax, p->rho[i]);
     l[nsum - 3] += 0.5 * p->m[i] * SVPHDot(dim, &p->v[dim * i], &p->v[dim * i]);
-    l[nsum - 2] += p->m[i] * p->u[i];
+    l[nsum - 2] += p->m[i] * p->eps[i];
     l[nsum - 1] += p->m[i];
   }
   PetscCall(MPIU_Allreduce(l, gl, (PetscMPIInt)nsum, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)svph)));

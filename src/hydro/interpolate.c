@@ -28,6 +28,7 @@ PetscErrorCode SVPHInterpolateAtParticles(SVPH svph, PetscBool rk, const PetscRe
 
   PetscFunctionBeginUser;
   PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  PetscCall(SVPHParticlesOpen(p));
   PetscCall(PetscMalloc1(n, &fe));
   for (PetscInt i = 0; i < nl; i++) fe[i] = f[i];
   for (PetscInt g = nl; g < n; g++) fe[g] = f[p->src[g - nl]];

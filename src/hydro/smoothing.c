@@ -280,9 +280,9 @@ static PetscErrorCode IdealHOnce(SVPH svph, SVPHIdealH ih, const PetscReal H0[],
         }
       }
       /* 3. blend with the old unit-determinant inverse shape T0 */
-      PetscCheck(SVPHSmallInverse(dim, Hi, T0), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Singular H of particle %" PetscInt_FMT, p->gid[i]);
+      PetscCheck(SVPHSmallInverse(dim, Hi, T0), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Singular H of particle %" PetscInt_FMT, p->id[i]);
       UnitDet(dim, T0);
-      PetscCheck(SVPHSmallInverse(dim, T1, T1i), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Singular ideal shape of particle %" PetscInt_FMT, p->gid[i]);
+      PetscCheck(SVPHSmallInverse(dim, T1, T1i), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Singular ideal shape of particle %" PetscInt_FMT, p->id[i]);
       MatMul(dim, T1i, T0, K);
       for (PetscInt d = 0; d < dim; d++) K[d * dim + d] -= 1.0;
       for (PetscInt d = 0; d < dd; d++) KK += K[d] * K[d];
@@ -420,7 +420,7 @@ PetscErrorCode SVPHIdealHSmoothing(SVPH svph, SVPHIdealH ih)
     const PetscReal f = PetscPowReal(p->rho[i] / ih->rhon[i], 1.0 / dim);
     PetscReal       lam[SVPH_MAX_DIM], R[SVPH_MAX_DIM * SVPH_MAX_DIM], Hinv[SVPH_MAX_DIM * SVPH_MAX_DIM];
     for (PetscInt d = 0; d < dd; d++) p->H[i * dd + d] = f * ih->Hn[i * dd + d];
-    PetscCheck(SVPHSmallInverse(dim, &p->H[i * dd], Hinv), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Singular H of particle %" PetscInt_FMT, p->gid[i]);
+    PetscCheck(SVPHSmallInverse(dim, &p->H[i * dd], Hinv), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Singular H of particle %" PetscInt_FMT, p->id[i]);
     SVPHSymEig(dim, Hinv, lam, R);
     p->h[i] = 0.0;
     for (PetscInt d = 0; d < dim; d++) p->h[i] = PetscMax(p->h[i], lam[d]);
@@ -477,7 +477,7 @@ PetscErrorCode SVPHMeshIdealHTensor(SVPH svph, PetscInt i, PetscReal H[], PetscR
   PetscFunctionBeginUser;
   PetscCheck(dim == 2, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_svph_hupdate tensor: the vertex moment is implemented in 2D (dimension %" PetscInt_FMT ")", dim);
   nv = t->cvoff[i + 1] - t->cvoff[i];
-  PetscCheck(nv >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Cell of particle %" PetscInt_FMT " has %" PetscInt_FMT " vertices", svph->p->gid[i], nv);
+  PetscCheck(nv >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Cell of particle %" PetscInt_FMT " has %" PetscInt_FMT " vertices", svph->p->id[i], nv);
   for (PetscInt k = t->cvoff[i]; k < t->cvoff[i + 1]; k++) {
     const PetscReal *xv = &t->vx[t->cvert[k] * dim];
     PetscReal        r[SVPH_MAX_DIM];

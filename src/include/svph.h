@@ -105,5 +105,6 @@ PETSC_EXTERN PetscErrorCode SVPHGetCellPolygons(SVPH, PetscInt *, const PetscRea
 PETSC_EXTERN PetscErrorCode SVPHGetTessellationStats(SVPH, PetscInt *, PetscInt *, PetscInt *, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHInterpolateAtParticles(SVPH, PetscBool, const PetscReal[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHGetParticleField(SVPH, const char[], PetscInt *, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHGetParticleIntField(SVPH, const char[], const PetscInt **);
 
 #endif

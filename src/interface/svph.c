@@ -328,7 +328,7 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
   for (PetscInt i = 0; i < n / bs && ok; i++) {
     const PetscScalar *xi = &x[i * bs];
     if (!(xi[2 * dim] >= 0.0) || !(xi[2 * dim + 1] > 0.0)) {
-      PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %g has u = %g, rho = %g at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
+      PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %g has u = %g, rho = %g at t = %g", svph->p->id[i], (double)xi[0], (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
       ok = PETSC_FALSE;
     }
     if (!svph->method->needs_tess) continue; /* no tessellation inside the step: SVPHReflectWalls() mends it */
@@ -340,14 +340,14 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
         if (cr >= 0.0) continue; /* inside this side: no square root needed */
         dist = cr / PetscSqrtReal(ex * ex + ey * ey);
         if (dist < -tol) {
-          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->gid[i], (double)xi[0], (double)xi[1], (double)-dist, sd, (double)t));
+          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)-dist, sd, (double)t));
           ok = PETSC_FALSE;
         }
       }
     } else {
       for (PetscInt d = 0; d < dim && ok; d++) {
         if ((svph->bc[d][0] == SVPH_BC_WALL && xi[d] < svph->lo[d] - tol) || (svph->bc[d][1] == SVPH_BC_WALL && xi[d] > svph->hi[d] + tol)) {
-          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->gid[i], d, (double)xi[d], (double)svph->lo[d], (double)svph->hi[d], (double)t));
+          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->id[i], d, (double)xi[d], (double)svph->lo[d], (double)svph->hi[d], (double)t));
           ok = PETSC_FALSE;
         }
       }
@@ -359,9 +359,12 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The fields a problem's particles op fills, in the order of SVPHProblemGetFields()'s arguments */
+static const char *const ProblemFields[] = {"x", "v", "m", "eps", "rho", "id", "mat"};
+
 /*@C
    SVPHProblemGetFields - the swarm fields a problem's particles op fills: positions and velocities
-   (dim per particle), mass, specific energy, density, global id and material id
+   (dim per particle), mass, specific thermal energy eps, density, global id and material id
 
    Not Collective
 
@@ -369,16 +372,12 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
 
 .seealso: `SVPHProblemRestoreFields()`, `SVPHProblemRegister()`
 @*/
-PetscErrorCode SVPHProblemGetFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **u, PetscReal **rho, PetscInt **gid, PetscInt **mat)
+PetscErrorCode SVPHProblemGetFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **eps, PetscReal **rho, PetscInt **id, PetscInt **mat)
 {
+  void **a[] = {(void **)x, (void **)v, (void **)m, (void **)eps, (void **)rho, (void **)id, (void **)mat};
+
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, (void **)x));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, (void **)v));
-  PetscCall(DMSwarmGetField(svph->swarm, "mass", NULL, NULL, (void **)m));
-  PetscCall(DMSwarmGetField(svph->swarm, "energy", NULL, NULL, (void **)u));
-  PetscCall(DMSwarmGetField(svph->swarm, "density", NULL, NULL, (void **)rho));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, (void **)gid));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, (void **)mat));
+  for (PetscInt k = 0; k < 7; k++) PetscCall(DMSwarmGetField(svph->swarm, ProblemFields[k], NULL, NULL, a[k]));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -387,98 +386,47 @@ PetscErrorCode SVPHProblemGetFields(SVPH svph, PetscReal **x, PetscReal **v, Pet
 
    Level: developer
 @*/
-PetscErrorCode SVPHProblemRestoreFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **u, PetscReal **rho, PetscInt **gid, PetscInt **mat)
+PetscErrorCode SVPHProblemRestoreFields(SVPH svph, PetscReal **x, PetscReal **v, PetscReal **m, PetscReal **eps, PetscReal **rho, PetscInt **id, PetscInt **mat)
 {
+  void **a[] = {(void **)x, (void **)v, (void **)m, (void **)eps, (void **)rho, (void **)id, (void **)mat};
+
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, (void **)x));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, (void **)v));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "mass", NULL, NULL, (void **)m));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "energy", NULL, NULL, (void **)u));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "density", NULL, NULL, (void **)rho));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, (void **)gid));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, (void **)mat));
+  for (PetscInt k = 0; k < 7; k++) PetscCall(DMSwarmRestoreField(svph->swarm, ProblemFields[k], NULL, NULL, a[k]));
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* which optional field groups of SVPHFieldTable this run registers */
+static void FieldNeeds(SVPH svph, PetscBool need[])
+{
+  need[SVPH_FIELD_ALWAYS]       = PETSC_TRUE;
+  need[SVPH_FIELD_CELLPRESSURE] = (PetscBool)(svph->fcellpressure > 0.0);
 }
 
 static PetscErrorCode SVPHSwarmCreate(SVPH svph)
 {
-  const PetscInt dim = svph->dim;
+  PetscBool need[2];
 
   PetscFunctionBeginUser;
   PetscCall(DMCreate(PetscObjectComm((PetscObject)svph), &svph->swarm));
   PetscCall(PetscObjectSetName((PetscObject)svph->swarm, "particles"));
   PetscCall(DMSetType(svph->swarm, DMSWARM));
-  PetscCall(DMSetDimension(svph->swarm, dim));
+  PetscCall(DMSetDimension(svph->swarm, svph->dim));
   PetscCall(DMSwarmSetType(svph->swarm, DMSWARM_BASIC));
-  PetscCall(DMSwarmInitializeFieldRegister(svph->swarm));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "position", dim, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "velocity", dim, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "mass", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "energy", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "density", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "pressure", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "volume", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "h", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "H", dim * dim, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "gid", 1, PETSC_INT));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(svph->swarm, "material", 1, PETSC_INT));
-  PetscCall(DMSwarmFinalizeFieldRegister(svph->swarm));
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/* swarm -> working set (at set-up) or working set -> swarm (toswarm) */
-static PetscErrorCode SwarmTransfer(SVPH svph, PetscBool toswarm)
-{
-  SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim;
-  const char    *rf[] = {"mass", "energy", "density", "pressure", "volume", "h"};
-  PetscReal     *ra[6];
-  void          *f;
-
-  PetscFunctionBeginUser;
-  ra[0] = p->m;
-  ra[1] = p->u;
-  ra[2] = p->rho;
-  ra[3] = p->P;
-  ra[4] = p->vol;
-  ra[5] = p->h;
-  PetscCall(DMSwarmGetField(svph->swarm, "position", NULL, NULL, &f));
-  if (toswarm) PetscCall(PetscArraycpy((PetscReal *)f, p->x, p->nlocal * dim));
-  else PetscCall(PetscArraycpy(p->x, (PetscReal *)f, p->nlocal * dim));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "position", NULL, NULL, &f));
-  PetscCall(DMSwarmGetField(svph->swarm, "velocity", NULL, NULL, &f));
-  if (toswarm) PetscCall(PetscArraycpy((PetscReal *)f, p->v, p->nlocal * dim));
-  else PetscCall(PetscArraycpy(p->v, (PetscReal *)f, p->nlocal * dim));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "velocity", NULL, NULL, &f));
-  for (PetscInt k = 0; k < 6; k++) {
-    PetscCall(DMSwarmGetField(svph->swarm, rf[k], NULL, NULL, &f));
-    if (toswarm) PetscCall(PetscArraycpy((PetscReal *)f, ra[k], p->nlocal));
-    else PetscCall(PetscArraycpy(ra[k], (PetscReal *)f, p->nlocal));
-    PetscCall(DMSwarmRestoreField(svph->swarm, rf[k], NULL, NULL, &f));
-  }
-  PetscCall(DMSwarmGetField(svph->swarm, "H", NULL, NULL, &f));
-  if (toswarm) PetscCall(PetscArraycpy((PetscReal *)f, p->H, p->nlocal * dim * dim));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "H", NULL, NULL, &f));
-  PetscCall(DMSwarmGetField(svph->swarm, "gid", NULL, NULL, &f));
-  if (toswarm) PetscCall(PetscArraycpy((PetscInt *)f, p->gid, p->nlocal));
-  else PetscCall(PetscArraycpy(p->gid, (PetscInt *)f, p->nlocal));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "gid", NULL, NULL, &f));
-  PetscCall(DMSwarmGetField(svph->swarm, "material", NULL, NULL, &f));
-  if (toswarm) PetscCall(PetscArraycpy((PetscInt *)f, p->mat, p->nlocal));
-  else PetscCall(PetscArraycpy(p->mat, (PetscInt *)f, p->nlocal));
-  PetscCall(DMSwarmRestoreField(svph->swarm, "material", NULL, NULL, &f));
+  FieldNeeds(svph, need);
+  PetscCall(SVPHParticlesRegister(svph->swarm, svph->dim, need));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /*@C
-   SVPHSwarmSync - copies the current particle state into the DMSwarm fields
+   SVPHSwarmSync - gives the DMSwarm back with exactly the local particles and their current fields
+   (closes the particle store; the solver reopens it when it next computes)
 
    Level: intermediate
 @*/
 PetscErrorCode SVPHSwarmSync(SVPH svph)
 {
   PetscFunctionBeginUser;
-  PetscCall(SwarmTransfer(svph, PETSC_TRUE));
+  if (svph->p) PetscCall(SVPHParticlesClose(svph->p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -489,13 +437,14 @@ static PetscErrorCode PackState(SVPH svph)
   PetscScalar   *x;
 
   PetscFunctionBeginUser;
+  PetscCall(SVPHParticlesOpen(p));
   PetscCall(VecGetArrayWrite(svph->X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     for (PetscInt d = 0; d < dim; d++) {
       x[i * bs + d]       = p->x[i * dim + d];
       x[i * bs + dim + d] = p->v[i * dim + d];
     }
-    x[i * bs + 2 * dim]     = p->u[i];
+    x[i * bs + 2 * dim]     = p->eps[i];
     x[i * bs + 2 * dim + 1] = p->rho[i];
   }
   PetscCall(VecRestoreArrayWrite(svph->X, &x));
@@ -526,11 +475,23 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(svph->problem->ops.setup(svph->problem, svph));
   PetscCall(SVPHSwarmCreate(svph));
   PetscCall(svph->problem->ops.particles(svph->problem, svph));
-  PetscCall(DMSwarmGetLocalSize(svph->swarm, &nl));
-  PetscCall(SVPHParticlesCreate(svph->dim, &svph->p));
-  PetscCall(SVPHParticlesReserve(svph->p, nl));
-  svph->p->nlocal = nl;
-  PetscCall(SwarmTransfer(svph, PETSC_FALSE));
+  {
+    PetscBool need[2];
+    FieldNeeds(svph, need);
+    PetscCall(SVPHParticlesCreate(svph->swarm, svph->dim, need, &svph->p));
+  }
+  nl = svph->p->nlocal;
+  /* the fields the problem does not fill start at zero (the smoothing and the tessellation set them) */
+  for (PetscInt k = 0; k < SVPHNumFields; k++) {
+    PetscBool filled = PETSC_FALSE;
+    void     *a      = SVPHParticlesFieldArray(svph->p, k);
+    for (PetscInt j = 0; j < 7; j++) {
+      PetscBool eq;
+      PetscCall(PetscStrcmp(SVPHFieldTable[k].name, ProblemFields[j], &eq));
+      filled = (PetscBool)(filled || eq);
+    }
+    if (a && !filled) PetscCall(PetscMemzero(a, (size_t)(nl * SVPHFieldBlockSize(&SVPHFieldTable[k], svph->dim)) * (SVPHFieldTable[k].type == PETSC_INT ? sizeof(PetscInt) : sizeof(PetscReal))));
+  }
   if (svph->jitter > 0.0) { /* random displacement by a fraction of the local spacing (m/rho)^(1/dim) */
     PetscRandom rnd;
     PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
@@ -546,12 +507,11 @@ PetscErrorCode SVPHSetUp(SVPH svph)
       }
     }
     PetscCall(PetscRandomDestroy(&rnd));
-    PetscCall(SwarmTransfer(svph, PETSC_TRUE));
   }
   for (PetscInt i = 0; i < nl; i++) {
-    PetscCheck(svph->p->m[i] > 0.0 && svph->p->rho[i] > 0.0 && svph->p->u[i] >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Problem %s: particle %" PetscInt_FMT " at x = %g has m = %g, rho = %g, u = %g (need m > 0, rho > 0, u >= 0)", svph->problem->type, svph->p->gid[i], (double)svph->p->x[i * svph->dim], (double)svph->p->m[i], (double)svph->p->rho[i], (double)svph->p->u[i]);
+    PetscCheck(svph->p->m[i] > 0.0 && svph->p->rho[i] > 0.0 && svph->p->eps[i] >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Problem %s: particle %" PetscInt_FMT " at x = %g has m = %g, rho = %g, u = %g (need m > 0, rho > 0, u >= 0)", svph->problem->type, svph->p->id[i], (double)svph->p->x[i * svph->dim], (double)svph->p->m[i], (double)svph->p->rho[i], (double)svph->p->eps[i]);
   }
-  PetscCall(SVPHEOSCheckMaterials(svph->eos, nl, svph->p->mat, svph->p->gid)); /* the EOS ops index by mat unchecked */
+  PetscCall(SVPHEOSCheckMaterials(svph->eos, nl, svph->p->mat, svph->p->id)); /* the EOS ops index by mat unchecked */
   PetscCall(PetscMalloc6(nl * svph->dim, &svph->a, nl * svph->dim, &svph->xdot, nl, &svph->udot, nl, &svph->rhodot, nl * svph->dim * svph->dim, &svph->G, nl, &svph->qmax));
   bs = 2 * svph->dim + 2;
   PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));
@@ -609,7 +569,6 @@ PetscErrorCode SVPHSolve(SVPH svph)
   PetscCall(TSGetConvergedReason(svph->ts, &reason));
   PetscCall(PetscLogStagePush(SVPH_StageOutput));
   PetscCall(SVPHReportBuild(svph));
-  PetscCall(SVPHSwarmSync(svph));
   if (svph->particles_viewer) PetscCall(SVPHParticlesView(svph, svph->particles_viewer));
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_TRUE)); /* the final state */
   if (svph->report_json[0]) {
@@ -618,6 +577,7 @@ PetscErrorCode SVPHSolve(SVPH svph)
     PetscCall(PetscFPrintf(PetscObjectComm((PetscObject)svph), fp, "%s\n", svph->json));
     PetscCall(PetscFClose(PetscObjectComm((PetscObject)svph), fp));
   }
+  PetscCall(SVPHSwarmSync(svph)); /* the swarm holds the final local particles */
   PetscCall(PetscLogStagePop());
   PetscCheck(reason >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_NOT_CONVERGED, "SVPH: TS stopped with reason %s at step %" PetscInt_FMT "; the report up to that point was written", TSConvergedReasons[reason], svph->steps);
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -714,9 +674,20 @@ PetscErrorCode SVPHGetTS(SVPH svph, TS *ts)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHGetSwarm - the DMSwarm that owns the particle fields (SVPHFieldTable names: x, v, rho, P, eps, m,
+   vol, h, H, cs, id, mat), holding exactly the local particles
+
+   Notes:
+   The solver gives the fields back to the swarm before returning it (SVPHSwarmSync()), so that
+   DMSwarmGetField() works on it; the solver takes them again when it next computes.
+
+   Level: intermediate
+@*/
 PetscErrorCode SVPHGetSwarm(SVPH svph, DM *dm)
 {
   PetscFunctionBeginUser;
+  PetscCall(SVPHSwarmSync(svph));
   *dm = svph->swarm;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -774,53 +745,40 @@ PetscErrorCode SVPHGetFaces(SVPH svph, PetscInt *nf, const PetscInt **fa, const 
 }
 
 /*@C
-   SVPHGetParticleField - a working-set field of the local particles by name: x, v, m, u, rho, P, cs, vol, h, H
+   SVPHGetParticleField - a real particle field of the local particles by its table name (x, v, rho, P,
+   eps, m, vol, h, H, cs, Pcell), its block size and a pointer valid until the solver next computes
 
    Level: intermediate
 @*/
 PetscErrorCode SVPHGetParticleField(SVPH svph, const char name[], PetscInt *bs, const PetscReal **a)
 {
-  SVPHParticles p;
-  struct {
-    const char *n;
-    PetscReal  *a;
-    PetscInt    bs;
-  } f[10];
+  PetscInt k;
 
   PetscFunctionBeginUser;
   PetscCheck(svph->p, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() before SVPHGetParticleField()");
-  p = svph->p;
-  {
-    const struct {
-      const char *n;
-      PetscReal  *a;
-      PetscInt    bs;
-    } g[] = {
-    {"x",   p->x,   svph->dim},
-    {"v",   p->v,   svph->dim},
-    {"m",   p->m,   1        },
-    {"u",   p->u,   1        },
-    {"rho", p->rho, 1        },
-    {"P",   p->P,   1        },
-    {"cs",  p->cs,  1        },
-    {"vol", p->vol, 1        },
-    {"h",   p->h,   1        },
-    {"H",   p->H,   svph->dim * svph->dim},
-    };
-    for (size_t k = 0; k < 10; k++) {
-      f[k].n  = g[k].n;
-      f[k].a  = g[k].a;
-      f[k].bs = g[k].bs;
-    }
-  }
-  for (size_t k = 0; k < sizeof(f) / sizeof(f[0]); k++) {
-    PetscBool eq;
-    PetscCall(PetscStrcmp(name, f[k].n, &eq));
-    if (eq) {
-      *bs = f[k].bs;
-      *a  = f[k].a;
-      PetscFunctionReturn(PETSC_SUCCESS);
-    }
-  }
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown particle field \"%s\" (x, v, m, u, rho, P, cs, vol, h, H)", name);
+  PetscCall(SVPHParticlesFindField(name, &k));
+  PetscCheck(SVPHFieldTable[k].type == PETSC_REAL, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle field \"%s\" holds integers: use SVPHGetParticleIntField()", name);
+  PetscCheck(svph->p->registered[k], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Particle field \"%s\" is not used by this run", name);
+  PetscCall(SVPHParticlesOpen(svph->p));
+  *bs = SVPHFieldBlockSize(&SVPHFieldTable[k], svph->dim);
+  *a  = (const PetscReal *)SVPHParticlesFieldArray(svph->p, k);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetParticleIntField - an integer particle field of the local particles by its table name (id, mat)
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetParticleIntField(SVPH svph, const char name[], const PetscInt **a)
+{
+  PetscInt k;
+
+  PetscFunctionBeginUser;
+  PetscCheck(svph->p, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() before SVPHGetParticleIntField()");
+  PetscCall(SVPHParticlesFindField(name, &k));
+  PetscCheck(SVPHFieldTable[k].type == PETSC_INT, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle field \"%s\" holds reals: use SVPHGetParticleField()", name);
+  PetscCall(SVPHParticlesOpen(svph->p));
+  *a = (const PetscInt *)SVPHParticlesFieldArray(svph->p, k);
+  PetscFunctionReturn(PETSC_SUCCESS);
 }

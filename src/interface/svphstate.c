@@ -9,7 +9,7 @@ const char *const SVPHOpenFaces[]      = {"free", "spheral", "SVPHOpenFace", "SV
 /* Scratch sized with the particle arrays: (2 dim + 4) reals per generator. */
 static PetscErrorCode ScratchReserve(SVPH svph)
 {
-  const PetscInt need = svph->p->nalloc * (2 * svph->dim + 4);
+  const PetscInt need = (svph->p->nlocal + svph->p->nghost) * (2 * svph->dim + 4);
 
   PetscFunctionBeginUser;
   if (need > svph->work_alloc) {
@@ -28,21 +28,22 @@ PetscErrorCode SVPHStateLoad(SVPH svph, Vec X)
   const PetscScalar *x;
 
   PetscFunctionBeginUser;
+  PetscCall(SVPHParticlesOpen(p));
   PetscCall(VecGetArrayRead(X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     for (PetscInt d = 0; d < dim; d++) {
       p->x[i * dim + d] = x[i * bs + d];
       p->v[i * dim + d] = x[i * bs + dim + d];
     }
-    p->u[i]   = x[i * bs + 2 * dim];
+    p->eps[i]   = x[i * bs + 2 * dim];
     p->rho[i] = x[i * bs + 2 * dim + 1];
   }
   PetscCall(VecRestoreArrayRead(X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
-    PetscBool ok = (PetscBool)(!PetscIsInfOrNanReal(p->u[i]) && !PetscIsInfOrNanReal(p->rho[i]));
+    PetscBool ok = (PetscBool)(!PetscIsInfOrNanReal(p->eps[i]) && !PetscIsInfOrNanReal(p->rho[i]));
     for (PetscInt d = 0; d < dim; d++) ok = (PetscBool)(ok && !PetscIsInfOrNanReal(p->x[i * dim + d]) && !PetscIsInfOrNanReal(p->v[i * dim + d]));
-    PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_FP, "SVPH: non-finite state of particle %" PetscInt_FMT " (rank %d, x = %g): v = %g, u = %g, rho = %g at step %" PetscInt_FMT, p->gid[i], PetscGlobalRank, (double)p->x[i * dim], (double)p->v[i * dim], (double)p->u[i], (double)p->rho[i], svph->steps);
-    PetscCheck(p->rho[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "SVPH: density %g <= 0 of particle %" PetscInt_FMT " (rank %d, x = %g) at step %" PetscInt_FMT, (double)p->rho[i], p->gid[i], PetscGlobalRank, (double)p->x[i * dim], svph->steps);
+    PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_FP, "SVPH: non-finite state of particle %" PetscInt_FMT " (rank %d, x = %g): v = %g, u = %g, rho = %g at step %" PetscInt_FMT, p->id[i], PetscGlobalRank, (double)p->x[i * dim], (double)p->v[i * dim], (double)p->eps[i], (double)p->rho[i], svph->steps);
+    PetscCheck(p->rho[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "SVPH: density %g <= 0 of particle %" PetscInt_FMT " (rank %d, x = %g) at step %" PetscInt_FMT, (double)p->rho[i], p->id[i], PetscGlobalRank, (double)p->x[i * dim], svph->steps);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -69,10 +70,10 @@ static PetscErrorCode EOSUpdate(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_EOS, 0, 0, 0, 0));
-  for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->rho[i], p->u[i], &p->P[i], &p->cs[i]);
+  for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->rho[i], p->eps[i], &p->P[i], &p->cs[i]);
   if (svph->fcellpressure > 0.0) {
     PetscReal c;
-    for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->m[i] / p->vol[i], p->u[i], &p->Pcell[i], &c);
+    for (PetscInt i = 0; i < p->nlocal; i++) svph->eos->ops.pressure(svph->eos, p->mat[i], p->m[i] / p->vol[i], p->eps[i], &p->Pcell[i], &c);
   }
   PetscCall(PetscLogEventEnd(SVPH_EOS, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -229,9 +230,10 @@ PetscErrorCode SVPHTotals(SVPH svph, PetscReal *M, PetscReal Pm[], PetscReal *E)
   PetscReal      l[2 + SVPH_MAX_DIM] = {0}, g[2 + SVPH_MAX_DIM];
 
   PetscFunctionBeginUser;
+  PetscCall(SVPHParticlesOpen(p));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     l[0] += p->m[i];
-    l[1] += p->m[i] * (0.5 * SVPHDot(dim, &p->v[i * dim], &p->v[i * dim]) + p->u[i]);
+    l[1] += p->m[i] * (0.5 * SVPHDot(dim, &p->v[i * dim], &p->v[i * dim]) + p->eps[i]);
     for (PetscInt d = 0; d < dim; d++) l[2 + d] += p->m[i] * p->v[i * dim + d];
   }
   PetscCall(MPIU_Allreduce(l, g, 2 + dim, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)svph)));

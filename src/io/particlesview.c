@@ -3,8 +3,19 @@
 #include <svph/private/svphimpl.h>
 #include <petscviewerhdf5.h>
 
+/* The column name of component c of output field f: the position's components are the axis names
+   (x, y, z), another vector's its name followed by the axis (vx, vy, vz), a scalar its name. */
+static void ColumnName(const SVPHFieldInfo *f, PetscInt c, char name[], size_t len)
+{
+  const char *axis[3] = {"x", "y", "z"};
+  if (f->shape == SVPH_FIELD_SCALAR) (void)PetscStrncpy(name, f->name, len);
+  else if (f->ghost == SVPH_GHOST_POINT) (void)PetscStrncpy(name, axis[c], len);
+  else (void)PetscSNPrintf(name, len, "%s%s", f->name, axis[c]);
+}
+
 /*@C
-   SVPHParticlesView - writes the local particles: id, x[, y, z], vx[, vy, vz], rho, P, eps, m, vol, h
+   SVPHParticlesView - writes the output fields of SVPHFieldTable of the local particles, in table
+   order: id, x[, y, z], vx[, vy, vz], rho, P, eps, m, vol, h
 
    Collective
 
@@ -12,64 +23,75 @@
 +  svph - the solver
 -  viewer - ASCII with format PETSC_VIEWER_ASCII_CSV (-svph_particles_view ascii:f.csv:ascii_csv) or HDF5 (hdf5:f.h5)
 
+   Notes:
+   The CSV has a header row and one row per particle; HDF5 has one dataset per column under /particles
+   (the id as reals) with the attributes time, problem and method.
+
    Level: beginner
 @*/
 PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
 {
   SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim, nl = p->nlocal;
+  const PetscInt dim = svph->dim;
+  PetscInt       nl;
   PetscBool      isascii, ishdf5;
-  const char    *xn[3] = {"x", "y", "z"}, *vn[3] = {"vx", "vy", "vz"};
+  char           col[32];
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Output, 0, 0, 0, 0));
+  PetscCall(SVPHParticlesOpen(p));
+  nl = p->nlocal;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERHDF5, &ishdf5));
   if (isascii) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "id"));
-    for (PetscInt d = 0; d < dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, ",%s", xn[d]));
-    for (PetscInt d = 0; d < dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, ",%s", vn[d]));
-    PetscCall(PetscViewerASCIIPrintf(viewer, ",rho,P,eps,m,vol,h\n"));
+    PetscBool first = PETSC_TRUE;
+    for (PetscInt k = 0; k < SVPHNumFields; k++) {
+      const SVPHFieldInfo *f = &SVPHFieldTable[k];
+      if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
+      for (PetscInt c = 0; c < SVPHFieldBlockSize(f, dim); c++) {
+        ColumnName(f, c, col, sizeof(col));
+        PetscCall(PetscViewerASCIIPrintf(viewer, "%s%s", first ? "" : ",", col));
+        first = PETSC_FALSE;
+      }
+    }
+    PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
     PetscCall(PetscViewerASCIIPushSynchronized(viewer));
     for (PetscInt i = 0; i < nl; i++) {
-      PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "%" PetscInt_FMT, p->gid[i]));
-      for (PetscInt d = 0; d < dim; d++) PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, ",%.17g", (double)p->x[i * dim + d]));
-      for (PetscInt d = 0; d < dim; d++) PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, ",%.17g", (double)p->v[i * dim + d]));
-      PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", (double)p->rho[i], (double)p->P[i], (double)p->u[i], (double)p->m[i], (double)p->vol[i], (double)p->h[i]));
+      first = PETSC_TRUE;
+      for (PetscInt k = 0; k < SVPHNumFields; k++) {
+        const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+        const void          *a  = SVPHParticlesFieldArray(p, k);
+        const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+        if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
+        for (PetscInt c = 0; c < bs; c++) {
+          if (f->type == PETSC_INT) PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "%s%" PetscInt_FMT, first ? "" : ",", ((const PetscInt *)a)[i * bs + c]));
+          else PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "%s%.17g", first ? "" : ",", (double)((const PetscReal *)a)[i * bs + c]));
+          first = PETSC_FALSE;
+        }
+      }
+      PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "\n"));
     }
     PetscCall(PetscViewerFlush(viewer));
     PetscCall(PetscViewerASCIIPopSynchronized(viewer));
   } else if (ishdf5) {
-    const char      *sn[] = {"rho", "P", "eps", "m", "vol", "h"};
-    const PetscReal *sa[] = {p->rho, p->P, p->u, p->m, p->vol, p->h};
-    Vec              v;
-    PetscScalar     *a;
+    Vec          v;
+    PetscScalar *w;
     PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl, PETSC_DETERMINE, &v));
     PetscCall(PetscViewerHDF5PushGroup(viewer, "/particles"));
-    for (PetscInt d = 0; d < dim; d++) {
-      PetscCall(VecGetArrayWrite(v, &a));
-      for (PetscInt i = 0; i < nl; i++) a[i] = p->x[i * dim + d];
-      PetscCall(VecRestoreArrayWrite(v, &a));
-      PetscCall(PetscObjectSetName((PetscObject)v, xn[d]));
-      PetscCall(VecView(v, viewer));
-      PetscCall(VecGetArrayWrite(v, &a));
-      for (PetscInt i = 0; i < nl; i++) a[i] = p->v[i * dim + d];
-      PetscCall(VecRestoreArrayWrite(v, &a));
-      PetscCall(PetscObjectSetName((PetscObject)v, vn[d]));
-      PetscCall(VecView(v, viewer));
+    for (PetscInt k = 0; k < SVPHNumFields; k++) {
+      const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+      const void          *a  = SVPHParticlesFieldArray(p, k);
+      const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+      if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
+      for (PetscInt c = 0; c < bs; c++) {
+        PetscCall(VecGetArrayWrite(v, &w));
+        for (PetscInt i = 0; i < nl; i++) w[i] = f->type == PETSC_INT ? (PetscScalar)((const PetscInt *)a)[i * bs + c] : ((const PetscReal *)a)[i * bs + c];
+        PetscCall(VecRestoreArrayWrite(v, &w));
+        ColumnName(f, c, col, sizeof(col));
+        PetscCall(PetscObjectSetName((PetscObject)v, col));
+        PetscCall(VecView(v, viewer));
+      }
     }
-    for (PetscInt k = 0; k < 6; k++) {
-      PetscCall(VecGetArrayWrite(v, &a));
-      for (PetscInt i = 0; i < nl; i++) a[i] = sa[k][i];
-      PetscCall(VecRestoreArrayWrite(v, &a));
-      PetscCall(PetscObjectSetName((PetscObject)v, sn[k]));
-      PetscCall(VecView(v, viewer));
-    }
-    PetscCall(VecGetArrayWrite(v, &a));
-    for (PetscInt i = 0; i < nl; i++) a[i] = (PetscScalar)p->gid[i];
-    PetscCall(VecRestoreArrayWrite(v, &a));
-    PetscCall(PetscObjectSetName((PetscObject)v, "id"));
-    PetscCall(VecView(v, viewer));
     PetscCall(PetscViewerHDF5PopGroup(viewer));
     {
       PetscReal t;

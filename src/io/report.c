@@ -74,6 +74,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   PetscCall(PetscLogEventBegin(SVPH_Report, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(TSGetTime(svph->ts, &t));
+  PetscCall(SVPHParticlesOpen(p));
   if (!svph->method->needs_tess) PetscCall(SVPHTessBuild(svph)); /* volumes for the weights */
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
   for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - svph->Ib[d]);
@@ -91,7 +92,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
       e[0] = PetscAbsReal(p->rho[i] - rho);
       e[1] = PetscSqrtReal(dv);
       e[2] = PetscAbsReal(p->P[i] - P);
-      e[3] = PetscAbsReal(p->u[i] - eps);
+      e[3] = PetscAbsReal(p->eps[i] - eps);
       l[8] += p->vol[i];
       for (PetscInt k = 0; k < 4; k++) {
         l[k] += p->vol[i] * e[k];

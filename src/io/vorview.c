@@ -110,10 +110,9 @@ static PetscErrorCode WriteDataArray(B64 *b, const char type[], const char name[
    One cell per local particle: in 2D the cell's counter-clockwise vertex cycle as a VTK_POLYGON (type 7,
    points with z = 0), in 1D the interval centroid -/+ volume/2 as a VTK_LINE (type 3, y = z = 0). The cells
    are grouped by vertex count (stable within a group), so that meshio reads them as few "polygon" blocks;
-   the cell data "particle_id" maps a cell back to its particle. Cell data: "volume" (the tessellation's
-   volume, area or length), "density", "pressure", "specific_energy", "mass", "velocity" and "position"
-   (3 components, zero-padded), "particle_id" (Int64, the global id) and "material" (Int32); the field data
-   "TimeValue" holds the time.
+   the cell data "id" maps a cell back to its particle. Cell data, named as the particle fields
+   (SVPHFieldTable): "id" and "mat" (Int64), "x" and "v" (3 components, zero-padded), "rho", "P", "eps",
+   "m", "h" and "vol" (the cell's volume, area or length); the field data "TimeValue" holds the time.
 
    Format: VTKFile version 1.0, byte_order LittleEndian, header_type UInt64; every array inline in
    format="binary" (base64 of a UInt64 byte count followed by the raw little-endian array, one stream), so
@@ -136,7 +135,6 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
   PetscInt       dim, nc, np, nconn, *order = NULL;
   PetscReal      time = 0.0, *rwork = NULL;
   int64_t       *iwork  = NULL;
-  int32_t       *i32    = NULL;
   unsigned char *types  = NULL;
   B64            b;
 
@@ -152,6 +150,7 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
   PetscCall(PetscLogEventBegin(SVPH_Output, 0, 0, 0, 0));
   p = svph->p;
   t = &svph->tess;
+  PetscCall(SVPHParticlesOpen(p));
   if (!svph->method->needs_tess) { /* tessellate for the picture only: keep the method's volumes */
     PetscReal *keep;
     PetscCall(PetscMalloc1(p->nlocal, &keep));
@@ -182,7 +181,7 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
     np    = t->nvert;
     nconn = t->cvoff[nc];
   }
-  PetscCall(PetscMalloc4(3 * PetscMax(np, nc), &rwork, PetscMax(nconn, nc), &iwork, nc, &i32, nc, &types));
+  PetscCall(PetscMalloc3(3 * PetscMax(np, nc), &rwork, PetscMax(nconn, nc), &iwork, nc, &types));
 
   PetscCall(PetscFOpen(comm, filename, "w", &b.fp));
   {
@@ -239,33 +238,33 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
   }
   PetscCall(WriteDataArray(&b, "Int64", "offsets", 1, iwork, (size_t)nc, sizeof(int64_t)));
   PetscCall(WriteDataArray(&b, "UInt8", "types", 1, types, (size_t)nc, 1));
-  PetscCall(PetscFPrintf(comm, b.fp, "      </Cells>\n      <CellData Scalars=\"density\" Vectors=\"velocity\">\n"));
+  PetscCall(PetscFPrintf(comm, b.fp, "      </Cells>\n      <CellData Scalars=\"rho\" Vectors=\"v\">\n"));
 
-  /* cell data */
-  {
-    const char      *sn[] = {"volume", "density", "pressure", "specific_energy", "mass"};
-    const PetscReal *sa[] = {t->vol, p->rho, p->P, p->u, p->m};
-    for (size_t f = 0; f < sizeof(sn) / sizeof(sn[0]); f++) {
-      for (PetscInt k = 0; k < nc; k++) rwork[k] = sa[f][order[k]];
-      PetscCall(WriteDataArray(&b, "Float64", sn[f], 1, rwork, (size_t)nc, sizeof(PetscReal)));
+  /* cell data: the fields of SVPHFieldTable marked for the cells, by their table names; vol is the cell's */
+  for (PetscInt k = 0; k < SVPHNumFields; k++) {
+    const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+    const void          *a  = SVPHParticlesFieldArray(p, k);
+    const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+    PetscBool            isvol;
+    if (!(f->output & SVPH_OUTPUT_CELLS) || !a) continue;
+    PetscCall(PetscStrcmp(f->name, "vol", &isvol));
+    if (f->type == PETSC_INT) {
+      for (PetscInt c = 0; c < nc; c++) iwork[c] = (int64_t)((const PetscInt *)a)[order[c]];
+      PetscCall(WriteDataArray(&b, "Int64", f->name, 1, iwork, (size_t)nc, sizeof(int64_t)));
+    } else if (bs == 1) {
+      const PetscReal *r = isvol ? t->vol : (const PetscReal *)a;
+      for (PetscInt c = 0; c < nc; c++) rwork[c] = r[order[c]];
+      PetscCall(WriteDataArray(&b, "Float64", f->name, 1, rwork, (size_t)nc, sizeof(PetscReal)));
+    } else if (f->shape == SVPH_FIELD_VECTOR) { /* 3 components, zero-padded */
+      const PetscReal *r = (const PetscReal *)a;
+      for (PetscInt c = 0; c < nc; c++)
+        for (PetscInt d = 0; d < 3; d++) rwork[3 * c + d] = d < dim ? r[order[c] * dim + d] : 0.0;
+      PetscCall(WriteDataArray(&b, "Float64", f->name, 3, rwork, 3 * (size_t)nc, sizeof(PetscReal)));
     }
   }
-  {
-    const char      *vn[] = {"velocity", "position"};
-    const PetscReal *va[] = {p->v, p->x};
-    for (size_t f = 0; f < 2; f++) {
-      for (PetscInt k = 0; k < nc; k++)
-        for (PetscInt d = 0; d < 3; d++) rwork[3 * k + d] = d < dim ? va[f][order[k] * dim + d] : 0.0;
-      PetscCall(WriteDataArray(&b, "Float64", vn[f], 3, rwork, 3 * (size_t)nc, sizeof(PetscReal)));
-    }
-  }
-  for (PetscInt k = 0; k < nc; k++) iwork[k] = (int64_t)p->gid[order[k]];
-  PetscCall(WriteDataArray(&b, "Int64", "particle_id", 1, iwork, (size_t)nc, sizeof(int64_t)));
-  for (PetscInt k = 0; k < nc; k++) i32[k] = (int32_t)p->mat[order[k]];
-  PetscCall(WriteDataArray(&b, "Int32", "material", 1, i32, (size_t)nc, sizeof(int32_t)));
   PetscCall(PetscFPrintf(comm, b.fp, "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n"));
   PetscCall(PetscFClose(comm, b.fp));
-  PetscCall(PetscFree4(rwork, iwork, i32, types));
+  PetscCall(PetscFree3(rwork, iwork, types));
   PetscCall(PetscFree(order));
   PetscCall(PetscLogEventEnd(SVPH_Output, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);

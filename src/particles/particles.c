@@ -1,75 +1,223 @@
-/* particles.c - the particle working set (local particles followed by ghost images) and the one
-   ghost mechanism: wall mirrors and periodic translates as axis-aligned affine images of local
-   particles (method.md 3.5, 12.1). MPI halo copies join the same ghost range. */
+/* particles.c - the one particle store: the field table, the DMSwarm that owns the fields (local
+   particles followed by ghosts during the solve), and the one ghost mechanism: wall mirrors and
+   periodic translates as axis-aligned affine images of local particles (method.md 3.5, 12.1). MPI
+   halo copies join the same ghost range. */
 #include <svph/private/svphimpl.h>
+#include <stddef.h>
 
 const char *const SVPHBoundaryTypes[] = {"wall", "periodic", "open", "SVPHBoundaryType", "SVPH_BC_", NULL};
 
-PetscErrorCode SVPHParticlesCreate(PetscInt dim, SVPHParticles *p)
+#define BOTH (SVPH_OUTPUT_PARTICLES | SVPH_OUTPUT_CELLS)
+#define F(name, shape, type, ghost, out, ckpt, need, member, help) {name, shape, type, ghost, out, ckpt, need, offsetof(struct _p_SVPHParticles, member), help}
+/* The particle fields, in the order of the CSV columns (id first). Every other list of fields is
+   derived from this one. */
+const SVPHFieldInfo SVPHFieldTable[] = {
+  F("id", SVPH_FIELD_SCALAR, PETSC_INT, SVPH_GHOST_COPY, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, id, "global particle id"),
+  F("x", SVPH_FIELD_VECTOR, PETSC_REAL, SVPH_GHOST_POINT, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, x, "position"),
+  F("v", SVPH_FIELD_VECTOR, PETSC_REAL, SVPH_GHOST_VECTOR, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, v, "velocity"),
+  F("rho", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, rho, "mass density"),
+  F("P", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_FALSE, SVPH_FIELD_ALWAYS, P, "pressure"),
+  F("eps", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, eps, "specific thermal energy"),
+  F("m", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, m, "mass"),
+  F("vol", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_FALSE, SVPH_FIELD_ALWAYS, vol, "Voronoi cell volume"),
+  F("h", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, BOTH, PETSC_TRUE, SVPH_FIELD_ALWAYS, h, "largest principal smoothing scale"),
+  F("H", SVPH_FIELD_TENSOR, PETSC_REAL, SVPH_GHOST_TENSOR, 0, PETSC_TRUE, SVPH_FIELD_ALWAYS, H, "smoothing tensor (row-major)"),
+  F("cs", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, 0, PETSC_FALSE, SVPH_FIELD_ALWAYS, cs, "sound speed"),
+  F("mat", SVPH_FIELD_SCALAR, PETSC_INT, SVPH_GHOST_COPY, SVPH_OUTPUT_CELLS, PETSC_TRUE, SVPH_FIELD_ALWAYS, mat, "material id"),
+  F("Pcell", SVPH_FIELD_SCALAR, PETSC_REAL, SVPH_GHOST_COPY, 0, PETSC_FALSE, SVPH_FIELD_CELLPRESSURE, Pcell, "pressure from the cell density m/V (-svph_fcellpressure)"),
+};
+#undef F
+#undef BOTH
+const PetscInt SVPHNumFields = (PetscInt)(sizeof(SVPHFieldTable) / sizeof(SVPHFieldTable[0]));
+
+/* entries per particle of a field in dimension dim */
+PetscInt SVPHFieldBlockSize(const SVPHFieldInfo *f, PetscInt dim)
 {
-  PetscFunctionBeginUser;
-  PetscCall(PetscNew(p));
-  (*p)->dim = dim;
-  PetscFunctionReturn(PETSC_SUCCESS);
+  return f->shape == SVPH_FIELD_SCALAR ? 1 : (f->shape == SVPH_FIELD_VECTOR ? dim : dim * dim);
 }
 
-static PetscErrorCode GrowReal(PetscReal **a, PetscInt nold, PetscInt nnew)
+/*@C
+   SVPHParticlesFindField - the table index of a field by its name
+
+   Not Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesFindField(const char name[], PetscInt *k)
 {
-  PetscReal *b;
-
   PetscFunctionBeginUser;
-  PetscCall(PetscCalloc1(nnew, &b));
-  if (*a) PetscCall(PetscArraycpy(b, *a, nold));
-  PetscCall(PetscFree(*a));
-  *a = b;
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-static PetscErrorCode GrowInt(PetscInt **a, PetscInt nold, PetscInt nnew)
-{
-  PetscInt *b;
-
-  PetscFunctionBeginUser;
-  PetscCall(PetscCalloc1(nnew, &b));
-  if (*a) PetscCall(PetscArraycpy(b, *a, nold));
-  PetscCall(PetscFree(*a));
-  *a = b;
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/* Make room for n generators (locals + ghosts); keeps the contents, grows geometrically. */
-PetscErrorCode SVPHParticlesReserve(SVPHParticles p, PetscInt n)
-{
-  const PetscInt dim = p->dim, o = p->nalloc;
-  PetscInt       nn;
-
-  PetscFunctionBeginUser;
-  if (n <= p->nalloc) PetscFunctionReturn(PETSC_SUCCESS);
-  nn = PetscMax(n, (3 * p->nalloc) / 2 + 16);
-  PetscCall(GrowReal(&p->x, o * dim, nn * dim));
-  PetscCall(GrowReal(&p->v, o * dim, nn * dim));
-  PetscCall(GrowReal(&p->H, o * dim * dim, nn * dim * dim));
-  PetscCall(GrowReal(&p->h, o, nn));
-  PetscCall(GrowReal(&p->m, o, nn));
-  PetscCall(GrowReal(&p->u, o, nn));
-  PetscCall(GrowReal(&p->rho, o, nn));
-  PetscCall(GrowReal(&p->P, o, nn));
-  PetscCall(GrowReal(&p->cs, o, nn));
-  PetscCall(GrowReal(&p->vol, o, nn));
-  PetscCall(GrowReal(&p->Pcell, o, nn));
-  PetscCall(GrowInt(&p->gid, o, nn));
-  PetscCall(GrowInt(&p->mat, o, nn));
-  PetscCall(GrowInt(&p->src, o, nn));
-  PetscCall(GrowInt(&p->sgn, o * dim, nn * dim));
-  PetscCall(GrowReal(&p->off, o * dim, nn * dim));
-  {
-    PetscBool *b;
-    PetscCall(PetscCalloc1(nn, &b));
-    if (p->periodic) PetscCall(PetscArraycpy(b, p->periodic, o));
-    PetscCall(PetscFree(p->periodic));
-    p->periodic = b;
+  for (*k = 0; *k < SVPHNumFields; (*k)++) {
+    PetscBool eq;
+    PetscCall(PetscStrcmp(name, SVPHFieldTable[*k].name, &eq));
+    if (eq) PetscFunctionReturn(PETSC_SUCCESS);
   }
-  p->nalloc = nn;
+  {
+    char   list[256] = "";
+    size_t len       = 0;
+    for (PetscInt j = 0; j < SVPHNumFields; j++) {
+      PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s", j ? ", " : "", SVPHFieldTable[j].name));
+      PetscCall(PetscStrlen(list, &len));
+    }
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown particle field \"%s\" (the fields: %s)", name, list);
+  }
+}
+
+/* the working pointer slot of field k */
+static inline void **FieldSlot(SVPHParticles p, PetscInt k)
+{
+  return (void **)((char *)p + SVPHFieldTable[k].offset);
+}
+
+/* The array of field k (NULL if this run did not register it); valid while the store is open. */
+void *SVPHParticlesFieldArray(SVPHParticles p, PetscInt k)
+{
+  return *FieldSlot(p, k);
+}
+
+/*@C
+   SVPHParticlesRegister - registers the fields of SVPHFieldTable on a DMSwarm (between
+   DMSwarmInitializeFieldRegister() and DMSwarmFinalizeFieldRegister(), which it calls)
+
+   Input Parameters:
++  swarm - a DMSwarm of type basic
+.  dim - the dimension
+-  need - need[SVPH_FIELD_...]: which optional groups this run uses (need[SVPH_FIELD_ALWAYS] is ignored)
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesRegister(DM swarm, PetscInt dim, const PetscBool need[])
+{
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmInitializeFieldRegister(swarm));
+  for (PetscInt k = 0; k < SVPHNumFields; k++) {
+    const SVPHFieldInfo *f = &SVPHFieldTable[k];
+    if (f->need != SVPH_FIELD_ALWAYS && !need[f->need]) continue;
+    PetscCall(DMSwarmRegisterPetscDatatypeField(swarm, f->name, SVPHFieldBlockSize(f, dim), f->type));
+  }
+  PetscCall(DMSwarmFinalizeFieldRegister(swarm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHParticlesCreate - the store on a swarm whose fields SVPHParticlesRegister() registered (with
+   the same need[]) and whose local particles a problem filled; opens it
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesCreate(DM swarm, PetscInt dim, const PetscBool need[], SVPHParticles *p)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(SVPHNumFields <= 32, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Raise the size of SVPHParticles.registered");
+  PetscCall(PetscNew(p));
+  (*p)->dim   = dim;
+  (*p)->swarm = swarm;
+  PetscCall(PetscObjectReference((PetscObject)swarm));
+  for (PetscInt k = 0; k < SVPHNumFields; k++) (*p)->registered[k] = (PetscBool)(SVPHFieldTable[k].need == SVPH_FIELD_ALWAYS || need[SVPHFieldTable[k].need]);
+  PetscCall(DMSwarmGetLocalSize(swarm, &(*p)->nlocal));
+  PetscCall(SVPHParticlesOpen(*p));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode GhostsRefreshStore(SVPHParticles);
+
+/* take / give back every registered field */
+static PetscErrorCode FieldsGet(SVPHParticles p)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < SVPHNumFields; k++) {
+    if (p->registered[k]) PetscCall(DMSwarmGetField(p->swarm, SVPHFieldTable[k].name, NULL, NULL, FieldSlot(p, k)));
+    else *FieldSlot(p, k) = NULL;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FieldsRestore(SVPHParticles p)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < SVPHNumFields; k++)
+    if (p->registered[k]) PetscCall(DMSwarmRestoreField(p->swarm, SVPHFieldTable[k].name, NULL, NULL, FieldSlot(p, k)));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHParticlesOpen - takes every registered field of the swarm (DMSwarmGetField) into the working
+   pointers; the ghosts of the current list, dropped by SVPHParticlesClose(), are restored from their
+   sources. A no-op if the store is open.
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesOpen(SVPHParticles p)
+{
+  PetscFunctionBeginUser;
+  if (p->open) PetscFunctionReturn(PETSC_SUCCESS);
+  if (p->nghost) PetscCall(DMSwarmSetLocalSizes(p->swarm, p->nlocal + p->nghost, (p->nlocal + p->nghost) / 4 + 16));
+  PetscCall(FieldsGet(p));
+  p->open = PETSC_TRUE;
+  if (p->nghost) PetscCall(GhostsRefreshStore(p));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHParticlesClose - gives the fields back to the swarm (DMSwarmRestoreField) and drops the ghost
+   slots, so that the swarm holds exactly the local particles (the ghost list is kept, and
+   SVPHParticlesOpen() restores the ghosts); a no-op if the store is closed
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesClose(SVPHParticles p)
+{
+  PetscFunctionBeginUser;
+  if (!p || !p->open) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FieldsRestore(p));
+  p->open = PETSC_FALSE;
+  if (p->nghost) PetscCall(DMSwarmSetLocalSizes(p->swarm, p->nlocal, -1));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Ghost metadata for n ghosts (keeps the first nkeep). */
+static PetscErrorCode GhostReserve(SVPHParticles p, PetscInt n, PetscInt nkeep)
+{
+  const PetscInt dim = p->dim;
+  PetscInt      *src, *sgn;
+  PetscReal     *off, *gx;
+  PetscBool     *per;
+
+  PetscFunctionBeginUser;
+  if (n <= p->ghost_alloc) PetscFunctionReturn(PETSC_SUCCESS);
+  n = PetscMax(n, 2 * p->ghost_alloc + 16);
+  PetscCall(PetscMalloc5(n, &src, n * dim, &sgn, n * dim, &off, n, &per, n * dim, &gx));
+  if (nkeep) {
+    PetscCall(PetscArraycpy(src, p->src, nkeep));
+    PetscCall(PetscArraycpy(sgn, p->sgn, nkeep * dim));
+    PetscCall(PetscArraycpy(off, p->off, nkeep * dim));
+    PetscCall(PetscArraycpy(per, p->periodic, nkeep));
+    PetscCall(PetscArraycpy(gx, p->gx, nkeep * dim));
+  }
+  PetscCall(PetscFree5(p->src, p->sgn, p->off, p->periodic, p->gx));
+  p->src = src, p->sgn = sgn, p->off = off, p->periodic = per, p->gx = gx;
+  p->ghost_alloc = n;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHParticlesSetGhostCount - sizes the swarm for the local particles and ng ghosts behind them
+   (the field arrays may move: the store is reopened); nothing is done when ng is unchanged
+
+   Level: developer
+@*/
+PetscErrorCode SVPHParticlesSetGhostCount(SVPHParticles p, PetscInt ng)
+{
+  PetscFunctionBeginUser;
+  if (!p->open) {
+    p->nghost = 0; /* the list is being replaced: nothing to restore */
+    PetscCall(SVPHParticlesOpen(p));
+  }
+  if (ng == p->nghost) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FieldsRestore(p));
+  /* a buffer of a quarter of the new size: a ghost count that varies a little never reallocates */
+  PetscCall(DMSwarmSetLocalSizes(p->swarm, p->nlocal + ng, (p->nlocal + ng) / 4 + 16));
+  p->nghost = ng;
+  PetscCall(FieldsGet(p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -77,23 +225,9 @@ PetscErrorCode SVPHParticlesDestroy(SVPHParticles *p)
 {
   PetscFunctionBeginUser;
   if (!*p) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(PetscFree((*p)->x));
-  PetscCall(PetscFree((*p)->v));
-  PetscCall(PetscFree((*p)->H));
-  PetscCall(PetscFree((*p)->h));
-  PetscCall(PetscFree((*p)->m));
-  PetscCall(PetscFree((*p)->u));
-  PetscCall(PetscFree((*p)->rho));
-  PetscCall(PetscFree((*p)->P));
-  PetscCall(PetscFree((*p)->cs));
-  PetscCall(PetscFree((*p)->vol));
-  PetscCall(PetscFree((*p)->Pcell));
-  PetscCall(PetscFree((*p)->gid));
-  PetscCall(PetscFree((*p)->mat));
-  PetscCall(PetscFree((*p)->src));
-  PetscCall(PetscFree((*p)->sgn));
-  PetscCall(PetscFree((*p)->off));
-  PetscCall(PetscFree((*p)->periodic));
+  PetscCall(SVPHParticlesClose(*p));
+  PetscCall(DMDestroy(&(*p)->swarm));
+  PetscCall(PetscFree5((*p)->src, (*p)->sgn, (*p)->off, (*p)->periodic, (*p)->gx));
   PetscCall(PetscFree(*p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -105,13 +239,14 @@ void SVPHGhostVector(SVPHParticles p, PetscInt g, const PetscReal in[], PetscRea
   for (PetscInt d = 0; d < p->dim; d++) out[d] = p->sgn[k * p->dim + d] * in[d];
 }
 
-/* Append the image of generator j under x'_d = s x_d + o along axis d (composing j's own transform). */
+/* Append (to the metadata) the image of generator j under x'_d = s x_d + o along axis d, composing
+   j's own transform if j is a ghost. */
 static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, PetscInt s, PetscReal o, PetscBool periodic)
 {
-  const PetscInt dim = p->dim, g = p->nlocal + p->nghost, k = p->nghost;
+  const PetscInt dim = p->dim, k = p->nghost;
 
   PetscFunctionBeginUser;
-  PetscCall(SVPHParticlesReserve(p, g + 1));
+  PetscCall(GhostReserve(p, k + 1, k));
   if (j < p->nlocal) {
     p->src[k] = j;
     for (PetscInt e = 0; e < dim; e++) {
@@ -131,14 +266,14 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
   p->sgn[k * dim + d] *= s;
   p->off[k * dim + d] = s * p->off[k * dim + d] + o;
   if (!periodic) p->periodic[k] = PETSC_FALSE;
-  for (PetscInt e = 0; e < dim; e++) p->x[g * dim + e] = p->sgn[k * dim + e] * p->x[p->src[k] * dim + e] + p->off[k * dim + e];
+  for (PetscInt e = 0; e < dim; e++) p->gx[k * dim + e] = p->sgn[k * dim + e] * p->x[p->src[k] * dim + e] + p->off[k * dim + e];
   p->nghost++;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /*@C
    SVPHGhostsBuild - creates the boundary images of every local particle within the ghost reach of a
-   wall or periodic side, axis by axis so that corners get images of images
+   wall or periodic side, axis by axis so that corners get images of images, and sizes the swarm for them
 
    Notes:
    The reach (kappa * max h, with a margin, plus one cell) covers every kernel support and one layer
@@ -149,18 +284,21 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
 @*/
 PetscErrorCode SVPHGhostsBuild(SVPH svph)
 {
-  SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim;
-  const PetscReal R  = svph->ghost_reach;
+  SVPHParticles   p   = svph->p;
+  const PetscInt  dim = svph->dim, nl = p->nlocal;
+  const PetscReal R   = svph->ghost_reach;
+  PetscInt        ng;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Ghosts, 0, 0, 0, 0));
+  PetscCall(SVPHParticlesOpen(p));
+  ng        = p->nghost; /* the swarm's current ghost slots; the list is rebuilt in the metadata */
   p->nghost = 0;
   for (PetscInt d = 0; d < dim; d++) {
-    const PetscInt  n0 = p->nlocal + p->nghost;
+    const PetscInt  n0 = nl + p->nghost;
     const PetscReal lo = svph->lo[d], hi = svph->hi[d], L = hi - lo;
     for (PetscInt j = 0; j < n0; j++) {
-      const PetscReal xd = p->x[j * dim + d];
+      const PetscReal xd = j < nl ? p->x[j * dim + d] : p->gx[(j - nl) * dim + d];
       if (svph->bc[d][0] == SVPH_BC_WALL && xd - lo < R && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
       if (svph->bc[d][1] == SVPH_BC_WALL && hi - xd < R && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
       if (svph->bc[d][0] == SVPH_BC_PERIODIC) {
@@ -169,42 +307,76 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph)
       }
     }
   }
+  {
+    const PetscInt nnew = p->nghost;
+    p->nghost           = ng;
+    PetscCall(SVPHParticlesSetGhostCount(p, nnew));
+  }
   PetscCall(PetscLogEventEnd(SVPH_Ghosts, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /*@C
-   SVPHGhostsRefresh - copies the fields of every ghost from its source: positions and vectors by the
-   transform, H conjugated (s_d s_e H_de), scalars copied
+   SVPHGhostsScatter - fills the ghost entries of an array laid out like a field (bs entries per
+   generator, locals then ghosts) from their sources, transformed by the rule
+
+   Not Collective (on one rank; the MPI halo adds its exchange here)
+
+   Level: developer
+@*/
+void SVPHGhostsScatter(SVPHParticles p, PetscInt bs, SVPHGhostRule rule, PetscReal a[])
+{
+  const PetscInt dim = p->dim, nl = p->nlocal;
+
+  for (PetscInt k = 0; k < p->nghost; k++) {
+    const PetscInt   g = nl + k, i = p->src[k];
+    const PetscInt  *s = &p->sgn[k * dim];
+    const PetscReal *o = &p->off[k * dim];
+    switch (rule) {
+    case SVPH_GHOST_COPY:
+      for (PetscInt c = 0; c < bs; c++) a[g * bs + c] = a[i * bs + c];
+      break;
+    case SVPH_GHOST_POINT:
+      for (PetscInt d = 0; d < dim; d++) a[g * dim + d] = s[d] * a[i * dim + d] + o[d];
+      break;
+    case SVPH_GHOST_VECTOR:
+      for (PetscInt d = 0; d < dim; d++) a[g * dim + d] = s[d] * a[i * dim + d];
+      break;
+    case SVPH_GHOST_TENSOR:
+      for (PetscInt d = 0; d < dim; d++)
+        for (PetscInt e = 0; e < dim; e++) a[g * dim * dim + d * dim + e] = s[d] * s[e] * a[i * dim * dim + d * dim + e];
+      break;
+    }
+  }
+}
+
+/*@C
+   SVPHGhostsRefresh - copies every field of every ghost from its source, as the field table says:
+   positions and vectors by the transform, H conjugated (s_d s_e H_de), scalars copied
 
    Level: developer
 @*/
 PetscErrorCode SVPHGhostsRefresh(SVPH svph)
 {
-  SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim, dd = dim * dim;
-
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Ghosts, 0, 0, 0, 0));
-  for (PetscInt k = 0; k < p->nghost; k++) {
-    const PetscInt g = p->nlocal + k, i = p->src[k];
-    const PetscInt *s = &p->sgn[k * dim];
-    for (PetscInt d = 0; d < dim; d++) {
-      p->x[g * dim + d] = s[d] * p->x[i * dim + d] + p->off[k * dim + d];
-      p->v[g * dim + d] = s[d] * p->v[i * dim + d];
-      for (PetscInt e = 0; e < dim; e++) p->H[g * dd + d * dim + e] = s[d] * s[e] * p->H[i * dd + d * dim + e];
-    }
-    p->h[g]     = p->h[i];
-    p->m[g]     = p->m[i];
-    p->u[g]     = p->u[i];
-    p->rho[g]   = p->rho[i];
-    p->P[g]     = p->P[i];
-    p->cs[g]    = p->cs[i];
-    p->vol[g]   = p->vol[i];
-    p->Pcell[g] = p->Pcell[i];
-    p->gid[g]   = p->gid[i];
-    p->mat[g]   = p->mat[i];
-  }
+  PetscCall(SVPHParticlesOpen(svph->p));
+  PetscCall(GhostsRefreshStore(svph->p));
   PetscCall(PetscLogEventEnd(SVPH_Ghosts, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode GhostsRefreshStore(SVPHParticles p)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < SVPHNumFields; k++) {
+    const SVPHFieldInfo *f = &SVPHFieldTable[k];
+    void                *a = SVPHParticlesFieldArray(p, k);
+    if (!a) continue;
+    if (f->type == PETSC_INT) {
+      PetscInt *ia = (PetscInt *)a;
+      for (PetscInt g = 0; g < p->nghost; g++) ia[p->nlocal + g] = ia[p->src[g]];
+    } else SVPHGhostsScatter(p, SVPHFieldBlockSize(f, p->dim), f->ghost, (PetscReal *)a);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

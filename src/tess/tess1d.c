@@ -24,11 +24,11 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
     perm[i] = i;
     key[i]  = p->x[i];
   }
-  for (PetscInt i = 0; i < nl; i++) PetscCheck(p->x[i] >= svph->box_lo[0] && p->x[i] <= svph->box_hi[0], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at x = %.17g lies outside the tessellation box [%g, %g]", p->gid[i], (double)p->x[i], (double)svph->box_lo[0], (double)svph->box_hi[0]);
+  for (PetscInt i = 0; i < nl; i++) PetscCheck(p->x[i] >= svph->box_lo[0] && p->x[i] <= svph->box_hi[0], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at x = %.17g lies outside the tessellation box [%g, %g]", p->id[i], (double)p->x[i], (double)svph->box_lo[0], (double)svph->box_hi[0]);
   PetscCall(PetscSortRealWithPermutation(n, key, perm));
   for (PetscInt k = 0; k + 1 < n; k++) {
     const PetscInt i = perm[k], j = perm[k + 1];
-    PetscCheck(p->x[j] > p->x[i], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Duplicate generator positions: particle %" PetscInt_FMT " and particle %" PetscInt_FMT " (global ids%s) both at x = %.17g", p->gid[i], p->gid[j], (i >= nl || j >= nl) ? ", one of them a boundary image" : "", (double)p->x[i]);
+    PetscCheck(p->x[j] > p->x[i], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Duplicate generator positions: particle %" PetscInt_FMT " and particle %" PetscInt_FMT " (global ids%s) both at x = %.17g", p->id[i], p->id[j], (i >= nl || j >= nl) ? ", one of them a boundary image" : "", (double)p->x[i]);
   }
   /* cones: 2 faces per local cell, in sorted order */
   PetscCall(SVPHTessReserveScratch(t, 4 * nl, n + 1));
@@ -56,7 +56,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         if (j < nl) fL[c] = nf - 1; /* shared with the right face of j, emitted already */
         else {
           PetscBool keep = PETSC_TRUE;
-          if (p->periodic[j - nl]) keep = (PetscBool)(p->gid[i] < p->gid[p->src[j - nl]]);
+          if (p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[p->src[j - nl]]);
           t->fa[nf] = i;
           t->fb[nf] = keep ? j : -2; /* -2: the translate of this face is kept by the periodic partner */
           t->fA[nf] = -1.0;
@@ -77,7 +77,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         const PetscInt j    = perm[k + 1];
         PetscBool      keep = PETSC_TRUE;
         xr                  = 0.5 * (p->x[i] + p->x[j]);
-        if (j >= nl && p->periodic[j - nl]) keep = (PetscBool)(p->gid[i] < p->gid[p->src[j - nl]]);
+        if (j >= nl && p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[p->src[j - nl]]);
         t->fa[nf] = i;
         t->fb[nf] = keep ? j : -2;
         t->fA[nf] = 1.0;
@@ -85,7 +85,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
       }
       vx[nf] = xr;
       fR[c]  = nf++;
-      PetscCheck(xr > xl, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle %" PetscInt_FMT " at x = %.17g has an empty cell [%.17g, %.17g] (outside the tessellation box?)", p->gid[i], (double)p->x[i], (double)xl, (double)xr);
+      PetscCheck(xr > xl, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle %" PetscInt_FMT " at x = %.17g has an empty cell [%.17g, %.17g] (outside the tessellation box?)", p->id[i], (double)p->x[i], (double)xl, (double)xr);
       t->vol[i]     = xr - xl;
       t->cen[i]     = 0.5 * (xl + xr);
       t->cellgen[c] = i;

@@ -15,7 +15,7 @@
 /* Keep the face between local a and the periodic image b of a local particle? */
 static PetscBool PeriodicKeep(SVPHParticles p, PetscInt a, PetscInt b)
 {
-  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->gid[a], gb = p->gid[p->src[k]];
+  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->id[a], gb = p->id[p->src[k]];
   if (ga != gb) return (PetscBool)(ga < gb);
   for (PetscInt d = 0; d < dim; d++) /* a cell against its own image: keep the one upward */
     if (p->off[k * dim + d] != 0.0) return (PetscBool)(p->off[k * dim + d] > 0.0);
@@ -213,8 +213,8 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
   t->nvoid = nv;
   if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscArraycpy(t->xgen, p->x, 2 * n));
-  PetscCall(PetscArraycpy(t->ggen, p->gid, n));
-  for (PetscInt i = 0; i < n; i++) gmax = PetscMax(gmax, p->gid[i]);
+  PetscCall(PetscArraycpy(t->ggen, p->id, n));
+  for (PetscInt i = 0; i < n; i++) gmax = PetscMax(gmax, p->id[i]);
   for (PetscInt v = 0; v < nv; v++) t->ggen[n + v] = gmax + 1 + v;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -266,12 +266,12 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     for (PetscInt s = 0; s < nclip; s++) {
       const PetscReal *a = &clip[2 * s], *b = &clip[2 * ((s + 1) % nclip)], *x = &p->x[2 * i];
       const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], dist = (ex * (x[1] - a[1]) - ey * (x[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey);
-      PetscCheck(dist >= -t->clip_tol, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->gid[i], (double)x[0], (double)x[1], (double)-dist, s, (double)a[0], (double)a[1], (double)b[0], (double)b[1]);
+      PetscCheck(dist >= -t->clip_tol, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->id[i], (double)x[0], (double)x[1], (double)-dist, s, (double)a[0], (double)a[1], (double)b[0], (double)b[1]);
     }
   }
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
-  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->gid, nclip, clip, t->clip_tol, &vc));
+  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, nclip, clip, t->clip_tol, &vc));
   t->nvoid = 0;
   if (svph->voids) {
     PetscCall(VoidGenerators(svph, &vc, nclip, clip));
@@ -325,7 +325,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
       C[0] += (ux + wx) * cr;
       C[1] += (uy + wy) * cr;
     }
-    PetscCheck(A > 0.0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Particle %" PetscInt_FMT " at (%.17g, %.17g) has a Voronoi cell of area %g", p->gid[c], (double)xc[0], (double)xc[1], (double)(0.5 * A));
+    PetscCheck(A > 0.0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Particle %" PetscInt_FMT " at (%.17g, %.17g) has a Voronoi cell of area %g", p->id[c], (double)xc[0], (double)xc[1], (double)(0.5 * A));
     t->vol[c]         = 0.5 * A;
     t->cen[2 * c]     = xc[0] + C[0] / (3.0 * A);
     t->cen[2 * c + 1] = xc[1] + C[1] / (3.0 * A);

@@ -55,7 +55,7 @@ static inline SPH_ALWAYS_INLINE PetscErrorCode SPHPairs(const PetscInt dim, SVPH
       const PetscInt j = idx[k], q = SVPHPartner(p, j);
       PetscReal      xij[SVPH_MAX_DIM], vij[SVPH_MAX_DIM], gi[SVPH_MAX_DIM], gj[SVPH_MAX_DIM], Wi, Wj, Pii = 0.0, Pij = 0.0, vgi, vgj;
       if (j < nl && j <= i) continue; /* each local pair once */
-      if (j >= nl && q >= 0 && p->gid[i] > p->gid[q]) continue; /* periodic pair once, by the smaller id */
+      if (j >= nl && q >= 0 && p->id[i] > p->id[q]) continue; /* periodic pair once, by the smaller id */
       for (PetscInt d = 0; d < dim; d++) {
         xij[d] = p->x[i * dim + d] - p->x[j * dim + d];
         vij[d] = p->v[i * dim + d] - p->v[j * dim + d];

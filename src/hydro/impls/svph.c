@@ -96,8 +96,8 @@ static PetscErrorCode FaceWeights(SVPH svph, PetscInt f, PetscInt n, const Petsc
   PetscFunctionBeginUser;
   for (PetscInt k = 0; k < n; k++) M0 += w[k];
   if (!(M0 > 0.0)) {
-    const PetscInt a = svph->tess.fa[f], b = svph->tess.fb[f], gb = b < 0 ? -1 : (b < p->nlocal ? p->gid[b] : p->gid[p->src[b - p->nlocal]]);
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Face at x = (%g, %g, %g) between particle %" PetscInt_FMT " (h %g) and %s %" PetscInt_FMT " (h %g) has an empty kernel stencil (smoothing scales too small?)", (double)xf[0], dim > 1 ? (double)xf[1] : 0.0, dim > 2 ? (double)xf[2] : 0.0, p->gid[a], (double)p->h[a], b >= p->nlocal ? "the image of particle" : "particle", gb, b >= 0 ? (double)p->h[b] : 0.0);
+    const PetscInt a = svph->tess.fa[f], b = svph->tess.fb[f], gb = b < 0 ? -1 : (b < p->nlocal ? p->id[b] : p->id[p->src[b - p->nlocal]]);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Face at x = (%g, %g, %g) between particle %" PetscInt_FMT " (h %g) and %s %" PetscInt_FMT " (h %g) has an empty kernel stencil (smoothing scales too small?)", (double)xf[0], dim > 1 ? (double)xf[1] : 0.0, dim > 2 ? (double)xf[2] : 0.0, p->id[a], (double)p->h[a], b >= p->nlocal ? "the image of particle" : "particle", gb, b >= 0 ? (double)p->h[b] : 0.0);
   }
   if (svph->linear_consistent) {
     for (PetscInt k = 0; k < n; k++) {
@@ -335,7 +335,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
       }
     }
     for (PetscInt i = 0; i < nl; i++) {
-      PetscCheck(den[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Voronoi density sum of particle %" PetscInt_FMT " at x = %g has no weight", p->gid[i], (double)p->x[i * dim]);
+      PetscCheck(den[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Voronoi density sum of particle %" PetscInt_FMT " at x = %g has no weight", p->id[i], (double)p->x[i * dim]);
       p->rho[i] = num[i] / den[i];
     }
   }

@@ -110,17 +110,52 @@ struct _n_SVPHViscosity {
   void            *data;
 };
 
-/* ------------------------------------------------------------------ particles: locals then ghosts */
-/* A ghost is an axis-aligned affine image of a local particle: x'_d = sgn_d x_d + off_d.
-   Reflections (sgn -1) are wall images, translations (sgn +1, off != 0) periodic images. */
+/* ------------------------------------------------------------------ particles: one store, locals then ghosts */
+/* The particle fields, listed once (SVPHFieldTable, src/particles/particles.c). The table drives the
+   DMSwarm registration, the working pointers below, the ghost refresh, the particle output and the
+   Python access; each quantity has this one name everywhere. */
+typedef enum { SVPH_FIELD_SCALAR, SVPH_FIELD_VECTOR, SVPH_FIELD_TENSOR } SVPHFieldShape;
+/* How a ghost (the image x' = S x + o of its source, S = diag(sgn)) carries a field: copied, as a
+   point (S x + o), as a vector (S v), as a tensor (S H S). */
+typedef enum { SVPH_GHOST_COPY, SVPH_GHOST_POINT, SVPH_GHOST_VECTOR, SVPH_GHOST_TENSOR } SVPHGhostRule;
+typedef enum { SVPH_FIELD_ALWAYS, SVPH_FIELD_CELLPRESSURE } SVPHFieldNeed; /* registered only when the run needs it */
+#define SVPH_OUTPUT_PARTICLES 1
+#define SVPH_OUTPUT_CELLS     2
+typedef struct {
+  const char    *name;       /* swarm field, CSV/HDF5 column stem, Python name */
+  SVPHFieldShape shape;
+  PetscDataType  type;       /* PETSC_REAL or PETSC_INT */
+  SVPHGhostRule  ghost;
+  PetscInt       output;     /* SVPH_OUTPUT_PARTICLES: -svph_particles_view (CSV, HDF5); SVPH_OUTPUT_CELLS: Voronoi VTU cell data */
+  PetscBool      checkpoint; /* part of the state a restart needs */
+  SVPHFieldNeed  need;
+  size_t         offset;     /* offsetof(struct _p_SVPHParticles, <the working pointer>) */
+  const char    *help;
+} SVPHFieldInfo;
+PETSC_EXTERN const SVPHFieldInfo SVPHFieldTable[];
+PETSC_EXTERN const PetscInt      SVPHNumFields;
+
+/* The working pointers are the DMSwarm's own field arrays: during the solve the swarm holds the
+   nlocal local particles followed by nghost ghosts (boundary images; MPI halo copies join the same
+   range), so every loop indexes locals and ghosts alike. The store is "open" (the fields taken with
+   DMSwarmGetField) while the solver computes; SVPHParticlesClose() gives the swarm back with exactly
+   the local particles (SVPHGetSwarm(), output, migration). A ghost is an axis-aligned affine image
+   of a local particle: x'_d = sgn_d x_d + off_d; reflections (sgn -1) are wall images, translations
+   (sgn +1, off != 0) periodic images. */
 typedef struct _p_SVPHParticles {
-  PetscInt   dim, nlocal, nghost, nalloc;
-  PetscReal *x, *v, *H, *h, *m, *u, *rho, *P, *cs, *vol, *Pcell;
-  PetscInt  *gid, *mat;
+  PetscInt   dim, nlocal, nghost;
+  DM         swarm;
+  PetscBool  open;
+  PetscBool  registered[32];  /* [SVPHNumFields] the fields this run registered */
+  PetscReal *x, *v, *H, *h, *m, *eps, *rho, *P, *cs, *vol, *Pcell;
+  PetscInt  *id, *mat;
+  /* ghost metadata (not swarm fields) */
+  PetscInt   ghost_alloc;
   PetscInt  *src;      /* [nghost] local source of each ghost */
   PetscInt  *sgn;      /* [nghost*dim] +-1 */
   PetscReal *off;      /* [nghost*dim] */
   PetscBool *periodic; /* [nghost] pure translation: the face reaction goes to the source */
+  PetscReal *gx;       /* [nghost*dim] ghost positions while the ghost list is built */
 } *SVPHParticles;
 
 /* ------------------------------------------------------------------ Voronoi dual geometry (ours; DMPlex holds the topology) */
@@ -339,11 +374,18 @@ PETSC_EXTERN PetscErrorCode SVPHMethodDestroy(SVPHMethod *);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate(const char[], SVPHProblem *);
 PETSC_EXTERN PetscErrorCode SVPHProblemDestroy(SVPHProblem *);
 
-PETSC_EXTERN PetscErrorCode SVPHParticlesCreate(PetscInt, SVPHParticles *);
+PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[]);
+PETSC_EXTERN PetscErrorCode SVPHParticlesCreate(DM, PetscInt, const PetscBool[], SVPHParticles *);
 PETSC_EXTERN PetscErrorCode SVPHParticlesDestroy(SVPHParticles *);
-PETSC_EXTERN PetscErrorCode SVPHParticlesReserve(SVPHParticles, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHParticlesOpen(SVPHParticles);
+PETSC_EXTERN PetscErrorCode SVPHParticlesClose(SVPHParticles);
+PETSC_EXTERN PetscErrorCode SVPHParticlesSetGhostCount(SVPHParticles, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHParticlesFindField(const char[], PetscInt *);
+PETSC_EXTERN PetscInt       SVPHFieldBlockSize(const SVPHFieldInfo *, PetscInt);
+PETSC_EXTERN void          *SVPHParticlesFieldArray(SVPHParticles, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHGhostsBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHGhostsRefresh(SVPH);
+PETSC_EXTERN void           SVPHGhostsScatter(SVPHParticles, PetscInt, SVPHGhostRule, PetscReal[]);
 PETSC_EXTERN void           SVPHGhostVector(SVPHParticles, PetscInt g, const PetscReal in[], PetscReal out[]);
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
