@@ -49,7 +49,7 @@ from petsc4py import PETSc  # noqa: E402
 
 PETSc.Log.begin()
 
-__all__ = ["Error", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file",
+__all__ = ["Error", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file", "field_names",
            "flatten_options", "lib", "PETSc"]
 
 
@@ -129,6 +129,9 @@ _prototypes = {
     "SVPHGetFaces": [_vp, _pInt, _ppInt, _ppInt, _ppReal, _ppReal],
     "SVPHInterpolateAtParticles": [_vp, PetscBool, _pReal, _pReal, _pReal],
     "SVPHGetParticleField": [_vp, ctypes.c_char_p, _pInt, _ppReal],
+    "SVPHGetParticleIntField": [_vp, ctypes.c_char_p, _ppInt],
+    "SVPHGetNumFields": [_pInt],
+    "SVPHGetFieldInfo": [PetscInt, ctypes.POINTER(ctypes.c_char_p), _pInt, ctypes.POINTER(PetscBool)],
     "SVPHVoronoiViewVTU": [_vp, ctypes.c_char_p],
     # PETSc itself (resolved through libsvph's dependencies)
     "PetscErrorMessage": [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_char_p)],
@@ -597,16 +600,22 @@ class Solver(_Handle):
         return np.ctypeslib.as_array(ptr, shape=(count,)).astype(dtype, copy=True)
 
     def field(self, name):
-        """A copy of a field of the local particles (``SVPHGetParticleField``).
+        """A copy of a field of the local particles, by its one name (:func:`field_names`: ``id``, ``x``,
+        ``v``, ``rho``, ``P``, ``eps``, ``m``, ``vol``, ``h``, ``H``, ``cs``, ``mat``, ...; the same names as
+        the CSV/HDF5 columns and the VTU cell data).
 
-        :arg name: ``x``, ``v``, ``m``, ``u``, ``rho``, ``P``, ``cs``, ``vol`` or ``h``.
         :returns: a numpy array of shape ``(n_local,)`` for a field with one component per particle
-            (including ``x`` and ``v`` in 1D), else ``(n_local, bs)``.
-        :raises Error: for an unknown name.
+            (including ``x`` and ``v`` in 1D), else ``(n_local, bs)``; integers for ``id`` and ``mat``.
+        :raises Error: for an unknown name, or a field this run does not use.
         """
+        n = self.n_local
+        if field_names().get(name, (0, False))[1]:
+            ptr = _pInt()
+            _call("SVPHGetParticleIntField", self._check(), name.encode(), ctypes.byref(ptr))
+            return self._copy(ptr, n, _IntDtype)
         bs, ptr = PetscInt(), _pReal()
         _call("SVPHGetParticleField", self._check(), name.encode(), ctypes.byref(bs), ctypes.byref(ptr))
-        n, bs = self.n_local, int(bs.value)
+        bs = int(bs.value)
         a = self._copy(ptr, n * bs, _RealDtype)
         return a if bs == 1 else a.reshape(n, bs)
 
@@ -725,6 +734,25 @@ class Solver(_Handle):
 
 
 # --------------------------------------------------------------------------- convenience
+_field_names = None
+
+
+def field_names():
+    """The particle fields of the field table (``SVPHFieldTable``): ``{name: (shape, is_int)}`` with shape
+    0 (scalar), 1 (vector, dim components) or 2 (tensor, dim x dim), in table order."""
+    global _field_names
+    if _field_names is None:
+        n = PetscInt()
+        _call("SVPHGetNumFields", ctypes.byref(n))
+        out = {}
+        for k in range(n.value):
+            name, shape, isint = ctypes.c_char_p(), PetscInt(), PetscBool()
+            _call("SVPHGetFieldInfo", k, ctypes.byref(name), ctypes.byref(shape), ctypes.byref(isint))
+            out[name.value.decode()] = (int(shape.value), bool(isint.value))
+        _field_names = out
+    return dict(_field_names)
+
+
 def run(options_file=None, **options):
     """Set up, solve and report one run, like the ``svph`` executable.
 

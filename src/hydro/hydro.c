@@ -108,10 +108,8 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
     un[i] = Xn[i * bs + 2 * dim];
     du[i] = 0.0;
   }
-  for (PetscInt g = nl; g < n; g++) {
-    SVPHGhostVector(p, g, &vh[p->src[g - nl] * dim], &vh[g * dim]);
-    un[g] = un[p->src[g - nl]];
-  }
+  SVPHGhostsScatter(p, dim, SVPH_GHOST_VECTOR, vh);
+  SVPHGhostsScatter(p, 1, SVPH_GHOST_COPY, un);
   for (PetscInt k = 0; k < ia->n; k++) {
     const PetscInt   a = ia->a[k], b = ia->b[k], q = SVPHPartner(p, b);
     const PetscReal *F = &ia->F[k * dim];

@@ -106,5 +106,7 @@ PETSC_EXTERN PetscErrorCode SVPHGetTessellationStats(SVPH, PetscInt *, PetscInt 
 PETSC_EXTERN PetscErrorCode SVPHInterpolateAtParticles(SVPH, PetscBool, const PetscReal[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHGetParticleField(SVPH, const char[], PetscInt *, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHGetParticleIntField(SVPH, const char[], const PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHGetNumFields(PetscInt *);
+PETSC_EXTERN PetscErrorCode SVPHGetFieldInfo(PetscInt, const char **, PetscInt *, PetscBool *);
 
 #endif

@@ -244,14 +244,13 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
   for (PetscInt k = 0; k < SVPHNumFields; k++) {
     const SVPHFieldInfo *f  = &SVPHFieldTable[k];
     const void          *a  = SVPHParticlesFieldArray(p, k);
-    const PetscInt       bs = SVPHFieldBlockSize(f, dim);
     PetscBool            isvol;
     if (!(f->output & SVPH_OUTPUT_CELLS) || !a) continue;
     PetscCall(PetscStrcmp(f->name, "vol", &isvol));
     if (f->type == PETSC_INT) {
       for (PetscInt c = 0; c < nc; c++) iwork[c] = (int64_t)((const PetscInt *)a)[order[c]];
       PetscCall(WriteDataArray(&b, "Int64", f->name, 1, iwork, (size_t)nc, sizeof(int64_t)));
-    } else if (bs == 1) {
+    } else if (f->shape == SVPH_FIELD_SCALAR) {
       const PetscReal *r = isvol ? t->vol : (const PetscReal *)a;
       for (PetscInt c = 0; c < nc; c++) rwork[c] = r[order[c]];
       PetscCall(WriteDataArray(&b, "Float64", f->name, 1, rwork, (size_t)nc, sizeof(PetscReal)));

@@ -232,13 +232,6 @@ PetscErrorCode SVPHParticlesDestroy(SVPHParticles *p)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* out = the image under ghost g's transform of the vector in[] of its source (v, a: reflected) */
-void SVPHGhostVector(SVPHParticles p, PetscInt g, const PetscReal in[], PetscReal out[])
-{
-  const PetscInt k = g - p->nlocal;
-  for (PetscInt d = 0; d < p->dim; d++) out[d] = p->sgn[k * p->dim + d] * in[d];
-}
-
 /* Append (to the metadata) the image of generator j under x'_d = s x_d + o along axis d, composing
    j's own transform if j is a ghost. */
 static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, PetscInt s, PetscReal o, PetscBool periodic)
@@ -378,5 +371,39 @@ static PetscErrorCode GhostsRefreshStore(SVPHParticles p)
       for (PetscInt g = 0; g < p->nghost; g++) ia[p->nlocal + g] = ia[p->src[g]];
     } else SVPHGhostsScatter(p, SVPHFieldBlockSize(f, p->dim), f->ghost, (PetscReal *)a);
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetFieldInfo - the k-th particle field of the field table: its name, its shape (0 scalar,
+   1 vector, 2 tensor) and whether it holds integers; k runs over [0, SVPHGetNumFields())
+
+   Not Collective
+
+   Level: intermediate
+
+.seealso: `SVPHGetParticleField()`, `SVPHGetParticleIntField()`
+@*/
+PetscErrorCode SVPHGetFieldInfo(PetscInt k, const char **name, PetscInt *shape, PetscBool *isint)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(k >= 0 && k < SVPHNumFields, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Field %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", k, SVPHNumFields);
+  if (name) *name = SVPHFieldTable[k].name;
+  if (shape) *shape = (PetscInt)SVPHFieldTable[k].shape;
+  if (isint) *isint = (PetscBool)(SVPHFieldTable[k].type == PETSC_INT);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetNumFields - the number of particle fields in the field table
+
+   Not Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetNumFields(PetscInt *n)
+{
+  PetscFunctionBeginUser;
+  *n = SVPHNumFields;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -56,7 +56,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         if (j < nl) fL[c] = nf - 1; /* shared with the right face of j, emitted already */
         else {
           PetscBool keep = PETSC_TRUE;
-          if (p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[p->src[j - nl]]);
+          if (p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[j]);
           t->fa[nf] = i;
           t->fb[nf] = keep ? j : -2; /* -2: the translate of this face is kept by the periodic partner */
           t->fA[nf] = -1.0;
@@ -77,7 +77,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         const PetscInt j    = perm[k + 1];
         PetscBool      keep = PETSC_TRUE;
         xr                  = 0.5 * (p->x[i] + p->x[j]);
-        if (j >= nl && p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[p->src[j - nl]]);
+        if (j >= nl && p->periodic[j - nl]) keep = (PetscBool)(p->id[i] < p->id[j]);
         t->fa[nf] = i;
         t->fb[nf] = keep ? j : -2;
         t->fA[nf] = 1.0;

@@ -15,7 +15,7 @@
 /* Keep the face between local a and the periodic image b of a local particle? */
 static PetscBool PeriodicKeep(SVPHParticles p, PetscInt a, PetscInt b)
 {
-  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->id[a], gb = p->id[p->src[k]];
+  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->id[a], gb = p->id[b];
   if (ga != gb) return (PetscBool)(ga < gb);
   for (PetscInt d = 0; d < dim; d++) /* a cell against its own image: keep the one upward */
     if (p->off[k * dim + d] != 0.0) return (PetscBool)(p->off[k * dim + d] > 0.0);

@@ -2,12 +2,12 @@
 """Draw a Voronoi dual written by svph (``-svph_voronoi_vtu PREFIX`` or ``Solver.write_vtu``) as a PNG.
 
 2D: every cell is a polygon (matplotlib PolyCollection) coloured by a cell field, the particles (the
-Voronoi generators, the file's "position" cell data, or the x,y columns of a particles CSV) as dots.
+Voronoi generators, the file's "x" cell data, or the x,y columns of a particles CSV) as dots.
 1D: every cell is the bar [x_left, x_right] x [0, field], the particles as dots at (x, field).
 
     /usr/bin/python3 tests/bench/plot_voronoi.py pts_000000.vtu -o docs/voronoi.png
     /usr/bin/python3 tests/bench/plot_voronoi.py sod_000003.vtu --field pressure -o sod.png
-    /usr/bin/python3 tests/bench/plot_voronoi.py pts_000002.vtu --csv final.csv --field volume -o v.png
+    /usr/bin/python3 tests/bench/plot_voronoi.py pts_000002.vtu --csv final.csv --field vol -o v.png
 
 Vector fields (velocity, position) are drawn by magnitude. Run with the system Python (meshio 7,
 matplotlib).
@@ -41,23 +41,23 @@ def particle_positions(args, data, dim):
     if args.csv:
         csv = np.atleast_1d(np.genfromtxt(args.csv, delimiter=",", names=True))
         xy = np.column_stack([csv["x"]] + ([csv["y"]] if dim == 2 else []))
-        if "particle_id" not in data:
-            raise SystemExit("plot_voronoi: the file has no 'particle_id' cell data to match the CSV rows")
+        if "id" not in data:
+            raise SystemExit("plot_voronoi: the file has no 'id' cell data to match the CSV rows")
         row = {int(i): k for k, i in enumerate(csv["id"])}
         try:
-            return xy[[row[int(i)] for i in data["particle_id"]]]
+            return xy[[row[int(i)] for i in data["id"]]]
         except KeyError as e:
             raise SystemExit(f"plot_voronoi: particle {e} of the file is not in {args.csv}") from None
-    if "position" in data:
-        return data["position"][:, :dim]
-    raise SystemExit("plot_voronoi: the file has no 'position' cell data; give --csv")
+    if "x" in data:
+        return data["x"][:, :dim]
+    raise SystemExit("plot_voronoi: the file has no 'x' cell data; give --csv")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("vtu", help="a .vtu file written by svph")
     ap.add_argument("-o", "--output", required=True, help="the PNG to write")
-    ap.add_argument("--field", default="density", help="cell field for the colours (default: density)")
+    ap.add_argument("--field", default="rho", help="cell field for the colours (a particle field name: rho, P, eps, vol, v, ...; default: rho)")
     ap.add_argument("--csv", help="particles CSV (-svph_particles_view ascii:FILE.csv:ascii_csv) for the dots")
     ap.add_argument("--cmap", default="viridis")
     ap.add_argument("--size", type=float, default=5.0, help="figure width in inches (default 5)")

@@ -231,7 +231,7 @@ def noh_figures(runs, out, docs, dpi):
                 ax.set_axis_off(); ax.set_title(f"{r.label}: missing", fontsize=7)
                 continue
             polys, data = r.cells(out)
-            pc = draw_cells(ax, polys, data["density"], "viridis", norm, lw=0)
+            pc = draw_cells(ax, polys, data["rho"], "viridis", norm, lw=0)
             n = numbers(r, out)
             ax.set_xlim(0, 0.42); ax.set_ylim(0, 0.42); ax.set_aspect("equal")
             ax.set_title(f"{r.label}\nr_s {fmt(n['shock_radius'])}, spread {fmt(n['sector_spread'], '{:.2g}')}", fontsize=7)
@@ -301,10 +301,10 @@ def regularity(run, out, rs=0.2):
     first = sorted(run.files(out)[0].glob("cells_*.vtu"))[0]
     m0 = meshio.read(first)
     p0 = [m0.points[np.asarray(c), :2] for b in m0.cells for c in b.data]
-    g0 = np.concatenate(m0.cell_data["position"])[:, :2]
+    g0 = np.concatenate(m0.cell_data["x"])[:, :2]
     irr0 = float(np.nanmean(irregularity(p0, g0)))
     polys, data = run.cells(out)
-    gen = data["position"][:, :2]
+    gen = data["x"][:, :2]
     irr = irregularity(polys, gen)
     rad = np.hypot(gen[:, 0], gen[:, 1])
     inner = rad < rs
@@ -406,9 +406,9 @@ def triple_available():
 def triple_regularity(run, out):
     """Cell irregularity |c - x|/sqrt(V) of the final cells: mean over all, per material, and in TRIPLE_WIN."""
     polys, data = run.cells(out)
-    gen = data["position"][:, :2]
+    gen = data["x"][:, :2]
     irr = irregularity(polys, gen)
-    mat = data["material"]
+    mat = data["mat"]
     (x0, x1), (y0, y1) = TRIPLE_WIN
     win = (gen[:, 0] > x0) & (gen[:, 0] < x1) & (gen[:, 1] > y0) & (gen[:, 1] < y1)
     reg = {"irr_mean": float(np.nanmean(irr)), "irr_win": float(np.nanmean(irr[win])), "irr_max": float(np.nanmax(irr))}
@@ -420,7 +420,7 @@ def triple_regularity(run, out):
     area = np.array([polygon_area_centroid(p)[0] for p in polys])
     rel = gap / np.sqrt(area)
     reg.update(wall_gap_min=float(gap.min()), wall_gap_rel_min=float(np.nanmin(rel)))
-    pid = data.get("particle_id")
+    pid = data.get("id")
     if pid is not None and np.any(pid == TRIPLE_WALL_ID):
         q = int(np.flatnonzero(pid == TRIPLE_WALL_ID)[0])
         reg.update(p1591_gap=float(7.0 - gen[q, 0]), p1591_y=float(gen[q, 1]), p1591_gap_rel=float(rel[q]))
@@ -469,9 +469,9 @@ def triple_figure(runs, out, docs, dpi):
             if m == "svph":
                 n.update(triple_regularity(r, out)[3])
             table.append(n)
-            lrho = np.log10(data["density"])
+            lrho = np.log10(data["rho"])
             pr = draw_cells(a_rho, polys, lrho, "viridis", norm, lw=0.3, edge="face")
-            pm = draw_cells(a_mat, polys, data["material"].astype(float), mcmap, plt.Normalize(-0.5, 2.5), lw=0.3, edge="face")
+            pm = draw_cells(a_mat, polys, data["mat"].astype(float), mcmap, plt.Normalize(-0.5, 2.5), lw=0.3, edge="face")
             for a, what in ((a_rho, f"log10 rho (rho {data['density'].min():.3g}-{data['density'].max():.3g})"),
                             (a_mat, f"material, overlap {fmt(n.get('interface_overlap'), '{:.2f}')}")):
                 a.set_xlim(0, 7); a.set_ylim(0, 3); a.set_aspect("equal")
@@ -508,7 +508,7 @@ def triple_relax_figure(runs, out, docs, dpi):
                 data = r.cells(out)[1]
                 pc = draw_cells(ax, polys, irr, "magma_r", norm, lw=0.15)
                 for k, c in colors:
-                    sel = data["material"] == k
+                    sel = data["mat"] == k
                     ax.plot(gen[sel, 0], gen[sel, 1], "o", ms=0.8, mew=0, color=c)
                 (x0, x1), (y0, y1) = TRIPLE_WIN if t == TRIPLE_SNAP else TRIPLE_WALL_WIN
                 ax.set_xlim(x0, x1); ax.set_ylim(y0, y1); ax.set_aspect("equal")
@@ -518,7 +518,7 @@ def triple_relax_figure(runs, out, docs, dpi):
                                  f"bottom {fmt(n.get('shock_x_bottom'), '{:.2f}')}", fontsize=6.5)
                 else:
                     if "p1591_gap" in reg:
-                        q = int(np.flatnonzero(data["particle_id"] == TRIPLE_WALL_ID)[0])
+                        q = int(np.flatnonzero(data["id"] == TRIPLE_WALL_ID)[0])
                         ax.plot(gen[q, 0], gen[q, 1], "o", ms=10, mfc="none", mec="lime", mew=1.5, clip_on=False, zorder=5)
                     ax.set_title(f"f_c = {f:g}, t = {t:g}: particle {TRIPLE_WALL_ID} (circled) at "
                                  f"7 - {fmt(reg.get('p1591_gap'), '{:.2g}')}\nmin wall gap/sqrt(V) "

@@ -168,11 +168,11 @@ def test_life_cycle():
 def test_fields_and_geometry():
     with svph.Solver(SMALL_SOD) as s:
         n = s.n_local
-        for name in ["x", "v", "m", "u", "rho", "P", "cs", "vol", "h"]:
+        for name in ["x", "v", "m", "eps", "rho", "P", "cs", "vol", "h", "id", "mat"]:
             a = s.field(name)
             assert a.shape == (n,) and np.all(np.isfinite(a)), name
         assert np.all(s.field("rho") > 0) and np.all(s.field("h") > 0)
-        np.testing.assert_allclose(s.field("P"), 0.4 * s.field("rho") * s.field("u"), rtol=1e-12)
+        np.testing.assert_allclose(s.field("P"), 0.4 * s.field("rho") * s.field("eps"), rtol=1e-12)
         a = s.field("x")
         a[:] = -1.0  # a copy
         assert np.all(s.field("x") > 0)
@@ -192,11 +192,19 @@ def test_petsc_objects():
     assert isinstance(ts, PETSc.TS) and ts.getType() == "svph"
     assert isinstance(swarm, PETSc.DMSwarm) and swarm.getLocalSize() == 40
     assert isinstance(plex, PETSc.DMPlex)
-    x = swarm.getField("position")
+    # the swarm owns the fields, named as everywhere else; the solver gave them back before returning it
+    ours = s.field("x")
+    swarm = s.swarm
+    x = swarm.getField("x")
     try:
-        np.testing.assert_array_equal(np.asarray(x).ravel(), s.field("x"))
+        np.testing.assert_array_equal(np.asarray(x).ravel(), ours)
+        with pytest.raises(svph.Error, match="being accessed|already active"):  # held by the user: a clear error
+            s.field("rho")
     finally:
-        swarm.restoreField("position")
+        swarm.restoreField("x")
+    assert swarm.getLocalSize() == 40  # exactly the local particles, no ghosts
+    np.testing.assert_array_equal(s.field("x"), ours)
+    assert list(svph.field_names())[:9] == ["id", "x", "v", "rho", "P", "eps", "m", "vol", "h"]
     refs = ts.getRefCount()
     assert refs >= 2  # the solver's and ours
     del ts, swarm, plex

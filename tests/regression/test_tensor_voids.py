@@ -36,7 +36,7 @@ def test_tensor_uniform_flow_is_inviscid():
     for visc in ("none", "tensor"):
         with svph.Solver(dict(base, svph_visc_type=visc)) as s:
             s.solve()
-            out[visc] = (s.field("x"), s.field("v"), s.field("u"))
+            out[visc] = (s.field("x"), s.field("v"), s.field("eps"))
     for a, b in zip(out["none"], out["tensor"]):
         assert np.abs(a - b).max() <= 1e-13
     assert np.abs(out["tensor"][1] - np.array([3.0, 1.0])).max() <= 1e-11

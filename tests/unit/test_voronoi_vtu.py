@@ -1,9 +1,9 @@
 """The Voronoi dual written as VTU (src/io/vorview.c: ``SVPHVoronoiViewVTU``, ``-svph_voronoi_vtu``),
 read back with meshio and with a small independent decoder of the inline base64 arrays.
 
-Checked: one cell per particle, cell type (line in 1D, polygon in 2D), "volume" equal to the solver's
+Checked: one cell per particle, cell type (line in 1D, polygon in 2D), "vol" equal to the solver's
 own volumes (CSV particles view, ``Solver.cell_geometry()``), the cell measure recomputed from the
-written points and connectivity (interval length, shoelace area) equal to "volume", the particle fields,
+written points and connectivity (interval length, shoelace area) equal to "vol", the particle fields,
 ``particle_id`` a permutation of 0..N-1, the exact byte counts of the binary arrays, and the ParaView
 collection (.pvd) listing the files of the series with increasing times.
 """
@@ -91,33 +91,34 @@ def check_snapshot(path, dim, n, csv=None, domain_measure=1.0):
     assert set(kinds) == {"line" if dim == 1 else "polygon"}
     assert np.frombuffer(raw["types"], np.uint8).tolist() == [3 if dim == 1 else 7] * n
     assert points.shape[1] == 3 and np.all(points[:, dim:] == 0.0)
-    for name in ("volume", "density", "pressure", "specific_energy", "mass", "velocity", "position", "particle_id", "material"):
+    # the cell data carry the particle fields' own names (the CSV columns, Python's field())
+    for name in ("vol", "rho", "P", "eps", "m", "h", "v", "x", "id", "mat"):
         assert name in data, name
         assert len(data[name]) == n, name
-    assert data["velocity"].shape == (n, 3) and np.all(data["velocity"][:, dim:] == 0.0)
-    assert data["particle_id"].dtype == np.int64 and data["material"].dtype == np.int32
-    assert sorted(data["particle_id"].tolist()) == list(range(n))
-    vol = data["volume"]
+    assert data["v"].shape == (n, 3) and np.all(data["v"][:, dim:] == 0.0)
+    assert data["id"].dtype == np.int64 and data["mat"].dtype == np.int64
+    assert sorted(data["id"].tolist()) == list(range(n))
+    vol = data["vol"]
     assert np.all(vol > 0)
     meas = cell_measure(points, cells, dim)
     np.testing.assert_allclose(meas, vol, rtol=1e-12, atol=0)
     if domain_measure is not None:  # walls: the cells tile the domain
         np.testing.assert_allclose(vol.sum(), domain_measure, rtol=1e-12)
     if dim == 2:  # the generator lies in its own (convex) cell
-        for c, x in zip(cells, data["position"]):
+        for c, x in zip(cells, data["x"]):
             px, py = points[c, 0], points[c, 1]
             cross = (np.roll(px, -1) - px) * (x[1] - py) - (np.roll(py, -1) - py) * (x[0] - px)
             assert np.all(cross >= -1e-12)
     if csv is not None:  # the solver's own values, matched by particle id
         order = np.argsort(csv["id"])
         by_id = {k: csv[k][order] for k in csv.dtype.names}
-        pid = data["particle_id"]
+        pid = data["id"]
         np.testing.assert_allclose(vol, by_id["vol"][pid], rtol=1e-14, atol=0)
-        for vtu_name, csv_name in (("density", "rho"), ("pressure", "P"), ("specific_energy", "eps"), ("mass", "m")):
-            np.testing.assert_allclose(data[vtu_name], by_id[csv_name][pid], rtol=1e-14, atol=0)
+        for name in ("rho", "P", "eps", "m", "h"):
+            np.testing.assert_allclose(data[name], by_id[name][pid], rtol=1e-14, atol=0)
         for d, ax in enumerate("xy"[:dim]):
-            np.testing.assert_allclose(data["velocity"][:, d], by_id["v" + ax][pid], rtol=1e-14, atol=1e-300)
-            np.testing.assert_allclose(data["position"][:, d], by_id[ax][pid], rtol=1e-14, atol=1e-300)
+            np.testing.assert_allclose(data["v"][:, d], by_id["v" + ax][pid], rtol=1e-14, atol=1e-300)
+            np.testing.assert_allclose(data["x"][:, d], by_id[ax][pid], rtol=1e-14, atol=1e-300)
     return points, cells, data, field
 
 
@@ -159,9 +160,9 @@ def test_sod_first_state_matches_setup(run_svph, tmp_path):
         vol, cen = s.cell_geometry()
         x = s.field("x")
     k = {float(v): i for i, v in enumerate(x)}
-    idx = np.array([k[float(p)] for p in data["position"][:, 0]])  # match cells to particles by position
-    np.testing.assert_allclose(data["volume"], vol[idx], rtol=1e-14, atol=0)
-    assert np.any(data["volume"] != data["volume"][0])  # Sod's two spacings: a real comparison
+    idx = np.array([k[float(p)] for p in data["x"][:, 0]])  # match cells to particles by position
+    np.testing.assert_allclose(data["vol"], vol[idx], rtol=1e-14, atol=0)
+    assert np.any(data["vol"] != data["vol"][0])  # Sod's two spacings: a real comparison
 
 
 def test_interval(run_svph, tmp_path):
@@ -205,10 +206,10 @@ def test_python_write_vtu(tmp_path):
             s.write_vtu(tmp_path / "no_such_dir" / "x.vtu")
     _, _, data, _ = check_snapshot(f, 1, N1, domain_measure=None)  # Noh's open end: the last cell is closed by a mirror generator
     k = {float(v): i for i, v in enumerate(x)}
-    idx = np.array([k[float(p)] for p in data["position"][:, 0]])
-    np.testing.assert_allclose(data["volume"], vol[idx], rtol=1e-14, atol=0)
-    np.testing.assert_allclose(data["density"], rho[idx], rtol=1e-14, atol=0)
-    assert np.ptp(data["volume"]) > 0.1 * data["volume"].mean()  # jittered: unequal cells
+    idx = np.array([k[float(p)] for p in data["x"][:, 0]])
+    np.testing.assert_allclose(data["vol"], vol[idx], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(data["rho"], rho[idx], rtol=1e-14, atol=0)
+    assert np.ptp(data["vol"]) > 0.1 * data["vol"].mean()  # jittered: unequal cells
 
 
 # ------------------------------------------------------------------ 2D
@@ -237,9 +238,9 @@ def test_points_python_geometry(tmp_path, bc):
         x = s.field("x")
     points, cells, data, _ = check_snapshot(f, 2, N2)
     k = {(float(a), float(b)): i for i, (a, b) in enumerate(x)}
-    idx = np.array([k[(float(p[0]), float(p[1]))] for p in data["position"]])
+    idx = np.array([k[(float(p[0]), float(p[1]))] for p in data["x"]])
     assert sorted(idx.tolist()) == list(range(N2))
-    np.testing.assert_allclose(data["volume"], vol[idx], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(data["vol"], vol[idx], rtol=1e-14, atol=0)
     for c, i in zip(cells, idx):  # polygon centroid from the written vertices
         px, py = points[c, 0], points[c, 1]
         cr = px * np.roll(py, -1) - np.roll(px, -1) * py
@@ -258,7 +259,7 @@ def test_plot_script(run_svph, tmp_path, dim):
     scene = ("sod-1d.opts", *SOD) if dim == 1 else (None, *POINTS, "-svph_points_bc", "wall", "-ts_max_steps", 1)
     run_svph(*scene, "-svph_voronoi_vtu", "p", "-svph_particles_view", "ascii:p.csv:ascii_csv")
     final = str(sorted(tmp_path.glob("p_*.vtu"))[-1])
-    for extra in ([], ["--field", "velocity", "--csv", str(tmp_path / "p.csv")]):
+    for extra in ([], ["--field", "v", "--csv", str(tmp_path / "p.csv")]):
         png = tmp_path / f"p{len(extra)}.png"
         assert plot.main([final, "-o", str(png), *extra]) == 0
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -96,7 +96,7 @@ static PetscErrorCode FaceWeights(SVPH svph, PetscInt f, PetscInt n, const Petsc
   PetscFunctionBeginUser;
   for (PetscInt k = 0; k < n; k++) M0 += w[k];
   if (!(M0 > 0.0)) {
-    const PetscInt a = svph->tess.fa[f], b = svph->tess.fb[f], gb = b < 0 ? -1 : (b < p->nlocal ? p->id[b] : p->id[p->src[b - p->nlocal]]);
+    const PetscInt a = svph->tess.fa[f], b = svph->tess.fb[f], gb = b < 0 ? -1 : p->id[b];
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Face at x = (%g, %g, %g) between particle %" PetscInt_FMT " (h %g) and %s %" PetscInt_FMT " (h %g) has an empty kernel stencil (smoothing scales too small?)", (double)xf[0], dim > 1 ? (double)xf[1] : 0.0, dim > 2 ? (double)xf[2] : 0.0, p->id[a], (double)p->h[a], b >= p->nlocal ? "the image of particle" : "particle", gb, b >= 0 ? (double)p->h[b] : 0.0);
   }
   if (svph->linear_consistent) {

@@ -386,7 +386,6 @@ PETSC_EXTERN void          *SVPHParticlesFieldArray(SVPHParticles, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHGhostsBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHGhostsRefresh(SVPH);
 PETSC_EXTERN void           SVPHGhostsScatter(SVPHParticles, PetscInt, SVPHGhostRule, PetscReal[]);
-PETSC_EXTERN void           SVPHGhostVector(SVPHParticles, PetscInt g, const PetscReal in[], PetscReal out[]);
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
