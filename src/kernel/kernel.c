@@ -1,7 +1,7 @@
 /* kernel.c - interpolation kernels as data: sums of truncated powers (a - q)_+^p times a polynomial,
    normalised so that the integral of det(H) W(|H r|) over R^dim is 1 (method.md 2.3).
    Profiles: cubic B-spline (Monaghan & Lattanzio 1985), quintic M6 B-spline (Schoenberg 1946),
-   Wendland C4 (Wendland 1995; Dehnen & Aly 2012, table 1). */
+   Wendland C4 (Wendland 1995; Dehnen & Aly 2012, table 1), scaled to the cubic B-spline's support 2. */
 #include <svph/private/svphimpl.h>
 
 PetscFunctionList SVPHKernelList = NULL;
@@ -70,24 +70,40 @@ static PetscErrorCode SVPHKernelCreate_Quintic(SVPHKernel k)
 }
 
 /*MC
-   SVPHKERNELWENDLANDC4 - Wendland C4: 1D (1-q)^5 (1 + 5q + 8q^2); 2D/3D (1-q)^6 (1 + 6q + 35/3 q^2); kappa = 1
+   SVPHKERNELWENDLANDC4 - Wendland C4 on the B-spline scale convention, kappa = 2: with s = q/2 (the
+   Wendland radius, 1 at the edge of the support), 1D (1-s)^5 (1 + 5s + 8s^2); 2D/3D (1-s)^6 (1 + 6s + 35/3 s^2)
 
-   Normalisation sigma = 3/2, 9/pi, 495/(32 pi).
+   Normalisation sigma = 3/4, 9/(4 pi), 495/(256 pi): Wendland's 3/2, 9/pi, 495/(32 pi) for support 1
+   (Dehnen & Aly 2012, table 1) divided by 2^dim.
+
+   Notes:
+   Every length the methods build from H assumes the cubic B-spline's convention, h about half the
+   support: eta = H r in the viscosities' mu = v.eta/(eta^2 + eps^2) (method.md 6.1-6.2; mu, and with it
+   the viscous pressure, grows with h at a fixed support), the void generators' gap test |H r| > 2 (3.2)
+   and the SPH time-step length h (7.1). Spheral gives this kernel support 1 (method.md 2.3, n_h 4.01)
+   and its SVPH factory compensates with C_l = kappa/2, C_q = (kappa/2)^2. With support 1 here, the
+   Noh scenes' support of 2.5 spacings needed n_h 2.5, twice the cubic's viscous length at the scenes'
+   C_l = C_q = 1: the runs went unstable (rejected steps; planar Noh plateau 2.74 instead of 4; the
+   cubic with C_l = 2, C_q = 4 fails the same way). With kappa = 2, n_h means the same for this kernel
+   as for the cubic: a support of 2 n_h spacings and the same viscous length. Spheral's n_h 4.01 is
+   n_h 2.005 here.
 
    Level: beginner
 M*/
 static PetscErrorCode SVPHKernelCreate_WendlandC4(SVPHKernel k)
 {
-  const PetscReal p1[3] = {1.0, 5.0, 8.0}, p23[3] = {1.0, 6.0, 35.0 / 3.0};
+  /* (1 - q/2)^5 (1 + 5q/2 + 2q^2) = 2^-5 (2 - q)^5 (1 + 2.5 q + 2 q^2);
+     (1 - q/2)^6 (1 + 3q + 35/12 q^2) = 2^-6 (2 - q)^6 (1 + 3 q + 35/12 q^2) */
+  const PetscReal p1[3] = {1.0, 2.5, 2.0}, p23[3] = {1.0, 3.0, 35.0 / 12.0};
 
   PetscFunctionBeginUser;
-  k->kappa    = 1.0;
-  k->sigma[0] = 1.5;
-  k->sigma[1] = 9.0 / PETSC_PI;
-  k->sigma[2] = 495.0 / (32.0 * PETSC_PI);
-  KernelAddTerm(k, 1, 1.0, 1, 5, 3, p1);
-  KernelAddTerm(k, 2, 1.0, 1, 6, 3, p23);
-  KernelAddTerm(k, 3, 1.0, 1, 6, 3, p23);
+  k->kappa    = 2.0;
+  k->sigma[0] = 0.75;
+  k->sigma[1] = 9.0 / (4.0 * PETSC_PI);
+  k->sigma[2] = 495.0 / (256.0 * PETSC_PI);
+  KernelAddTerm(k, 1, 1.0 / 32.0, 2, 5, 3, p1);
+  KernelAddTerm(k, 2, 1.0 / 64.0, 2, 6, 3, p23);
+  KernelAddTerm(k, 3, 1.0 / 64.0, 2, 6, 3, p23);
   KernelFinish(k);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
