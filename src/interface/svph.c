@@ -144,7 +144,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCheck(svph->dt_min >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_dt_min %g must be >= 0", (double)svph->dt_min);
   PetscCheck(svph->dt_initial >= 0.0 && svph->dt_growth >= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_dt_initial %g must be >= 0 and -svph_dt_growth %g >= 1", (double)svph->dt_initial, (double)svph->dt_growth);
   PetscCall(PetscOptionsEnum("-svph_density_update", "SVPH density update: facesum (the talk's face sum), voronoicell (m/V) or integrate (method.md 5.3)", "SVPHSetFromOptions", SVPHDensityUpdates, (PetscEnum)svph->density, (PetscEnum *)&svph->density, NULL));
-  PetscCall(PetscOptionsEnum("-svph_sph_density", "SPH density update: sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate (method.md 8.1-8.2)", "SVPHSetFromOptions", SVPHDensityUpdates, (PetscEnum)svph->sph_density, (PetscEnum *)&svph->sph_density, NULL));
+  PetscCall(PetscOptionsEnum("-svph_sph_density", "SPH density update: sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate (continuity rate from a starting kernel sum; method.md 8.1-8.2)", "SVPHSetFromOptions", SVPHDensityUpdates, (PetscEnum)svph->sph_density, (PetscEnum *)&svph->sph_density, NULL));
   PetscCall(PetscOptionsBool("-svph_xsvph", "XSVPH: move with the area-averaged face velocity", "SVPHSetFromOptions", svph->xsvph, &svph->xsvph, NULL));
   PetscCall(PetscOptionsBool("-svph_linear_consistent", "Linear reproducing-kernel correction of the face sums", "SVPHSetFromOptions", svph->linear_consistent, &svph->linear_consistent, NULL));
   {
@@ -563,6 +563,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
     for (PetscInt i = 0; i < nl; i++) svph->p->m[i] = svph->p->rho[i] * svph->p->vol[i];
     PetscCall(SVPHStateUpdate(svph, svph->X));
   }
+  if (svph->density == SVPH_DENSITY_INTEGRATE && svph->method->ops.initialdensity) PetscCall(svph->method->ops.initialdensity(svph, svph->X));
   PetscCall(SVPHTotals(svph, &svph->M0, svph->P0, &svph->E0));
   PetscCall(TSSetApplicationContext(svph->ts, svph));
   PetscCall(TSSetDM(svph->ts, svph->swarm));

@@ -163,20 +163,19 @@ static PetscErrorCode SVPHMethodSmoothing_SPH(SVPH svph)
 }
 
 /* rho_i = sum_j m_j W_i (gather, same material, self included), or the Voronoi sum
-   sum m_j W_i / sum V_j W_i (method.md 8.2), or m/V */
-static PetscErrorCode SVPHMethodDensity_SPH(SVPH svph)
+   sum m_j W_i / sum V_j W_i (method.md 8.2), or m/V, on the current positions and H */
+static PetscErrorCode SumDensity(SVPH svph, SVPHDensityUpdate kind)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim, nl = p->nlocal, dd = dim * dim;
   PetscReal     *rho = svph->work;
 
   PetscFunctionBeginUser;
-  if (svph->density == SVPH_DENSITY_INTEGRATE) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscLogEventBegin(SVPH_Density, 0, 0, 0, 0));
-  if (svph->density == SVPH_DENSITY_VORONOICELL) {
+  if (kind == SVPH_DENSITY_VORONOICELL) {
     for (PetscInt i = 0; i < nl; i++) p->rho[i] = p->m[i] / p->vol[i];
   } else {
-    const PetscBool vor = (PetscBool)(svph->density == SVPH_DENSITY_VORONOISUM);
+    const PetscBool vor = (PetscBool)(kind == SVPH_DENSITY_VORONOISUM);
     for (PetscInt i = 0; i < nl; i++) {
       PetscInt  n, *idx;
       PetscReal M = 0.0, V = 0.0;
@@ -196,6 +195,58 @@ static PetscErrorCode SVPHMethodDensity_SPH(SVPH svph)
   }
   ((Method_SPH *)svph->method->data)->ih->final = PETSC_TRUE; /* the ideal H re-anchors its densities */
   PetscCall(PetscLogEventEnd(SVPH_Density, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* the end-of-step density of the sum options (an integrated density is left alone) */
+static PetscErrorCode SVPHMethodDensity_SPH(SVPH svph)
+{
+  PetscFunctionBeginUser;
+  if (svph->density == SVPH_DENSITY_INTEGRATE) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(SumDensity(svph, svph->density));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* -svph_sph_density integrate: the starting density is the kernel sum of method.md 8.1, iterated with
+   the smoothing scale it sets (h = n_h (m/rho)^{1/nu}) to a fixed point.
+
+   The continuity rate rho'_i = sum_j m_j v_ij . grad W_i (8.1) is the time derivative of that sum at
+   fixed H, so the integrated density keeps whatever offset rho_i - sum_j m_j W_i it starts with. The
+   problem's density is a step at a contact: on the Sod tube (400 particles, quintic, n_h 1) the first
+   particle right of x = 0.5 has rho = 0.125 but a kernel sum of 0.366 (its h = n_h m/rho is eight
+   left spacings, so its support reaches 24 particles of the dense side). The offset -0.24 is carried
+   along; the rarefaction thins the dense side, the sum falls below 0.24 and the density through zero
+   (t = 0.023), while h = n_h m/rho grows with the falling density and takes in more of the rarefying
+   side. Starting from the sum, the integrated density follows the summed one up to the change of H. */
+static PetscErrorCode SVPHMethodInitialDensity_SPH(SVPH svph, Vec X)
+{
+  SVPHParticles  p   = svph->p;
+  const PetscInt dim = svph->dim, bs = 2 * dim + 2, nl = p->nlocal;
+  const PetscInt maxit = 200;
+  PetscReal      change = 0.0, *rho0;
+  PetscInt       it;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(nl, &rho0));
+  for (it = 0; it < maxit; it++) {
+    PetscReal    lc = 0.0;
+    PetscScalar *x;
+    PetscCall(PetscArraycpy(rho0, p->rho, nl));
+    PetscCall(SumDensity(svph, SVPH_DENSITY_SPHSUM));
+    for (PetscInt i = 0; i < nl; i++) {
+      lc        = PetscMax(lc, PetscAbsReal(p->rho[i] - rho0[i]) / rho0[i]);
+      p->rho[i] = PetscSqrtReal(rho0[i] * p->rho[i]); /* damped: the plain iteration alternates (slowly) at a jump */
+    }
+    PetscCall(MPIU_Allreduce(&lc, &change, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+    PetscCall(VecGetArray(X, &x));
+    for (PetscInt i = 0; i < nl; i++) x[i * bs + 2 * dim + 1] = p->rho[i];
+    PetscCall(VecRestoreArray(X, &x));
+    PetscCall(SVPHStateUpdate(svph, X)); /* H, ghosts, EOS from the summed density */
+    if (change < 1e-12) break;
+  }
+  PetscCall(PetscFree(rho0));
+  PetscCheck(change < 1e-12, PetscObjectComm((PetscObject)svph), PETSC_ERR_NOT_CONVERGED, "-svph_sph_density integrate: the starting kernel-sum density did not converge in %" PetscInt_FMT " iterations (last relative change %g)", maxit, (double)change);
+  PetscCall(PetscInfo(svph, "Starting density for -svph_sph_density integrate: kernel sum, %" PetscInt_FMT " iterations with h\n", it + 1));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -285,6 +336,7 @@ static PetscErrorCode MethodCreate_SPH(SVPHMethod m, PetscBool tensor)
   m->ops.rhs            = SVPHMethodRHS_SPH;
   m->ops.smoothing      = SVPHMethodSmoothing_SPH;
   m->ops.density        = SVPHMethodDensity_SPH;
+  m->ops.initialdensity = SVPHMethodInitialDensity_SPH;
   m->ops.timestep       = SVPHMethodTimestep_SPH;
   m->ops.view           = SVPHMethodView_SPH;
   m->ops.setfromoptions = SVPHMethodSetFromOptions_SPH;
@@ -296,7 +348,8 @@ static PetscErrorCode MethodCreate_SPH(SVPHMethod m, PetscBool tensor)
    SVPHMETHODSPH - compatible SPH with the pairwise energy split (Owen 2004; method.md 8.1)
 
    Options Database Keys:
-+  -svph_sph_density <sphsum> - sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate
++  -svph_sph_density <sphsum> - sphsum, voronoisum (the talk's Voronoi-summed density), voronoicell or integrate (the
+   continuity rate of method.md 8.1, from the kernel-sum density iterated with h at set-up)
 .  -svph_sph_hupdate <density> - density: h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max) at every state update;
    idealh: the neighbour-based SPH ideal H of method.md 8.3 (see SVPHMETHODASPH for its place in the step)
 .  -svph_idealh_max_it <50> - startup iterations of the ideal H

@@ -214,6 +214,7 @@ typedef struct {
   PetscErrorCode (*smoothing)(SVPH);           /* H (and anything else) from the current tessellation/state */
   PetscErrorCode (*rhs)(SVPH, PetscReal tau);  /* rates and interactions at the current state */
   PetscErrorCode (*density)(SVPH);             /* end-of-step density (sum options) */
+  PetscErrorCode (*initialdensity)(SVPH, Vec); /* starting density of an integrated density, written into the state (NULL: the problem's) */
   PetscErrorCode (*timestep)(SVPH, PetscReal *); /* CFL vote, before the cfl factor */
 } SVPHMethodOps;
 struct _n_SVPHMethod {
