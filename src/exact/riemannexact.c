@@ -3,6 +3,7 @@
    f(p) = f_L + f_R + (u_R - u_L) (4.5)-(4.8), star velocity (4.9), Newton iteration for p* started
    from the TR/PV/TS guesses (4.46)-(4.49), sampling of the self-similar solution (Sect. 4.4) and
    the vacuum-generating case (Sect. 4.6). */
+#include <svph.h> /* PETSC_SUCCESS with PETSc < 3.19 */
 #include <svph/private/riemannexact.h>
 
 #define SVPH_RIEMANN_TOL   1.0e-14
@@ -347,4 +348,57 @@ void SVPHRiemannExactSample(const SVPHRiemannExact *rs, PetscReal xi, PetscReal 
       } else Fan(g, -1.0, rs->rhoR, rs->vR, rs->PR, rs->cR, xi, rho, v, P);
     }
   }
+}
+
+/*@C
+  SVPHRiemannExactEvaluate - a flat entry point (for ctypes and tests) of the exact Riemann solver: the star state of
+  `SVPHRiemannExactSetUp()` and the self-similar solution of `SVPHRiemannExactSample()` at n points
+
+  Not Collective
+
+  Input Parameters:
++ gamma - ratio of specific heats (> 1)
+. rhoL, vL, PL - left density (> 0), velocity and pressure (>= 0)
+. rhoR, vR, PR - right density (> 0), velocity and pressure (>= 0)
+. n - number of sample points (>= 0)
+- xi - the similarity coordinates (x - x0)/t of the sample points
+
+  Output Parameters:
++ rho, v, P - the solution at xi[] (may be NULL when n = 0)
+- star - p*, u*, rho*_L, rho*_R: the root of f(p) = f_L(p) + f_R(p) + vR - vL (Toro 4.5-4.8), the star velocity
+  u* = (vL + vR)/2 + (f_R(p*) - f_L(p*))/2 (4.9), and the densities behind the left and right waves (Rankine-Hugoniot
+  behind a shock, the isentrope behind a rarefaction; Toro Sect. 4.4)
+
+  Level: developer
+
+  Notes:
+  With vacuum generated between two rarefactions (2 (cL + cR)/(gamma - 1) <= vR - vL, Toro Sect. 4.6), star is
+  (0, (sL + sR)/2, 0, 0) with the vacuum fronts sL = vL + 2 cL/(gamma - 1) and sR = vR - 2 cR/(gamma - 1), and the
+  samples have rho = P = 0 and v = xi for sL <= xi <= sR. Bad input raises `PETSC_ERR_ARG_OUTOFRANGE` naming the side
+  and the value.
+
+.seealso: `SVPHRiemannExactSetUp()`, `SVPHRiemannExactSample()`, `SVPHSedovExactEvaluate()`
+@*/
+PetscErrorCode SVPHRiemannExactEvaluate(PetscReal gamma, PetscReal rhoL, PetscReal vL, PetscReal PL, PetscReal rhoR, PetscReal vR, PetscReal PR, PetscInt n, const PetscReal xi[], PetscReal rho[], PetscReal v[], PetscReal P[], PetscReal star[4])
+{
+  SVPHRiemannExact rs = {0};
+
+  PetscFunctionBeginUser;
+  PetscCheck(n >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Riemann exact solver: number of sample points %" PetscInt_FMT " must be >= 0", n);
+  PetscCheck(star, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "Riemann exact solver: star[4] is NULL");
+  PetscCheck(n == 0 || (xi && rho && v && P), PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "Riemann exact solver: xi, rho, v and P must be given for %" PetscInt_FMT " sample points", n);
+  rs.gamma = gamma;
+  rs.rhoL  = rhoL;
+  rs.vL    = vL;
+  rs.PL    = PL;
+  rs.rhoR  = rhoR;
+  rs.vR    = vR;
+  rs.PR    = PR;
+  PetscCall(SVPHRiemannExactSetUp(&rs));
+  for (PetscInt i = 0; i < n; i++) SVPHRiemannExactSample(&rs, xi[i], &rho[i], &v[i], &P[i]);
+  star[0] = rs.pstar;
+  star[1] = rs.vstar;
+  star[2] = rs.rhostarL;
+  star[3] = rs.rhostarR;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }

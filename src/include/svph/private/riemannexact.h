@@ -17,5 +17,6 @@ typedef struct {
 
 PETSC_EXTERN PetscErrorCode SVPHRiemannExactSetUp(SVPHRiemannExact *);
 PETSC_EXTERN void           SVPHRiemannExactSample(const SVPHRiemannExact *, PetscReal, PetscReal *, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHRiemannExactEvaluate(PetscReal gamma, PetscReal rhoL, PetscReal vL, PetscReal PL, PetscReal rhoR, PetscReal vR, PetscReal PR, PetscInt n, const PetscReal xi[], PetscReal rho[], PetscReal v[], PetscReal P[], PetscReal star[4]);
 
 #endif
