@@ -229,6 +229,7 @@ static PetscErrorCode SVPHPreStep(TS ts)
   } else dt = PetscMin(dt, svph->dt_growth * dtprev);
   if (t + dt > tmax || tmax - (t + dt) < 1e-12 * tmax) dt = tmax - t;
   PetscCheck(dt > 0.0 && PetscIsNormalReal(dt), PetscObjectComm((PetscObject)svph), PETSC_ERR_FP, "SVPH: time step %g at t = %g, step %" PetscInt_FMT " is not a positive number", (double)dt, (double)t, svph->steps);
+  PetscCall(SVPHCheckTimeStep(svph, t, dt)); /* every TS type: the CFL step itself may have collapsed */
   PetscCall(TSSetTimeStep(ts, dt));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

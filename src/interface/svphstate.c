@@ -216,6 +216,28 @@ PetscErrorCode SVPHComputeTimeStep(SVPH svph, PetscReal *dt)
 }
 
 /*@C
+   SVPHCheckTimeStep - stops a run whose time step dt at time t has collapsed below -svph_dt_min
+   (default 1e-12 x the final time), naming the step, the time and the last domain error; the last
+   step, cut to end on the final time, is not a collapse
+
+   Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHCheckTimeStep(SVPH svph, PetscReal t, PetscReal dt)
+{
+  PetscReal tmax, dtmin = svph->dt_min;
+  TSType    type;
+
+  PetscFunctionBeginUser;
+  PetscCall(TSGetMaxTime(svph->ts, &tmax));
+  PetscCall(TSGetType(svph->ts, &type));
+  if (dtmin == 0.0) dtmin = 1e-12 * PetscAbsReal(tmax);
+  PetscCheck(dt >= dtmin || t + dt >= tmax - 1e-12 * PetscAbsReal(tmax), PetscObjectComm((PetscObject)svph), PETSC_ERR_NOT_CONVERGED, "TS %s: the time step collapsed to %g (< -svph_dt_min %g) at step %" PetscInt_FMT ", t = %g%s%s", type, (double)dt, (double)dtmin, svph->steps, (double)t, svph->domain_msg[0] ? "; last domain error: " : "", svph->domain_msg);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHTotals - total mass, momentum and energy sum m (v^2/2 + u) of the current particles
 
    Collective

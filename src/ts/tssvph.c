@@ -68,13 +68,7 @@ static PetscErrorCode TSStep_SVPH(TS ts)
     ts->reason = TS_DIVERGED_STEP_REJECTED;
     SETERRQ(PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: step %" PetscInt_FMT " at t = %g rejected 10 times down to dt = %g: %s", ts->steps, (double)t, (double)(2.0 * dt), svph->domain_msg);
   }
-  {
-    PetscReal tmax, dtmin = svph->dt_min;
-    PetscCall(TSGetMaxTime(ts, &tmax));
-    if (dtmin == 0.0) dtmin = 1e-12 * PetscAbsReal(tmax);
-    /* the last step, cut by SVPHPreStep to end on the final time (and not halved since), is not a collapse */
-    PetscCheck(dt >= dtmin || t + dt >= tmax - 1e-12 * PetscAbsReal(tmax), PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: the time step collapsed to %g (< -svph_dt_min %g) at step %" PetscInt_FMT ", t = %g%s%s", (double)dt, (double)dtmin, ts->steps, (double)t, svph->domain_msg[0] ? "; last domain error: " : "", svph->domain_msg);
-  }
+  PetscCall(SVPHCheckTimeStep(svph, t, dt));
   if (svph->compatible) { /* book the accepted attempt's boundary work and impulse (a rejected one's are dropped) */
     svph->Wb += svph->Wb_try;
     for (PetscInt d = 0; d < svph->dim; d++) svph->Ib[d] += svph->Ib_try[d];

@@ -305,11 +305,12 @@ def test_dt_min_spares_the_final_step(run_svph):
     assert r["steps"] == 101 and r["t_final"] == pytest.approx(0.0100001, rel=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="-svph_dt_min is enforced by TS svph only: with -ts_type rk a run whose every "
-                   "step (<= 5.9e-4) is below -svph_dt_min 1e-3 completes (339 steps, rc 0)")
 def test_dt_min_with_petsc_ts(run_svph):
+    """-svph_dt_min holds for every TS type (the CFL step is checked before each step): with -ts_type rk
+    every step (<= 5.9e-4) is below 1e-3, and the run stops at step 0 (before: it completed, 339 steps)."""
     r = run_svph(SOD, *N200, "-ts_type", "rk", "-svph_dt_min", 1e-3, check=False)
-    assert r.returncode != 0 and "-svph_dt_min" in r.stderr
+    assert r.returncode != 0 and r.report is None
+    assert "TS rk: the time step collapsed to" in r.stderr and "(< -svph_dt_min 0.001) at step 0" in r.stderr
 
 
 # ------------------------------------------------------------------ Noh parameters

@@ -373,6 +373,7 @@ PETSC_EXTERN PetscErrorCode SVPHStateUpdate(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHStateFinish(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHEvaluateRates(SVPH, PetscReal, Vec, PetscReal, Vec);
 PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
