@@ -249,6 +249,7 @@ typedef struct {
   PetscErrorCode (*smoothing)(SVPH);           /* H (and anything else) from the current tessellation/state */
   PetscErrorCode (*rhs)(SVPH, PetscReal tau);  /* rates and interactions at the current state */
   PetscErrorCode (*density)(SVPH);             /* end-of-step density (sum options) */
+  PetscErrorCode (*initialdensity)(SVPH, Vec); /* starting density of an integrated density, written into the state (NULL: the problem's) */
   PetscErrorCode (*timestep)(SVPH, PetscReal *); /* CFL vote, before the cfl factor */
 } SVPHMethodOps;
 struct _n_SVPHMethod {
@@ -413,6 +414,7 @@ PETSC_EXTERN PetscErrorCode SVPHStateUpdate(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHStateFinish(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHEvaluateRates(SVPH, PetscReal, Vec, PetscReal, Vec);
 PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
