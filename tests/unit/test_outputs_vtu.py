@@ -39,7 +39,7 @@ def test_noh_voids(tmp_path):
     n, t = rep["n_particles"], rep["tessellation"]
     assert t["n_voids"] > 0
     points, cells, data, _ = check_snapshot(final, 2, n, csv=csv, domain_measure=None)
-    np.testing.assert_allclose(data["volume"].sum(), t["volume"], rtol=1e-12)
+    np.testing.assert_allclose(data["vol"].sum(), t["volume"], rtol=1e-12)
     assert t["volume"] < 0.6 * np.pi / 4
     assert np.hypot(points[:, 0], points[:, 1]).max() < 0.8  # nothing reaches the arc r = 1
     e = edges(cells)
@@ -48,7 +48,7 @@ def test_noh_voids(tmp_path):
     assert max(e.values()) == 2 and len(e) == t["n_faces"]
     assert len(single) - len(on_axis) == t["n_open_faces"] and len(on_axis) > 0
     _, _, data0, _ = check_snapshot(tmp_path / "noh_000000.vtu", 2, n, domain_measure=None)
-    assert data0["volume"].sum() == pytest.approx(32 * np.sin(np.pi / 128), rel=1e-12)  # t = 0: the 64-gon sector
+    assert data0["vol"].sum() == pytest.approx(32 * np.sin(np.pi / 128), rel=1e-12)  # t = 0: the 64-gon sector
 
 
 def test_triplepoint_materials(tmp_path):
@@ -60,11 +60,11 @@ def test_triplepoint_materials(tmp_path):
     _, _, data, _ = check_snapshot(final, 2, n, csv=csv, domain_measure=21.0)
     regions = rep["problem_params"]["regions"]
     starts = [r["id_start"] for r in regions]
-    expect = np.searchsorted(starts, data["particle_id"], side="right") - 1
-    np.testing.assert_array_equal(data["material"], expect)
-    assert [int(np.sum(data["material"] == k)) for k in range(3)] == [r["nx"] * r["ny"] for r in regions]
+    expect = np.searchsorted(starts, data["id"], side="right") - 1
+    np.testing.assert_array_equal(data["mat"], expect)
+    assert [int(np.sum(data["mat"] == k)) for k in range(3)] == [r["nx"] * r["ny"] for r in regions]
     for k, reg in enumerate(regions):  # mass per material summed over the written cells: exact
-        assert data["mass"][data["material"] == k].sum() == pytest.approx(reg["mass0"], rel=1e-12)
+        assert data["m"][data["mat"] == k].sum() == pytest.approx(reg["mass0"], rel=1e-12)
 
 
 def test_sedov_cells(tmp_path):
@@ -72,8 +72,8 @@ def test_sedov_cells(tmp_path):
     the hottest cell (largest pressure) lies inside the tophat spike at the origin (measured r 0.106)."""
     rep, final, csv = vtu_run(tmp_path, "sedov-cyl-2d.opts", "sedov", 6, "-svph_sedov_nx", 20, "-ts_max_steps", 12)
     _, _, data, _ = check_snapshot(final, 2, rep["n_particles"], csv=csv, domain_measure=1.0)
-    k = np.argmax(data["pressure"])
-    assert np.hypot(*data["position"][k, :2]) < 2.5 * 0.05  # inside the tophat spike (radius 2.5 dx)
+    k = np.argmax(data["P"])
+    assert np.hypot(*data["x"][k, :2]) < 2.5 * 0.05  # inside the tophat spike (radius 2.5 dx)
 
 
 def test_sod2d_cells(tmp_path):
@@ -83,7 +83,7 @@ def test_sod2d_cells(tmp_path):
                               "-svph_riemann_equal_mass", "false", "-ts_max_steps", 10)
     vol = rep["tessellation"]["volume"]
     _, _, data, _ = check_snapshot(final, 2, rep["n_particles"], csv=csv, domain_measure=vol)
-    x, rho = data["position"][:, 0], data["density"]
+    x, rho = data["x"][:, 0], data["rho"]
     assert rho[x < 0.3].min() > 0.99 and rho[x > 0.7].max() < 0.126
     _, _, _, _, f = read_vtu(final)
     assert float(f["TimeValue"][0]) == pytest.approx(rep["t_final"], rel=1e-9)
