@@ -367,8 +367,8 @@ static PetscErrorCode Commit(SVPH svph, SVPHIdealH ih, PetscInt maxit)
    end-of-step updates. It keeps the committed H_n and the densities rho_n it was committed with:
 .  startup (first call) - H from the density (h = n_h (m/rho)^{1/nu}), then the ideal H iterated up to
    -svph_idealh_max_it times until max_i |H_new - H_old|_F/|H_old|_F < -svph_idealh_tol
-.  end-of-step update (first call of a new TS step, on x^{n+1}) - one ideal-H update from
-   H_n (rho/rho_n)^{1/nu}, committed
+.  end-of-step update (the first call after the method's poststep hook, SVPHIdealHPostStep(), i.e. the
+   update on x^{n+1}) - one ideal-H update from H_n (rho/rho_n)^{1/nu}, committed
 .  any other state update (t^n, predictor, after the end-of-step density) - H = H_n (rho/rho_n)^{1/nu}:
    with rho advanced by continuity, rho' = -rho tr G, this is the integral of dH/dt = -(H/nu) tr G
    (the predictor increment of 8.3). After the end-of-step density sum, rho_n is re-anchored.
@@ -382,13 +382,11 @@ PetscErrorCode SVPHIdealHSmoothing(SVPH svph, SVPHIdealH ih)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim, dd = dim * dim, nl = p->nlocal;
-  PetscInt       step = 0;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Smoothing, 0, 0, 0, 0));
   PetscCall(Reserve(ih, nl, dd));
-  if (svph->ts) PetscCall(TSGetStepNumber(svph->ts, &step));
-  if (ih->step < 0 || (ih->step == 0 && step == 0 && svph->ghost_reach != ih->reach)) { /* startup */
+  if (!ih->started || (svph->phase == SVPH_PHASE_SETUP && svph->ghost_reach != ih->reach)) { /* startup */
     for (PetscInt i = 0; i < nl; i++) {
       const PetscReal dx = p->m[i] / p->rho[i];
       PetscReal       h  = svph->nperh * (dim == 1 ? dx : PetscPowReal(dx, 1.0 / dim));
@@ -397,17 +395,17 @@ PetscErrorCode SVPHIdealHSmoothing(SVPH svph, SVPHIdealH ih)
       for (PetscInt d = 0; d < dim; d++) ih->Hs[i * dd + d * dim + d] = 1.0 / h;
     }
     PetscCall(Commit(svph, ih, ih->maxit));
-    ih->step  = step;
-    ih->reach = svph->ghost_reach;
+    ih->started = PETSC_TRUE;
+    ih->reach   = svph->ghost_reach;
     for (PetscInt i = 0; i < nl; i++) ih->rhon[i] = p->rho[i];
-  } else if (step > ih->step) { /* end-of-step update */
+  } else if (ih->commit_due) { /* end-of-step update */
     for (PetscInt i = 0; i < nl; i++) {
       const PetscReal f = PetscPowReal(p->rho[i] / ih->rhon[i], 1.0 / dim);
       for (PetscInt d = 0; d < dd; d++) ih->Hs[i * dd + d] = f * ih->Hn[i * dd + d];
     }
     PetscCall(Commit(svph, ih, 1));
-    ih->step  = step;
-    ih->reach = svph->ghost_reach;
+    ih->commit_due = PETSC_FALSE;
+    ih->reach      = svph->ghost_reach;
     for (PetscInt i = 0; i < nl; i++) ih->rhon[i] = p->rho[i];
   } else if (svph->ghost_reach != ih->reach) { /* same commit with the widened ghost layer */
     PetscCall(Commit(svph, ih, 1));
@@ -436,7 +434,15 @@ PetscErrorCode SVPHIdealHCreate(PetscBool tensor, SVPHIdealH *ih)
   (*ih)->tensor = tensor;
   (*ih)->maxit  = 50;
   (*ih)->tol    = 1e-4;
-  (*ih)->step   = -1;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The method's poststep hook: the step is accepted and the next state update is on x^{n+1}, where the
+   ideal H commits (method.md 8.3: one update per step). */
+PetscErrorCode SVPHIdealHPostStep(SVPHIdealH ih)
+{
+  PetscFunctionBeginUser;
+  ih->commit_due = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

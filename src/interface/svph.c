@@ -231,6 +231,7 @@ static PetscErrorCode SVPHPreStep(TS ts)
   PetscCheck(dt > 0.0 && PetscIsNormalReal(dt), PetscObjectComm((PetscObject)svph), PETSC_ERR_FP, "SVPH: time step %g at t = %g, step %" PetscInt_FMT " is not a positive number", (double)dt, (double)t, svph->steps);
   PetscCall(SVPHCheckTimeStep(svph, t, dt)); /* every TS type: the CFL step itself may have collapsed */
   PetscCall(TSSetTimeStep(ts, dt));
+  if (svph->method->ops.prestep) PetscCall(svph->method->ops.prestep(svph));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -302,6 +303,7 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscCall(TSGetSolution(ts, &X));
   PetscCall(SVPHWrapPeriodic(svph, X));
   PetscCall(SVPHReflectWalls(svph, X));
+  if (svph->method->ops.poststep) PetscCall(svph->method->ops.poststep(svph));
   PetscCall(SVPHStateFinish(svph, X));
   svph->steps++;
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_FALSE));
@@ -473,6 +475,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(PetscLogStagePush(SVPH_StageSetup));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   PetscCheck(size == 1, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "svph runs on one rank in this version (%d ranks requested): the MPI halo exchange is not implemented yet", (int)size);
+  svph->phase = SVPH_PHASE_SETUP;
   PetscCall(svph->problem->ops.setup(svph->problem, svph));
   PetscCall(SVPHSwarmCreate(svph));
   PetscCall(svph->problem->ops.particles(svph->problem, svph));
@@ -536,6 +539,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(TSSetTimeStep(svph->ts, svph->dt_initial > 0 ? svph->dt_initial : 1.0));
   PetscCall(TSSetUp(svph->ts));
   PetscCall(PetscLogStagePop());
+  svph->phase       = SVPH_PHASE_SOLVE;
   svph->setupcalled = PETSC_TRUE;
   PetscCall(PetscObjectViewFromOptions((PetscObject)svph, NULL, "-svph_view"));
   PetscFunctionReturn(PETSC_SUCCESS);

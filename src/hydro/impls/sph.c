@@ -134,6 +134,16 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* the accepted step: the ideal H commits at the update on x^{n+1} */
+static PetscErrorCode SVPHMethodPostStep_SPH(SVPH svph)
+{
+  Method_SPH *s = (Method_SPH *)svph->method->data;
+
+  PetscFunctionBeginUser;
+  if (s->tensor || s->hupdate == SVPH_HUPDATE_IDEALH) PetscCall(SVPHIdealHPostStep(s->ih));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max), or the neighbour-based ideal H (method.md 8.3) */
 static PetscErrorCode SVPHMethodSmoothing_SPH(SVPH svph)
 {
@@ -338,6 +348,7 @@ static PetscErrorCode MethodCreate_SPH(SVPHMethod m, PetscBool tensor)
   m->ops.density        = SVPHMethodDensity_SPH;
   m->ops.initialdensity = SVPHMethodInitialDensity_SPH;
   m->ops.timestep       = SVPHMethodTimestep_SPH;
+  m->ops.poststep       = SVPHMethodPostStep_SPH;
   m->ops.view           = SVPHMethodView_SPH;
   m->ops.setfromoptions = SVPHMethodSetFromOptions_SPH;
   m->ops.destroy        = SVPHMethodDestroy_SPH;

@@ -23,7 +23,8 @@ struct _n_SVPHIdealH {
   /* committed state of the local particles */
   PetscInt   nalloc;
   PetscReal *Hs, *Hn, *rhon;
-  PetscInt   step;           /* TS step of the last commit, -1 before the startup iteration */
+  PetscBool  started;        /* the startup iteration has run */
+  PetscBool  commit_due;     /* set by the method's poststep hook: the next smoothing commits (x^{n+1}) */
   PetscReal  reach;          /* ghost reach the commit was computed with */
   PetscBool  final;          /* the end-of-step density was just summed: re-anchor rhon */
   PetscInt   its;            /* startup iterations done */
@@ -33,6 +34,7 @@ struct _n_SVPHIdealH {
 PETSC_INTERN PetscErrorCode SVPHIdealHCreate(PetscBool, SVPHIdealH *);
 PETSC_INTERN PetscErrorCode SVPHIdealHDestroy(SVPHIdealH *);
 PETSC_INTERN PetscErrorCode SVPHIdealHSmoothing(SVPH, SVPHIdealH);
+PETSC_INTERN PetscErrorCode SVPHIdealHPostStep(SVPHIdealH);
 PETSC_INTERN PetscErrorCode SVPHIdealHLookup(SVPH, SVPHIdealH, PetscReal, PetscReal *);
 PETSC_INTERN PetscErrorCode SVPHIdealHView(SVPH, SVPHIdealH, PetscViewer);
 PETSC_INTERN PetscErrorCode SVPHMeshIdealHTensor(SVPH, PetscInt, PetscReal[], PetscReal *);

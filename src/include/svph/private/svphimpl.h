@@ -251,6 +251,8 @@ typedef struct {
   PetscErrorCode (*density)(SVPH);             /* end-of-step density (sum options) */
   PetscErrorCode (*initialdensity)(SVPH, Vec); /* starting density of an integrated density, written into the state (NULL: the problem's) */
   PetscErrorCode (*timestep)(SVPH, PetscReal *); /* CFL vote, before the cfl factor */
+  PetscErrorCode (*prestep)(SVPH);             /* optional: before a time step (t^n, after the time step is chosen) */
+  PetscErrorCode (*poststep)(SVPH);            /* optional: the step is accepted, before the end-of-step update on x^{n+1} */
 } SVPHMethodOps;
 struct _n_SVPHMethod {
   char          type[32];
@@ -283,6 +285,8 @@ struct _n_SVPHProblem {
   PetscReal      t_final; /* default -ts_max_time */
 };
 
+/* Where the run is: set up (startup iterations may run) or solving (state updates of the steps) */
+typedef enum { SVPH_PHASE_SETUP, SVPH_PHASE_SOLVE } SVPHPhase;
 typedef enum { SVPH_DENSITY_DEFAULT, SVPH_DENSITY_FACESUM, SVPH_DENSITY_SPHSUM, SVPH_DENSITY_VORONOISUM, SVPH_DENSITY_VORONOICELL, SVPH_DENSITY_INTEGRATE } SVPHDensityUpdate;
 PETSC_EXTERN const char *const SVPHDensityUpdates[];
 typedef enum { SVPH_OPEN_FREE, SVPH_OPEN_SPHERAL } SVPHOpenFace;
@@ -311,6 +315,7 @@ struct _p_SVPH {
   SVPHOpenFace      open_face;
   PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
+  SVPHPhase         phase;
 
   /* domain: box [lo, hi] with a boundary kind per side; the tessellation box */
   PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM];
