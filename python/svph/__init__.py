@@ -561,8 +561,11 @@ class Solver(_Handle):
     def swarm(self):
         """The particle :class:`petsc4py.PETSc.DMSwarm` (a new reference).
 
-        Its fields hold the initial particles after set-up and the final state after
-        :meth:`solve`; during the run the state lives in the solver's working set (:meth:`field`).
+        The swarm owns the particle fields (named as :func:`field_names`: ``x``, ``v``, ``rho``, ``P``,
+        ``eps``, ``m``, ``vol``, ``h``, ``H``, ``cs``, ``id``, ``mat``). The solver gives them back before
+        returning it, so ``getField``/``restoreField`` work and the swarm holds exactly the local
+        particles; the solver takes the fields again when it next computes (a field still held then is a
+        clear error).
         """
         return self._petsc_object("SVPHGetSwarm", _PyPetscDM_New)
 
