@@ -154,7 +154,7 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
 {
   SVPHParticles p    = svph->p;
   MPI_Comm      comm = PetscObjectComm((PetscObject)svph);
-  PetscReal     M, Pm[SVPH_MAX_DIM], E, Mk[TP_NMAT] = {0}, gMk[TP_NMAT], lmv = 0.0, mv, dP = 0.0;
+  PetscReal     M, Pm[SVPH_MAX_DIM], E, Mk[TP_NMAT] = {0}, gMk[TP_NMAT], lmv = 0.0, mv, dP = 0.0, Wb, Ib[SVPH_MAX_DIM];
   size_t        flen;
   /* maxima: shock x top, shock x bottom, bottom y max, -top y min, left x max, rho max, -rho min */
   PetscReal mx[7], gmx[7], at[7] = {0}, gat[7];
@@ -189,7 +189,8 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
   for (PetscInt q = 0; q < 7; q++) at[q] = mx[q] == gmx[q] ? at[q] : PETSC_MIN_REAL; /* the location from a rank that holds the extremum */
   PetscCall(MPIU_Allreduce(at, gat, 7, MPIU_REAL, MPIU_MAX, comm));
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
-  for (PetscInt d = 0; d < 2; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - svph->Ib[d]);
+  PetscCall(SVPHBoundaryTotals(svph, &Wb, Ib));
+  for (PetscInt d = 0; d < 2; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - Ib[d]);
   for (PetscInt q = 0; q < 7; q++) JSONNum(s[q], sizeof(s[q]), (PetscBool)(gmx[q] > PETSC_MIN_REAL), q == 3 || q == 6 ? -gmx[q] : gmx[q]);
   for (PetscInt k = 0; k < TP_NMAT; k++) JSONNum(dm[k], sizeof(dm[k]), PETSC_TRUE, (gMk[k] - tp->M0[k]) / tp->M0[k]);
   {
@@ -201,7 +202,7 @@ static PetscErrorCode TPDiagnostics(Problem_TriplePoint *tp, SVPH svph, char *bu
                             "\"mass_per_material\": [%.17g, %.17g, %.17g], \"mass_per_material_rel_change\": [%s, %s, %s], \"energy\": %.17g, \"energy0\": %.17g, \"boundary_work\": %.10g, \"energy_change_rel\": %.10g, \"energy_drift_rel\": %.10g, "
                             "\"momentum\": [%.10g, %.10g], \"momentum_drift_rel\": %s, \"shock_x_top\": %s, \"shock_x_top_y\": %s, \"shock_x_bottom\": %s, \"shock_x_bottom_y\": %s, \"bottom_ymax\": %s, \"bottom_ymax_x\": %s, "
                             "\"top_ymin\": %s, \"top_ymin_x\": %s, \"interface_overlap\": %s, \"left_xmax\": %s, \"left_xmax_y\": %s, \"rho_max\": %s, \"rho_min\": %s", &flen,
-                            (double)gMk[0], (double)gMk[1], (double)gMk[2], dm[0], dm[1], dm[2], (double)E, (double)svph->E0, (double)svph->Wb, (double)((E - svph->E0) / PetscAbsReal(svph->E0)), (double)((E - svph->E0 - svph->Wb) / PetscAbsReal(svph->E0)), (double)Pm[0], (double)Pm[1], mr, s[0], ax[0], s[1], ax[1], s[2], ax[2], s[3], ax[3], ov, s[4], ax[4], s[5], s[6]));
+                            (double)gMk[0], (double)gMk[1], (double)gMk[2], dm[0], dm[1], dm[2], (double)E, (double)svph->E0, (double)Wb, (double)((E - svph->E0) / PetscAbsReal(svph->E0)), (double)((E - svph->E0 - Wb) / PetscAbsReal(svph->E0)), (double)Pm[0], (double)Pm[1], mr, s[0], ax[0], s[1], ax[1], s[2], ax[2], s[3], ax[3], ov, s[4], ax[4], s[5], s[6]));
     PetscCheck(flen <= len, PETSC_COMM_SELF, PETSC_ERR_PLIB, "triplepoint: the diagnostics (%zu characters) do not fit the buffer (%zu)", flen, len);
   }
   PetscFunctionReturn(PETSC_SUCCESS);

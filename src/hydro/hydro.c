@@ -47,12 +47,14 @@ PetscErrorCode SVPHAccelerationsFromInteractions(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(PetscArrayzero(svph->a, p->nlocal * dim));
+  SVPHReactionsZero(p, dim, svph->a);
   for (PetscInt k = 0; k < ia->n; k++) {
     const PetscInt a = ia->a[k], q = SVPHPartner(p, ia->b[k]);
     for (PetscInt d = 0; d < dim; d++) svph->a[a * dim + d] += ia->F[k * dim + d];
     if (q >= 0)
       for (PetscInt d = 0; d < dim; d++) svph->a[q * dim + d] -= ia->F[k * dim + d];
   }
+  PetscCall(SVPHGhostsReduce(p, dim, MPI_SUM, svph->a)); /* the reactions computed on other ranks */
   for (PetscInt i = 0; i < p->nlocal; i++)
     for (PetscInt d = 0; d < dim; d++) svph->a[i * dim + d] /= p->m[i];
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -108,8 +110,9 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
     un[i] = Xn[i * bs + 2 * dim];
     du[i] = 0.0;
   }
-  SVPHGhostsScatter(p, dim, SVPH_GHOST_VECTOR, vh);
-  SVPHGhostsScatter(p, 1, SVPH_GHOST_COPY, un);
+  PetscCall(SVPHGhostsScatter(p, dim, SVPH_GHOST_VECTOR, vh));
+  PetscCall(SVPHGhostsScatter(p, 1, SVPH_GHOST_COPY, un));
+  SVPHReactionsZero(p, 1, du);
   for (PetscInt k = 0; k < ia->n; k++) {
     const PetscInt   a = ia->a[k], b = ia->b[k], q = SVPHPartner(p, b);
     const PetscReal *F = &ia->F[k * dim];
@@ -131,6 +134,7 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
       }
     }
   }
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, du));
   for (PetscInt i = 0; i < nl; i++) Xnew[i * bs + 2 * dim] = un[i] + dt * du[i];
   PetscCall(PetscLogFlops(20.0 * ia->n));
   PetscCall(PetscLogEventEnd(SVPH_Energy, 0, 0, 0, 0));

@@ -31,7 +31,7 @@ PetscErrorCode SVPHInterpolateAtParticles(SVPH svph, PetscBool rk, const PetscRe
   PetscCall(SVPHParticlesOpen(p));
   PetscCall(PetscMalloc1(n, &fe));
   for (PetscInt i = 0; i < nl; i++) fe[i] = f[i];
-  SVPHGhostsScatter(p, 1, SVPH_GHOST_COPY, fe);
+  PetscCall(SVPHGhostsScatter(p, 1, SVPH_GHOST_COPY, fe));
   SVPHKernelEval(svph->kernel, dim, 0.0, &W0, NULL);
   for (PetscInt i = 0; i < nl; i++) {
     PetscInt  nn, *idx;

@@ -351,6 +351,11 @@ static PetscErrorCode Commit(SVPH svph, SVPHIdealH ih, PetscInt maxit)
       res = PetscMax(res, PetscSqrtReal(num / den));
     }
     PetscCall(PetscArraycpy(ih->Hn, Hw, nl * dd));
+    if (maxit > 1) { /* every rank iterates as long as the slowest particle anywhere */
+      PetscReal g;
+      PetscCall(MPIU_Allreduce(&res, &g, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+      res = g;
+    }
     ih->its = it + 1;
     ih->res = res;
     if (maxit > 1 && res < ih->tol) break;

@@ -465,16 +465,13 @@ static PetscErrorCode PackState(SVPH svph)
 @*/
 PetscErrorCode SVPHSetUp(SVPH svph)
 {
-  PetscInt    nl, bs;
-  PetscMPIInt size;
+  PetscInt nl, bs;
 
   PetscFunctionBeginUser;
   PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
   if (svph->setupcalled) PetscFunctionReturn(PETSC_SUCCESS);
   if (!svph->problem) PetscCall(SVPHSetFromOptions(svph));
   PetscCall(PetscLogStagePush(SVPH_StageSetup));
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  PetscCheck(size == 1, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "svph runs on one rank in this version (%d ranks requested): the MPI halo exchange is not implemented yet", (int)size);
   svph->phase = SVPH_PHASE_SETUP;
   PetscCall(svph->problem->ops.setup(svph->problem, svph));
   PetscCall(SVPHSwarmCreate(svph));
@@ -516,7 +513,8 @@ PetscErrorCode SVPHSetUp(SVPH svph)
     PetscCheck(svph->p->m[i] > 0.0 && svph->p->rho[i] > 0.0 && svph->p->eps[i] >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Problem %s: particle %" PetscInt_FMT " at x = %g has m = %g, rho = %g, u = %g (need m > 0, rho > 0, u >= 0)", svph->problem->type, svph->p->id[i], (double)svph->p->x[i * svph->dim], (double)svph->p->m[i], (double)svph->p->rho[i], (double)svph->p->eps[i]);
   }
   PetscCall(SVPHEOSCheckMaterials(svph->eos, nl, svph->p->mat, svph->p->id)); /* the EOS ops index by mat unchecked */
-  PetscCall(PetscMalloc6(nl * svph->dim, &svph->a, nl * svph->dim, &svph->xdot, nl, &svph->udot, nl, &svph->rhodot, nl * svph->dim * svph->dim, &svph->G, nl, &svph->qmax));
+  PetscCall(SVPHPartitionInitial(svph)); /* N ranks: each keeps its share of the scene, by space */
+  nl = svph->p->nlocal;
   bs = 2 * svph->dim + 2;
   PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));
   PetscCall(VecSetBlockSize(svph->X, bs));

@@ -6,12 +6,29 @@
 const char *const SVPHDensityUpdates[] = {"default", "facesum", "sphsum", "voronoisum", "voronoicell", "integrate", "SVPHDensityUpdate", "SVPH_DENSITY_", NULL};
 const char *const SVPHOpenFaces[]      = {"free", "spheral", "SVPHOpenFace", "SVPH_OPEN_", NULL};
 
-/* Scratch sized with the particle arrays: (2 dim + 4) reals per generator. */
+/* Scratch sized with the particle arrays: (2 dim + 4) reals per generator; the rates a, xdot, udot,
+   rhodot, G, qmax per generator (locals, then the reaction slots of the ghosts, SVPHGhostsReduce()). */
 static PetscErrorCode ScratchReserve(SVPH svph)
 {
-  const PetscInt need = (svph->p->nlocal + svph->p->nghost) * (2 * svph->dim + 4);
+  const PetscInt n = svph->p->nlocal + svph->p->nghost, dim = svph->dim, need = n * (2 * dim + 4);
 
   PetscFunctionBeginUser;
+  if (n > svph->rates_alloc) { /* the rates of the last evaluation are kept: the next step's CFL vote reads them */
+    const PetscInt na = n + n / 4 + 16, o = svph->rates_alloc;
+    PetscReal     *a, *xdot, *udot, *rhodot, *G, *qmax;
+    PetscCall(PetscCalloc6(na * dim, &a, na * dim, &xdot, na, &udot, na, &rhodot, na * dim * dim, &G, na, &qmax));
+    if (o) {
+      PetscCall(PetscArraycpy(a, svph->a, o * dim));
+      PetscCall(PetscArraycpy(xdot, svph->xdot, o * dim));
+      PetscCall(PetscArraycpy(udot, svph->udot, o));
+      PetscCall(PetscArraycpy(rhodot, svph->rhodot, o));
+      PetscCall(PetscArraycpy(G, svph->G, o * dim * dim));
+      PetscCall(PetscArraycpy(qmax, svph->qmax, o));
+    }
+    PetscCall(PetscFree6(svph->a, svph->xdot, svph->udot, svph->rhodot, svph->G, svph->qmax));
+    svph->a = a, svph->xdot = xdot, svph->udot = udot, svph->rhodot = rhodot, svph->G = G, svph->qmax = qmax;
+    svph->rates_alloc = na;
+  }
   if (need > svph->work_alloc) {
     PetscCall(PetscFree(svph->work));
     PetscCall(PetscMalloc1(need, &svph->work));
@@ -262,5 +279,26 @@ PetscErrorCode SVPHTotals(SVPH svph, PetscReal *M, PetscReal Pm[], PetscReal *E)
   *M = g[0];
   *E = g[1];
   for (PetscInt d = 0; d < dim; d++) Pm[d] = g[2 + d];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHBoundaryTotals - the boundary work W_b and impulse I_b booked so far (wall and open faces, wall
+   reflections), summed over the ranks (each rank books its own particles' faces)
+
+   Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHBoundaryTotals(SVPH svph, PetscReal *Wb, PetscReal Ib[])
+{
+  PetscReal l[1 + SVPH_MAX_DIM], g[1 + SVPH_MAX_DIM];
+
+  PetscFunctionBeginUser;
+  l[0] = svph->Wb;
+  for (PetscInt d = 0; d < svph->dim; d++) l[1 + d] = svph->Ib[d];
+  PetscCall(MPIU_Allreduce(l, g, (PetscMPIInt)(1 + svph->dim), MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)svph)));
+  *Wb = g[0];
+  for (PetscInt d = 0; d < svph->dim; d++) Ib[d] = g[1 + d];
   PetscFunctionReturn(PETSC_SUCCESS);
 }

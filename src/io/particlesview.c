@@ -44,7 +44,10 @@ PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERHDF5, &ishdf5));
   if (isascii) {
-    PetscBool first = PETSC_TRUE;
+    PetscBool   first = PETSC_TRUE;
+    PetscMPIInt size, rank;
+    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+    PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)svph), &rank));
     for (PetscInt k = 0; k < SVPHNumFields; k++) {
       const SVPHFieldInfo *f = &SVPHFieldTable[k];
       if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
@@ -55,24 +58,66 @@ PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
       }
     }
     PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
-    PetscCall(PetscViewerASCIIPushSynchronized(viewer));
-    for (PetscInt i = 0; i < nl; i++) {
-      first = PETSC_TRUE;
-      for (PetscInt k = 0; k < SVPHNumFields; k++) {
-        const SVPHFieldInfo *f  = &SVPHFieldTable[k];
-        const void          *a  = SVPHParticlesFieldArray(p, k);
-        const PetscInt       bs = SVPHFieldBlockSize(f, dim);
-        if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
-        for (PetscInt c = 0; c < bs; c++) {
-          if (f->type == PETSC_INT) PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "%s%" PetscInt_FMT, first ? "" : ",", ((const PetscInt *)a)[i * bs + c]));
-          else PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "%s%.17g", first ? "" : ",", (double)((const PetscReal *)a)[i * bs + c]));
-          first = PETSC_FALSE;
+    {
+      /* every rank's rows to rank 0, written in id order: the same file on any number of ranks */
+      PetscInt     ncol = 0, ntot = 0;
+      PetscReal   *row, *all = NULL;
+      PetscMPIInt  mine, *cnt = NULL, *off = NULL;
+      for (PetscInt k = 0; k < SVPHNumFields; k++)
+        if ((SVPHFieldTable[k].output & SVPH_OUTPUT_PARTICLES) && p->registered[k]) ncol += SVPHFieldBlockSize(&SVPHFieldTable[k], dim);
+      PetscCall(PetscMalloc1(nl * ncol + 1, &row));
+      for (PetscInt i = 0; i < nl; i++) {
+        PetscInt c0 = 0;
+        for (PetscInt k = 0; k < SVPHNumFields; k++) {
+          const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+          const void          *a  = SVPHParticlesFieldArray(p, k);
+          const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+          if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
+          for (PetscInt c = 0; c < bs; c++) row[i * ncol + c0++] = f->type == PETSC_INT ? (PetscReal)((const PetscInt *)a)[i * bs + c] : ((const PetscReal *)a)[i * bs + c];
         }
       }
-      PetscCall(PetscViewerASCIISynchronizedPrintf(viewer, "\n"));
+      mine = (PetscMPIInt)(nl * ncol);
+      if (rank == 0) PetscCall(PetscMalloc2(size, &cnt, size + 1, &off));
+      PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, cnt, 1, MPI_INT, 0, PetscObjectComm((PetscObject)svph)));
+      if (rank == 0) {
+        off[0] = 0;
+        for (PetscMPIInt r = 0; r < size; r++) off[r + 1] = off[r] + cnt[r];
+        ntot = off[size] / ncol;
+        PetscCall(PetscMalloc1(off[size] + 1, &all));
+      }
+      PetscCallMPI(MPI_Gatherv(row, mine, MPIU_REAL, all, cnt, off, MPIU_REAL, 0, PetscObjectComm((PetscObject)svph)));
+      if (rank == 0) {
+        PetscInt  *perm;
+        PetscReal *key;
+        PetscCall(PetscMalloc2(ntot, &perm, ntot, &key));
+        for (PetscInt i = 0; i < ntot; i++) {
+          perm[i] = i;
+          key[i]  = all[i * ncol]; /* the id, the first column */
+        }
+        if (size > 1) PetscCall(PetscSortRealWithPermutation(ntot, key, perm));
+        for (PetscInt ii = 0; ii < ntot; ii++) {
+          const PetscReal *r  = &all[perm[ii] * ncol];
+          PetscInt         c0 = 0;
+          first               = PETSC_TRUE;
+          for (PetscInt k = 0; k < SVPHNumFields; k++) {
+            const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+            const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+            if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
+            for (PetscInt c = 0; c < bs; c++, c0++) {
+              if (f->type == PETSC_INT) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%" PetscInt_FMT, first ? "" : ",", (PetscInt)r[c0]));
+              else PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.17g", first ? "" : ",", (double)r[c0]));
+              first = PETSC_FALSE;
+            }
+          }
+          PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
+        }
+        PetscCall(PetscFree2(perm, key));
+        PetscCall(PetscFree(all));
+        PetscCall(PetscFree2(cnt, off));
+      }
+      PetscCall(PetscFree(row));
+      PetscCall(PetscViewerFlush(viewer));
     }
-    PetscCall(PetscViewerFlush(viewer));
-    PetscCall(PetscViewerASCIIPopSynchronized(viewer));
   } else if (ishdf5) {
     Vec          v;
     PetscScalar *w;

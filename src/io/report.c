@@ -62,7 +62,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim;
   MPI_Comm       comm = PetscObjectComm((PetscObject)svph);
-  PetscReal      t, M, E, Pm[SVPH_MAX_DIM], W = 0.0, dP = 0.0, (*err)[3] = svph->err;
+  PetscReal      t, M, E, Pm[SVPH_MAX_DIM], W = 0.0, dP = 0.0, (*err)[3] = svph->err, Wb, Ib[SVPH_MAX_DIM];
   PetscBool      have_exact = (PetscBool)(svph->problem->ops.exact != NULL), exact;
   PetscMPIInt    size;
   char          *buf;
@@ -77,7 +77,8 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   PetscCall(SVPHParticlesOpen(p));
   if (!svph->method->needs_tess) PetscCall(SVPHTessBuild(svph)); /* volumes for the weights */
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
-  for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - svph->Ib[d]);
+  PetscCall(SVPHBoundaryTotals(svph, &Wb, Ib));
+  for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - Ib[d]);
   dP = PetscSqrtReal(dP);
   PetscCall(PetscArrayzero(&err[0][0], 12));
   svph->have_err = have_exact;
@@ -140,16 +141,27 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   }
   JSONReal(r1, sizeof(r1), PetscAbsReal(M - svph->M0) / svph->M0);
   JSONReal(r2, sizeof(r2), dP);
-  JSONReal(r3, sizeof(r3), PetscAbsReal(E - svph->E0 - svph->Wb) / PetscAbsReal(svph->E0));
-  PetscCall(Append(&buf, &len, &cap, ", \"conservation\": {\"mass_rel\": %s, \"momentum_abs\": %s, \"energy_rel\": %s, \"energy_exact\": %s, \"boundary_work\": %.10g, \"boundary_impulse\": [", r1, r2, r3, exact ? "true" : "false", (double)svph->Wb));
-  for (PetscInt d = 0; d < dim; d++) PetscCall(Append(&buf, &len, &cap, "%s%.10g", d ? ", " : "", (double)svph->Ib[d]));
+  JSONReal(r3, sizeof(r3), PetscAbsReal(E - svph->E0 - Wb) / PetscAbsReal(svph->E0));
+  PetscCall(Append(&buf, &len, &cap, ", \"conservation\": {\"mass_rel\": %s, \"momentum_abs\": %s, \"energy_rel\": %s, \"energy_exact\": %s, \"boundary_work\": %.10g, \"boundary_impulse\": [", r1, r2, r3, exact ? "true" : "false", (double)Wb));
+  for (PetscInt d = 0; d < dim; d++) PetscCall(Append(&buf, &len, &cap, "%s%.10g", d ? ", " : "", (double)Ib[d]));
   PetscCall(Append(&buf, &len, &cap, "], \"mass\": %.17g, \"energy\": %.17g, \"energy0\": %.17g}", (double)M, (double)E, (double)svph->E0));
-  PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT, svph->hclamp, svph->retries, svph->nreflect));
-  if (svph->tess.ncell) { /* the final tessellation (SVPH tessellates every step; SPH for scoring) */
-    PetscInt  nf, no, nm;
-    PetscReal V;
-    PetscCall(SVPHGetTessellationStats(svph, &nf, &no, &nm, &V));
-    PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", svph->tess.ncell, nf, no, dim == 1 ? nf : svph->tess.nvert, nm, svph->tess.nvoid, (double)V));
+  {
+    PetscInt cl[2] = {svph->hclamp, svph->nreflect}, cg[2];
+    PetscCall(MPIU_Allreduce(cl, cg, 2, MPIU_INT, MPI_SUM, comm));
+    PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT, cg[0], svph->retries, cg[1]));
+  }
+  {
+    PetscInt tl[7] = {svph->tess.ncell, 0, 0, 0, 0, svph->tess.nvoid, 0}, tg[7];
+    PetscReal V = 0.0, Vg;
+    if (svph->tess.ncell) { /* the final tessellation (SVPH tessellates every step; SPH for scoring) */
+      PetscCall(SVPHGetTessellationStats(svph, &tl[1], &tl[2], &tl[4], &V));
+      tl[3] = dim == 1 ? tl[1] : svph->tess.nvert;
+    }
+    /* sums over the ranks: cells, faces (a face shared by two ranks is listed by one), open faces, the
+       ranks' vertices (shared ones once per rank), merged edges, voids; the volume */
+    PetscCall(MPIU_Allreduce(tl, tg, 6, MPIU_INT, MPI_SUM, comm));
+    PetscCall(MPIU_Allreduce(&V, &Vg, 1, MPIU_REAL, MPIU_SUM, comm));
+    if (tg[0]) PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], (double)Vg));
   }
   {
     char frag[2048];
@@ -210,7 +222,7 @@ PetscErrorCode SVPHReportGetJSON(SVPH svph, const char **json)
 PetscErrorCode SVPHReportView(SVPH svph, PetscViewer viewer)
 {
   const PetscInt dim = svph->dim;
-  PetscReal      t, M, E, Pm[SVPH_MAX_DIM], dP = 0.0;
+  PetscReal      t, M, E, Pm[SVPH_MAX_DIM], dP = 0.0, Wb, Ib[SVPH_MAX_DIM];
   PetscInt       ng;
 
   PetscFunctionBeginUser;
@@ -218,7 +230,8 @@ PetscErrorCode SVPHReportView(SVPH svph, PetscViewer viewer)
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)svph), &viewer));
   PetscCall(TSGetTime(svph->ts, &t));
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
-  for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - svph->Ib[d]);
+  PetscCall(SVPHBoundaryTotals(svph, &Wb, Ib));
+  for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - Ib[d]);
   PetscCall(VecGetSize(svph->X, &ng));
   ng /= 2 * dim + 2;
   PetscCall(PetscViewerASCIIPrintf(viewer, "svph report: %s / %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, %" PetscInt_FMT " steps to t = %g in %.3f s (%.3g particle-steps/s)\n", svph->problem->type, svph->method->type, dim, ng, svph->steps, (double)t, svph->wall, svph->wall > 0 ? ng * svph->steps / svph->wall : 0.0));
@@ -228,6 +241,6 @@ PetscErrorCode SVPHReportView(SVPH svph, PetscViewer viewer)
     for (PetscInt k = 0; k < 4; k++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s %s %.3e %.3e %.3e", k ? ";" : "", names[k], (double)svph->err[k][0], (double)svph->err[k][1], (double)svph->err[k][2]));
     PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "  errors vs exact: none (the problem has no exact solution)\n"));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "  drift: mass %.3e (rel), momentum %.3e (abs, wall impulse booked), energy %.3e (rel, boundary work %.3e booked)\n", (double)(PetscAbsReal(M - svph->M0) / svph->M0), (double)PetscSqrtReal(dP), (double)(PetscAbsReal(E - svph->E0 - svph->Wb) / PetscAbsReal(svph->E0)), (double)svph->Wb));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  drift: mass %.3e (rel), momentum %.3e (abs, wall impulse booked), energy %.3e (rel, boundary work %.3e booked)\n", (double)(PetscAbsReal(M - svph->M0) / svph->M0), (double)PetscSqrtReal(dP), (double)(PetscAbsReal(E - svph->E0 - Wb) / PetscAbsReal(svph->E0)), (double)Wb));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -109,8 +109,9 @@ PetscErrorCode SVPHParticlesCreate(DM swarm, PetscInt dim, const PetscBool need[
   PetscFunctionBeginUser;
   PetscCheck(SVPHNumFields <= 32, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Raise the size of SVPHParticles.registered");
   PetscCall(PetscNew(p));
-  (*p)->dim   = dim;
-  (*p)->swarm = swarm;
+  (*p)->dim     = dim;
+  (*p)->swarm   = swarm;
+  (*p)->unit[0] = (*p)->unit[1] = MPI_DATATYPE_NULL;
   PetscCall(PetscObjectReference((PetscObject)swarm));
   for (PetscInt k = 0; k < SVPHNumFields; k++) (*p)->registered[k] = (PetscBool)(SVPHFieldTable[k].need == SVPH_FIELD_ALWAYS || need[SVPHFieldTable[k].need]);
   PetscCall(DMSwarmGetLocalSize(swarm, &(*p)->nlocal));
@@ -175,26 +176,27 @@ PetscErrorCode SVPHParticlesClose(SVPHParticles p)
 }
 
 /* Ghost metadata for n ghosts (keeps the first nkeep). */
-static PetscErrorCode GhostReserve(SVPHParticles p, PetscInt n, PetscInt nkeep)
+PetscErrorCode SVPHGhostsReserve(SVPHParticles p, PetscInt n, PetscInt nkeep)
 {
   const PetscInt dim = p->dim;
   PetscInt      *src, *sgn;
   PetscReal     *off, *gx;
-  PetscBool     *per;
+  PetscBool     *per, *rem;
 
   PetscFunctionBeginUser;
   if (n <= p->ghost_alloc) PetscFunctionReturn(PETSC_SUCCESS);
   n = PetscMax(n, 2 * p->ghost_alloc + 16);
-  PetscCall(PetscMalloc5(n, &src, n * dim, &sgn, n * dim, &off, n, &per, n * dim, &gx));
+  PetscCall(PetscMalloc6(n, &src, n * dim, &sgn, n * dim, &off, n, &per, n, &rem, n * dim, &gx));
   if (nkeep) {
     PetscCall(PetscArraycpy(src, p->src, nkeep));
     PetscCall(PetscArraycpy(sgn, p->sgn, nkeep * dim));
     PetscCall(PetscArraycpy(off, p->off, nkeep * dim));
     PetscCall(PetscArraycpy(per, p->periodic, nkeep));
+    PetscCall(PetscArraycpy(rem, p->remote, nkeep));
     PetscCall(PetscArraycpy(gx, p->gx, nkeep * dim));
   }
-  PetscCall(PetscFree5(p->src, p->sgn, p->off, p->periodic, p->gx));
-  p->src = src, p->sgn = sgn, p->off = off, p->periodic = per, p->gx = gx;
+  PetscCall(PetscFree6(p->src, p->sgn, p->off, p->periodic, p->remote, p->gx));
+  p->src = src, p->sgn = sgn, p->off = off, p->periodic = per, p->remote = rem, p->gx = gx;
   p->ghost_alloc = n;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -227,7 +229,8 @@ PetscErrorCode SVPHParticlesDestroy(SVPHParticles *p)
   if (!*p) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(SVPHParticlesClose(*p));
   PetscCall(DMDestroy(&(*p)->swarm));
-  PetscCall(PetscFree5((*p)->src, (*p)->sgn, (*p)->off, (*p)->periodic, (*p)->gx));
+  PetscCall(SVPHHaloDestroy(*p));
+  PetscCall(PetscFree6((*p)->src, (*p)->sgn, (*p)->off, (*p)->periodic, (*p)->remote, (*p)->gx));
   PetscCall(PetscFree(*p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -239,7 +242,7 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
   const PetscInt dim = p->dim, k = p->nghost;
 
   PetscFunctionBeginUser;
-  PetscCall(GhostReserve(p, k + 1, k));
+  PetscCall(SVPHGhostsReserve(p, k + 1, k));
   if (j < p->nlocal) {
     p->src[k] = j;
     for (PetscInt e = 0; e < dim; e++) {
@@ -259,6 +262,7 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
   p->sgn[k * dim + d] *= s;
   p->off[k * dim + d] = s * p->off[k * dim + d] + o;
   if (!periodic) p->periodic[k] = PETSC_FALSE;
+  p->remote[k] = PETSC_FALSE;
   for (PetscInt e = 0; e < dim; e++) p->gx[k * dim + e] = p->sgn[k * dim + e] * p->x[p->src[k] * dim + e] + p->off[k * dim + e];
   p->nghost++;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -300,6 +304,8 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph)
       }
     }
   }
+  p->nimage = p->nghost;
+  PetscCall(SVPHHaloBuild(svph)); /* other ranks' particles and images within reach (none on one rank) */
   {
     const PetscInt nnew = p->nghost;
     p->nghost           = ng;
@@ -309,38 +315,122 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* apply the rule of a ghost's transform (sgn s, offset o) in place to its bs entries y[] */
+static inline void GhostTransform(PetscInt dim, const PetscInt s[], const PetscReal o[], SVPHGhostRule rule, PetscReal y[])
+{
+  switch (rule) {
+  case SVPH_GHOST_COPY:
+    break;
+  case SVPH_GHOST_POINT:
+    for (PetscInt d = 0; d < dim; d++) y[d] = s[d] * y[d] + o[d];
+    break;
+  case SVPH_GHOST_VECTOR:
+    for (PetscInt d = 0; d < dim; d++) y[d] = s[d] * y[d];
+    break;
+  case SVPH_GHOST_TENSOR:
+    for (PetscInt d = 0; d < dim; d++)
+      for (PetscInt e = 0; e < dim; e++) y[d * dim + e] = s[d] * s[e] * y[d * dim + e];
+    break;
+  }
+}
+
+/* the MPI type of bs reals for the halo (bs = 1, dim or dim x dim) */
+static PetscErrorCode HaloUnit(SVPHParticles p, PetscInt bs, MPI_Datatype *unit)
+{
+  PetscFunctionBeginUser;
+  if (bs == 1) {
+    *unit = MPIU_REAL;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  {
+    const PetscInt k = bs == p->dim ? 0 : 1;
+    PetscCheck(bs == p->dim || bs == p->dim * p->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Halo block size %" PetscInt_FMT " is not 1, dim or dim x dim", bs);
+    if (p->unit[k] == MPI_DATATYPE_NULL) {
+      PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)bs, MPIU_REAL, &p->unit[k]));
+      PetscCallMPI(MPI_Type_commit(&p->unit[k]));
+    }
+    *unit = p->unit[k];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHGhostsScatter - fills the ghost entries of an array laid out like a field (bs entries per
-   generator, locals then ghosts) from their sources, transformed by the rule
+   generator, locals then ghosts) from their sources, transformed by the rule: boundary images from
+   their local sources, halo copies from their owners through the star forest
 
-   Not Collective (on one rank; the MPI halo adds its exchange here)
+   Collective when there is a halo (N ranks); local on one rank
 
    Level: developer
 @*/
-void SVPHGhostsScatter(SVPHParticles p, PetscInt bs, SVPHGhostRule rule, PetscReal a[])
+PetscErrorCode SVPHGhostsScatter(SVPHParticles p, PetscInt bs, SVPHGhostRule rule, PetscReal a[])
 {
   const PetscInt dim = p->dim, nl = p->nlocal;
 
-  for (PetscInt k = 0; k < p->nghost; k++) {
-    const PetscInt   g = nl + k, i = p->src[k];
-    const PetscInt  *s = &p->sgn[k * dim];
-    const PetscReal *o = &p->off[k * dim];
-    switch (rule) {
-    case SVPH_GHOST_COPY:
-      for (PetscInt c = 0; c < bs; c++) a[g * bs + c] = a[i * bs + c];
-      break;
-    case SVPH_GHOST_POINT:
-      for (PetscInt d = 0; d < dim; d++) a[g * dim + d] = s[d] * a[i * dim + d] + o[d];
-      break;
-    case SVPH_GHOST_VECTOR:
-      for (PetscInt d = 0; d < dim; d++) a[g * dim + d] = s[d] * a[i * dim + d];
-      break;
-    case SVPH_GHOST_TENSOR:
-      for (PetscInt d = 0; d < dim; d++)
-        for (PetscInt e = 0; e < dim; e++) a[g * dim * dim + d * dim + e] = s[d] * s[e] * a[i * dim * dim + d * dim + e];
-      break;
-    }
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < p->nimage; k++) {
+    const PetscInt g = nl + k, i = p->src[k];
+    for (PetscInt c = 0; c < bs; c++) a[g * bs + c] = a[i * bs + c];
+    GhostTransform(dim, &p->sgn[k * dim], &p->off[k * dim], rule, &a[g * bs]);
   }
+  if (p->halo) {
+    MPI_Datatype unit;
+    PetscReal   *leaf = a + (nl + p->nimage) * bs;
+    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(HaloUnit(p, bs, &unit));
+    PetscCall(PetscSFBcastBegin(p->halo, unit, a, leaf, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(p->halo, unit, a, leaf, MPI_REPLACE));
+    if (rule != SVPH_GHOST_COPY)
+      for (PetscInt k = p->nimage; k < p->nghost; k++) GhostTransform(dim, &p->sgn[k * dim], &p->off[k * dim], rule, &a[(nl + k) * bs]);
+    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGhostsScatterInt - SVPHGhostsScatter() for an integer array of one entry per generator (copied)
+
+   Level: developer
+@*/
+PetscErrorCode SVPHGhostsScatterInt(SVPHParticles p, PetscInt a[])
+{
+  PetscFunctionBeginUser;
+  for (PetscInt k = 0; k < p->nimage; k++) a[p->nlocal + k] = a[p->src[k]];
+  if (p->halo) {
+    PetscInt *leaf = a + p->nlocal + p->nimage;
+    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscSFBcastBegin(p->halo, MPIU_INT, a, leaf, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(p->halo, MPIU_INT, a, leaf, MPI_REPLACE));
+    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGhostsReduce - adds (op MPI_SUM) or maxes (MPI_MAX) the reaction slots of the halo ghosts of an
+   array laid out like a field (bs entries per generator) into their owners' entries. The reactions a
+   rank computed for another rank's particles (SVPHPartner() >= nlocal) reach that particle this way;
+   no-op on one rank. The reaction slots are vectors in the frame of the particle: halo reactions
+   only come from copies and translates (a wall image takes no reaction), which need no transform.
+
+   Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHGhostsReduce(SVPHParticles p, PetscInt bs, MPI_Op op, PetscReal a[])
+{
+  PetscFunctionBeginUser;
+  if (p->halo) {
+    MPI_Datatype unit;
+    PetscReal   *leaf = a + (p->nlocal + p->nimage) * bs;
+    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(HaloUnit(p, bs, &unit));
+    PetscCheck(op == MPI_SUM || bs == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "SVPHGhostsReduce: MPI_MAX on blocks");
+    PetscCall(PetscSFReduceBegin(p->halo, unit, leaf, a, op));
+    PetscCall(PetscSFReduceEnd(p->halo, unit, leaf, a, op));
+    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /*@C
@@ -366,44 +456,8 @@ static PetscErrorCode GhostsRefreshStore(SVPHParticles p)
     const SVPHFieldInfo *f = &SVPHFieldTable[k];
     void                *a = SVPHParticlesFieldArray(p, k);
     if (!a) continue;
-    if (f->type == PETSC_INT) {
-      PetscInt *ia = (PetscInt *)a;
-      for (PetscInt g = 0; g < p->nghost; g++) ia[p->nlocal + g] = ia[p->src[g]];
-    } else SVPHGhostsScatter(p, SVPHFieldBlockSize(f, p->dim), f->ghost, (PetscReal *)a);
+    if (f->type == PETSC_INT) PetscCall(SVPHGhostsScatterInt(p, (PetscInt *)a));
+    else PetscCall(SVPHGhostsScatter(p, SVPHFieldBlockSize(f, p->dim), f->ghost, (PetscReal *)a));
   }
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/*@C
-   SVPHGetFieldInfo - the k-th particle field of the field table: its name, its shape (0 scalar,
-   1 vector, 2 tensor) and whether it holds integers; k runs over [0, SVPHGetNumFields())
-
-   Not Collective
-
-   Level: intermediate
-
-.seealso: `SVPHGetParticleField()`, `SVPHGetParticleIntField()`
-@*/
-PetscErrorCode SVPHGetFieldInfo(PetscInt k, const char **name, PetscInt *shape, PetscBool *isint)
-{
-  PetscFunctionBeginUser;
-  PetscCheck(k >= 0 && k < SVPHNumFields, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Field %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", k, SVPHNumFields);
-  if (name) *name = SVPHFieldTable[k].name;
-  if (shape) *shape = (PetscInt)SVPHFieldTable[k].shape;
-  if (isint) *isint = (PetscBool)(SVPHFieldTable[k].type == PETSC_INT);
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/*@C
-   SVPHGetNumFields - the number of particle fields in the field table
-
-   Not Collective
-
-   Level: intermediate
-@*/
-PetscErrorCode SVPHGetNumFields(PetscInt *n)
-{
-  PetscFunctionBeginUser;
-  *n = SVPHNumFields;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

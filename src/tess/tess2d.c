@@ -140,22 +140,41 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+typedef struct {
+  PetscReal x[2], l;   /* the candidate and its spacing */
+  PetscReal ida, idb;  /* its key: the id of the cell's particle, and of the particle across the face (-1 - side on the clip polygon) */
+} VoidCandidate;
+
+static int VoidCandidateCompare(const void *a, const void *b)
+{
+  const VoidCandidate *u = (const VoidCandidate *)a, *v = (const VoidCandidate *)b;
+  if (u->ida != v->ida) return u->ida < v->ida ? -1 : 1;
+  return u->idb < v->idb ? -1 : (u->idb > v->idb ? 1 : 0);
+}
+
 /* Void generators (method.md 3.2) from the first-pass cells vc of the n generators: for every face of a
    local cell c that reaches the clip polygon, or that spans a gap (|H_c r| > 2 and |H_o r| > 2 for
    r = x_c - x_o), a candidate one smoothing spacing out towards the face point,
-   x_v = x_c + H_c^{-1} e / n_h, e = (x_f - x_c)/|x_f - x_c|. It is kept if it lies strictly inside the
+   x_v = x_c + H_c^{-1} e / n_h, e = (x_f - x_c)/|x_f - x_c|. A candidate must lie strictly inside the
    clip polygon (this replaces Spheral's convex-hull test: outside the domain a void has no use) and
-   no closer than half that spacing to a generator of c's faces or to a void kept before. The kept
-   points follow the n generators in t->xgen. */
+   no closer than half that spacing to a generator of c's faces. Of the candidates of every rank
+   (gathered: they lie on the free surfaces only), taken in the order of their keys (the ids of the
+   face's two particles), one is kept unless it lies closer than half its spacing to a void kept
+   before: the same voids on any number of ranks and for any order of the particles. The kept
+   points follow the n generators in t->xgen, with the ids n_max + 1 + k in the key order. */
 static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, const PetscReal clip[])
 {
-  SVPHParticles  p  = svph->p;
-  SVPHTess      *t  = &svph->tess;
+  SVPHParticles  p    = svph->p;
+  SVPHTess      *t    = &svph->tess;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)svph);
   const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
   const PetscReal tau = 2.0;
-  PetscInt       nv = 0, gmax = 0;
+  PetscInt       nv = 0, nc = 0, nca = 0, gmax = 0, ncall;
+  PetscMPIInt    size;
+  VoidCandidate *cand = NULL, *all = NULL;
 
   PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
   for (PetscInt c = 0; c < nl; c++) {
     const PetscInt   k = vc->cslot[c];
     const PetscReal *xc = &p->x[2 * c], *Hc = &p->H[4 * c];
@@ -191,30 +210,73 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
         const PetscInt ee = vc->cedge[qq], oo = vc->ea[ee] == c ? vc->eb[ee] : vc->ea[ee];
         if (oo >= 0 && PetscSqr(xv[0] - p->x[2 * oo]) + PetscSqr(xv[1] - p->x[2 * oo + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
       }
-      for (PetscInt v = 0; v < nv && ok; v++)
-        if (PetscSqr(xv[0] - t->xgen[2 * (n + v)]) + PetscSqr(xv[1] - t->xgen[2 * (n + v) + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
       if (!ok) continue;
-      if (2 * (n + nv + 1) > t->gen_alloc) { /* grow, keeping the voids found so far */
-        PetscReal *x;
-        PetscInt  *g;
-        PetscInt   cap = 2 * (n + nv + 1) + n / 4 + 64;
-        PetscCall(PetscMalloc2(cap, &x, cap / 2, &g));
-        if (t->xgen) PetscCall(PetscArraycpy(x + 2 * n, t->xgen + 2 * n, 2 * nv));
-        PetscCall(PetscFree2(t->xgen, t->ggen));
-        t->xgen      = x;
-        t->ggen      = g;
-        t->gen_alloc = cap;
+      if (nc == nca) {
+        VoidCandidate *g;
+        nca = 2 * nca + 64;
+        PetscCall(PetscMalloc1(nca, &g));
+        if (nc) PetscCall(PetscArraycpy(g, cand, nc));
+        PetscCall(PetscFree(cand));
+        cand = g;
       }
-      t->xgen[2 * (n + nv)]     = xv[0];
-      t->xgen[2 * (n + nv) + 1] = xv[1];
-      nv++;
+      cand[nc].x[0] = xv[0];
+      cand[nc].x[1] = xv[1];
+      cand[nc].l    = l;
+      cand[nc].ida  = (PetscReal)p->id[c];
+      cand[nc].idb  = o >= 0 && o < n ? (PetscReal)p->id[o] : (PetscReal)(o < 0 ? o : -1 - nclip);
+      nc++;
     }
   }
+  /* every rank's candidates, in key order */
+  if (size > 1) {
+    PetscMPIInt  lc = (PetscMPIInt)(5 * nc), *cnts, *offs;
+    MPI_Datatype dummy = MPI_DATATYPE_NULL;
+    (void)dummy;
+    PetscCall(PetscMalloc2(size, &cnts, size + 1, &offs));
+    PetscCallMPI(MPI_Allgather(&lc, 1, MPI_INT, cnts, 1, MPI_INT, comm));
+    offs[0] = 0;
+    for (PetscMPIInt r = 0; r < size; r++) offs[r + 1] = offs[r] + cnts[r];
+    ncall = offs[size] / 5;
+    PetscCall(PetscMalloc1(ncall + 1, &all));
+    PetscCallMPI(MPI_Allgatherv(cand, lc, MPIU_REAL, all, cnts, offs, MPIU_REAL, comm));
+    PetscCall(PetscFree2(cnts, offs));
+    PetscCall(PetscFree(cand));
+  } else {
+    ncall = nc;
+    all   = cand;
+  }
+  if (ncall > 1) qsort(all, (size_t)ncall, sizeof(VoidCandidate), VoidCandidateCompare);
+  for (PetscInt k = 0; k < ncall; k++) {
+    PetscBool ok = PETSC_TRUE;
+    for (PetscInt v = 0; v < nv && ok; v++)
+      if (PetscSqr(all[k].x[0] - t->xgen[2 * (n + v)]) + PetscSqr(all[k].x[1] - t->xgen[2 * (n + v) + 1]) < 0.25 * all[k].l * all[k].l) ok = PETSC_FALSE;
+    if (!ok) continue;
+    if (2 * (n + nv + 1) > t->gen_alloc) { /* grow, keeping the voids found so far */
+      PetscReal *x;
+      PetscInt  *g;
+      PetscInt   cap = 2 * (n + nv + 1) + n / 4 + 64;
+      PetscCall(PetscMalloc2(cap, &x, cap / 2, &g));
+      if (t->xgen) PetscCall(PetscArraycpy(x + 2 * n, t->xgen + 2 * n, 2 * nv));
+      PetscCall(PetscFree2(t->xgen, t->ggen));
+      t->xgen      = x;
+      t->ggen      = g;
+      t->gen_alloc = cap;
+    }
+    t->xgen[2 * (n + nv)]     = all[k].x[0];
+    t->xgen[2 * (n + nv) + 1] = all[k].x[1];
+    nv++;
+  }
+  PetscCall(PetscFree(all));
   t->nvoid = nv;
   if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscArraycpy(t->xgen, p->x, 2 * n));
   PetscCall(PetscArraycpy(t->ggen, p->id, n));
   for (PetscInt i = 0; i < n; i++) gmax = PetscMax(gmax, p->id[i]);
+  if (size > 1) {
+    PetscInt g;
+    PetscCall(MPIU_Allreduce(&gmax, &g, 1, MPIU_INT, MPI_MAX, comm));
+    gmax = g;
+  }
   for (PetscInt v = 0; v < nv; v++) t->ggen[n + v] = gmax + 1 + v;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -55,7 +55,7 @@ static inline SPH_ALWAYS_INLINE PetscErrorCode SPHPairs(const PetscInt dim, SVPH
       const PetscInt j = idx[k], q = SVPHPartner(p, j);
       PetscReal      xij[SVPH_MAX_DIM], vij[SVPH_MAX_DIM], gi[SVPH_MAX_DIM], gj[SVPH_MAX_DIM], Wi, Wj, Pii = 0.0, Pij = 0.0, vgi, vgj;
       if (j < nl && j <= i) continue; /* each local pair once */
-      if (j >= nl && q >= 0 && p->id[i] > p->id[q]) continue; /* periodic pair once, by the smaller id */
+      if (j >= nl && q >= 0 && p->id[i] > p->id[q]) continue; /* periodic (or another rank's) pair once, by the smaller id */
       for (PetscInt d = 0; d < dim; d++) {
         xij[d] = p->x[i * dim + d] - p->x[j * dim + d];
         vij[d] = p->v[i * dim + d] - p->v[j * dim + d];
@@ -121,10 +121,18 @@ static PetscErrorCode SVPHMethodRHS_SPH(SVPH svph, PetscReal tau)
   PetscCall(PetscArrayzero(svph->rhodot, nl));
   PetscCall(PetscArrayzero(svph->udot, nl));
   PetscCall(PetscArrayzero(svph->qmax, nl));
+  SVPHReactionsZero(p, dd, svph->G);
+  SVPHReactionsZero(p, 1, svph->rhodot);
+  SVPHReactionsZero(p, 1, svph->udot);
+  SVPHReactionsZero(p, 1, svph->qmax);
   ia->n = 0;
   if (dim == 1) PetscCall(SPHPairs(1, svph, visc, aniso));
   else if (dim == 2) PetscCall(SPHPairs(2, svph, visc, aniso));
   else PetscCall(SPHPairs(3, svph, visc, aniso));
+  PetscCall(SVPHGhostsReduce(p, dd, MPI_SUM, svph->G)); /* the partners' halves computed on other ranks */
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, svph->rhodot));
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, svph->udot));
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_MAX, svph->qmax));
   PetscCall(SVPHAccelerationsFromInteractions(svph));
   for (PetscInt i = 0; i < nl; i++)
     for (PetscInt d = 0; d < dim; d++) svph->xdot[i * dim + d] = p->v[i * dim + d];

@@ -145,12 +145,16 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   const PetscBool  visc = svph->visc->active;
 
   PetscFunctionBeginUser;
-  PetscCall(Reserve(s, nl, dim, 0));
+  PetscCall(Reserve(s, nl + p->nghost, dim, 0));
   PetscCall(SVPHInteractionsReserve(ia, dim, t->nface));
   PetscCall(PetscArrayzero(svph->G, nl * dd));
   PetscCall(PetscArrayzero(s->sumA, nl));
   PetscCall(PetscArrayzero(s->sumAQ, nl * dd));
   PetscCall(PetscArrayzero(s->sumAdv, nl * dim));
+  SVPHReactionsZero(p, dd, svph->G);
+  SVPHReactionsZero(p, 1, s->sumA);
+  SVPHReactionsZero(p, dd, s->sumAQ);
+  SVPHReactionsZero(p, dim, s->sumAdv);
   ia->n = 0;
   FaceStencilReset(s);
   /* the face viscosity is timed inside SVPH_FacePressure (an event per face cost real time); SVPH_Viscosity
@@ -229,6 +233,10 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
     }
   }
   PetscCall(PetscLogEventEnd(SVPH_FacePressure, 0, 0, 0, 0));
+  PetscCall(SVPHGhostsReduce(p, dd, MPI_SUM, svph->G)); /* the partners' halves of faces computed on other ranks */
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, s->sumA));
+  PetscCall(SVPHGhostsReduce(p, dd, MPI_SUM, s->sumAQ));
+  PetscCall(SVPHGhostsReduce(p, dim, MPI_SUM, s->sumAdv));
   PetscCall(PetscLogEventBegin(SVPH_Force, 0, 0, 0, 0));
   PetscCall(SVPHAccelerationsFromInteractions(svph));
   for (PetscInt i = 0; i < nl; i++) {
@@ -298,7 +306,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
   SVPHParticles   p   = svph->p;
   const SVPHTess *t   = &svph->tess;
   const PetscInt  dim = svph->dim, nl = p->nlocal;
-  PetscReal      *num = svph->work, *den = svph->work + nl;
+  PetscReal      *num = svph->work, *den = svph->work + nl + p->nghost; /* locals, then reaction slots */
 
   PetscFunctionBeginUser;
   if (svph->density == SVPH_DENSITY_INTEGRATE) PetscFunctionReturn(PETSC_SUCCESS);
@@ -306,7 +314,10 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
   if (svph->density == SVPH_DENSITY_VORONOICELL) {
     for (PetscInt i = 0; i < nl; i++) p->rho[i] = p->m[i] / p->vol[i];
   } else {
-    PetscCall(PetscArrayzero(num, 2 * nl));
+    PetscCall(PetscArrayzero(num, nl));
+    PetscCall(PetscArrayzero(den, nl));
+    SVPHReactionsZero(p, 1, num);
+    SVPHReactionsZero(p, 1, den);
     FaceStencilReset(s);
     for (PetscInt f = 0; f < t->nface; f++) {
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
@@ -334,6 +345,8 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
         den[i] += g * Vf;
       }
     }
+    PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, num));
+    PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, den));
     for (PetscInt i = 0; i < nl; i++) {
       PetscCheck(den[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Voronoi density sum of particle %" PetscInt_FMT " at x = %g has no weight", p->id[i], (double)p->x[i * dim]);
       p->rho[i] = num[i] / den[i];

@@ -6,6 +6,7 @@
 
 #include <svph.h>
 #include <petsc/private/petscimpl.h>
+#include <petscsf.h>
 
 #define SVPH_MAX_DIM 3
 
@@ -154,8 +155,14 @@ typedef struct _p_SVPHParticles {
   PetscInt  *src;      /* [nghost] local source of each ghost */
   PetscInt  *sgn;      /* [nghost*dim] +-1 */
   PetscReal *off;      /* [nghost*dim] */
-  PetscBool *periodic; /* [nghost] pure translation: the face reaction goes to the source */
+  PetscBool *periodic; /* [nghost] pure translation (no mirror): the face reaction goes to the source */
+  PetscBool *remote;   /* [nghost] halo copy: the source is a particle of another rank */
   PetscReal *gx;       /* [nghost*dim] ghost positions while the ghost list is built */
+  /* MPI halo (src/particles/halo.c): ghosts [nimage, nghost) are copies (or images) of other ranks'
+     particles, refreshed through the star forest halo (roots: the local particles); none on one rank */
+  PetscInt     nimage;
+  PetscSF      halo;
+  MPI_Datatype unit[2]; /* contiguous dim and dim x dim reals, for the halo's vector and tensor fields */
 } *SVPHParticles;
 
 /* ------------------------------------------------------------------ Voronoi dual geometry (ours; DMPlex holds the topology) */
@@ -333,7 +340,8 @@ struct _p_SVPH {
   SVPHTess         tess;
   SVPHCellList     cl;
   SVPHInteractions ia;
-  PetscReal       *a, *xdot, *udot, *rhodot, *G, *qmax; /* rates of the local particles */
+  PetscReal       *a, *xdot, *udot, *rhodot, *G, *qmax; /* rates of the local particles, then the ghosts' reaction slots */
+  PetscInt         rates_alloc;
   PetscReal       *work;                                 /* scratch, work_alloc reals */
   PetscInt         work_alloc;
   PetscInt        *nbr;                                  /* neighbour buffer */
@@ -391,7 +399,13 @@ PETSC_EXTERN PetscInt       SVPHFieldBlockSize(const SVPHFieldInfo *, PetscInt);
 PETSC_EXTERN void          *SVPHParticlesFieldArray(SVPHParticles, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHGhostsBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHGhostsRefresh(SVPH);
-PETSC_EXTERN void           SVPHGhostsScatter(SVPHParticles, PetscInt, SVPHGhostRule, PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHGhostsScatter(SVPHParticles, PetscInt, SVPHGhostRule, PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHGhostsScatterInt(SVPHParticles, PetscInt[]);
+PETSC_EXTERN PetscErrorCode SVPHGhostsReduce(SVPHParticles, PetscInt, MPI_Op, PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHHaloBuild(SVPH);
+PETSC_INTERN PetscErrorCode SVPHGhostsReserve(SVPHParticles, PetscInt, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHHaloDestroy(SVPHParticles);
+PETSC_EXTERN PetscErrorCode SVPHPartitionInitial(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
@@ -421,6 +435,7 @@ PETSC_EXTERN PetscErrorCode SVPHEvaluateRates(SVPH, PetscReal, Vec, PetscReal, V
 PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHBoundaryTotals(SVPH, PetscReal *, PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHSwarmSync(SVPH);
 PETSC_EXTERN PetscReal      SVPHProfileCrossing(PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], PetscReal); /* problems/profile.c */
@@ -431,13 +446,24 @@ PETSC_EXTERN PetscErrorCode TSCreate_SVPH(TS);
 PETSC_EXTERN PetscErrorCode SVPHReportBuild(SVPH);
 PETSC_INTERN PetscErrorCode SVPHVoronoiVTUSeries(SVPH, PetscBool); /* src/io/vorview.c: the -svph_voronoi_vtu series */
 
-/* The real particle that takes the reaction of an interaction with generator b: b itself if local, the
-   source of a periodic image, or -1 (wall image, open face). */
+/* The particle that takes the reaction of an interaction with generator b: b itself if local, the
+   source of a periodic image, b itself (a reaction slot, >= nlocal, sent to the owner by
+   SVPHGhostsReduce()) for a halo copy or a periodic image of another rank's particle, or -1 (a wall
+   image, whose work and impulse are booked as boundary terms, or an open face). */
 static inline PetscInt SVPHPartner(const struct _p_SVPHParticles *p, PetscInt b)
 {
+  PetscInt k;
   if (b < 0) return -1;
   if (b < p->nlocal) return b;
-  return p->periodic[b - p->nlocal] ? p->src[b - p->nlocal] : -1;
+  k = b - p->nlocal;
+  if (!p->periodic[k]) return -1;
+  return p->remote[k] ? b : p->src[k];
+}
+
+/* Zero the reaction slots of the halo ghosts (bs entries per generator) of an array before its sums */
+static inline void SVPHReactionsZero(const struct _p_SVPHParticles *p, PetscInt bs, PetscReal a[])
+{
+  for (PetscInt k = (p->nlocal + p->nimage) * bs; k < (p->nlocal + p->nghost) * bs; k++) a[k] = 0.0;
 }
 
 /* small dense helpers, dimension as data */
