@@ -114,19 +114,20 @@ static PetscErrorCode SVPHProblemSetFromOptions_Noh(SVPHProblem pr, SVPH svph, P
 static PetscErrorCode SVPHProblemSetUp_Noh(SVPHProblem pr, SVPH svph)
 {
   Problem_Noh *nh = (Problem_Noh *)pr->data;
+  SVPHDomain   dom;
 
   PetscFunctionBeginUser;
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &nh->gamma));
+  PetscCall(SVPHGetDomain(svph, &dom));
   if (nh->geom == NOH_CYLINDRICAL) {
-    const PetscInt K = nh->arc_sides;
-    PetscReal     *poly;
+    const PetscInt  K      = nh->arc_sides;
+    const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {nh->R, nh->R};
+    PetscReal      *poly;
+    PetscCall(SVPHDomainSetBox(dom, lo, hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, lo, hi));
     for (PetscInt d = 0; d < 2; d++) { /* walls on the axes, the other sides open (the arc clips there) */
-      svph->lo[d]     = 0.0;
-      svph->hi[d]     = nh->R;
-      svph->box_lo[d] = 0.0;
-      svph->box_hi[d] = nh->R;
-      svph->bc[d][0]  = SVPH_BC_WALL;
-      svph->bc[d][1]  = SVPH_BC_OPEN;
+      PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_WALL));
+      PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_OPEN));
     }
     /* the quarter disk as a convex polygon: the origin, then K + 1 points on the arc, counter-clockwise */
     PetscCall(PetscMalloc1(2 * (K + 2), &poly));
@@ -136,16 +137,17 @@ static PetscErrorCode SVPHProblemSetUp_Noh(SVPHProblem pr, SVPH svph)
       poly[2 * (k + 1)]     = k == K ? 0.0 : nh->R * PetscCosReal(a);
       poly[2 * (k + 1) + 1] = k == 0 ? 0.0 : k == K ? nh->R : nh->R * PetscSinReal(a);
     }
-    PetscCall(SVPHSetClipPolygon(svph, K + 2, poly));
+    PetscCall(SVPHDomainSetPolygon(dom, K + 2, poly));
     PetscCall(PetscFree(poly));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  svph->lo[0]     = 0.0;
-  svph->hi[0]     = 1.0;
-  svph->bc[0][0]  = SVPH_BC_WALL;
-  svph->bc[0][1]  = SVPH_BC_OPEN;
-  svph->box_lo[0] = 0.0;
-  svph->box_hi[0] = 2.0;
+  { /* planar: a wall at x = 0, open at x = 1; the tessellation box bounds the open end cell */
+    const PetscReal lo = 0.0, hi = 1.0, boxhi = 2.0;
+    PetscCall(SVPHDomainSetBox(dom, &lo, &hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, &lo, &boxhi));
+    PetscCall(SVPHDomainSetBoundary(dom, 0, 0, SVPH_BC_WALL));
+    PetscCall(SVPHDomainSetBoundary(dom, 0, 1, SVPH_BC_OPEN));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -397,7 +399,7 @@ static PetscErrorCode SVPHProblemDestroy_Noh(SVPHProblem pr)
    of [0, R]^2 with r < R (and inside the clip polygon), each of mass rho0 dr^2. So rho = m/V is about
    rho0 at the start (a lattice cell cut by the arc starts denser). The velocity is -v0 r_hat.
    The cells are clipped to the quarter disk as a convex polygon: the origin, then K + 1 points on the
-   arc (SVPHSetClipPolygon()); the axes are reflecting walls (mirror images), the clip faces on the
+   arc (SVPHDomainSetPolygon()); the axes are reflecting walls (mirror images), the clip faces on the
    arc are open faces (b = -1) with the -svph_open_face rule (free: P_f = P_ext, no viscosity; its
    work is booked as boundary work). The arc is fixed while the gas moves inwards: the outermost
    cells grow to reach it (at t = 0.6 the outer ring sits near r = 0.4 and its cells span to r = R),

@@ -201,7 +201,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
     }
     break;
   }
-  if (pt->domain != POINTS_BOX) { /* orientation (counter-clockwise), area and bounding box; convexity is checked by SVPHSetClipPolygon */
+  if (pt->domain != POINTS_BOX) { /* orientation (counter-clockwise), area and bounding box; convexity is checked by SVPHDomainSetPolygon */
     PetscReal a2 = 0.0;
     for (PetscInt k = 0; k < pt->nvert; k++) {
       const PetscInt l = (k + 1) % pt->nvert;
@@ -217,7 +217,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
         pt->poly[2 * l]     = tx;
         pt->poly[2 * l + 1] = ty;
       }
-    for (PetscInt k = 0; k < pt->nvert; k++) { /* strictly convex (SVPHSetClipPolygon checks it again) */
+    for (PetscInt k = 0; k < pt->nvert; k++) { /* strictly convex (SVPHDomainSetPolygon checks it again) */
       const PetscReal *a = &pt->poly[2 * k], *b = &pt->poly[2 * ((k + 1) % pt->nvert)], *c = &pt->poly[2 * ((k + 2) % pt->nvert)];
       PetscCheck((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_polygon: not strictly convex at vertex (%g, %g) (a reflex or straight angle, or a repeated vertex)", (double)b[0], (double)b[1]);
     }
@@ -255,17 +255,21 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
 static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
 {
   Problem_Points *pt = (Problem_Points *)pr->data;
+  SVPHDomain      dom;
+  PetscReal       blo[2], bhi[2];
 
   PetscFunctionBeginUser;
+  PetscCall(SVPHGetDomain(svph, &dom));
   for (PetscInt d = 0; d < pt->dim; d++) { /* a periodic cell may reach past the side (to its neighbours' images): no clip there */
     const PetscReal L = pt->bc[d] == SVPH_BC_PERIODIC ? pt->hi[d] - pt->lo[d] : 0.0;
-    svph->lo[d]     = pt->lo[d];
-    svph->hi[d]     = pt->hi[d];
-    svph->box_lo[d] = pt->lo[d] - L;
-    svph->box_hi[d] = pt->hi[d] + L;
-    svph->bc[d][0] = svph->bc[d][1] = pt->bc[d];
+    blo[d]            = pt->lo[d] - L;
+    bhi[d]            = pt->hi[d] + L;
+    PetscCall(SVPHDomainSetBoundary(dom, d, 0, pt->bc[d]));
+    PetscCall(SVPHDomainSetBoundary(dom, d, 1, pt->bc[d]));
   }
-  if (pt->domain != POINTS_BOX) PetscCall(SVPHSetClipPolygon(svph, pt->nvert, pt->poly));
+  PetscCall(SVPHDomainSetBox(dom, pt->lo, pt->hi));
+  PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi));
+  if (pt->domain != POINTS_BOX) PetscCall(SVPHDomainSetPolygon(dom, pt->nvert, pt->poly));
   pt->eps0 = svph->eos->ops.u_from_p(svph->eos, 0, pt->rho0, pt->p0);
   PetscFunctionReturn(PETSC_SUCCESS);
 }

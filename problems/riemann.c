@@ -102,23 +102,23 @@ static PetscErrorCode SVPHProblemSetUp_Riemann(SVPHProblem pr, SVPH svph)
 {
   Problem_Riemann *r = (Problem_Riemann *)pr->data;
   const PetscReal  L = r->xmax - r->xmin;
+  SVPHDomain       dom;
 
   PetscFunctionBeginUser;
-  svph->lo[0]    = r->xmin;
-  svph->hi[0]    = r->xmax;
-  svph->bc[0][0] = svph->bc[0][1] = r->bc;
+  PetscCall(SVPHGetDomain(svph, &dom));
   if (r->dim == 1) { /* 1D open ends: the void generators close the outer cells inside this box */
-    svph->box_lo[0] = r->bc == SVPH_BC_WALL ? r->xmin : r->xmin - 10.0 * L;
-    svph->box_hi[0] = r->bc == SVPH_BC_WALL ? r->xmax : r->xmax + 10.0 * L;
+    const PetscReal lo = r->xmin, hi = r->xmax, blo = r->bc == SVPH_BC_WALL ? r->xmin : r->xmin - 10.0 * L, bhi = r->bc == SVPH_BC_WALL ? r->xmax : r->xmax + 10.0 * L;
+    PetscCall(SVPHDomainSetBox(dom, &lo, &hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, &blo, &bhi));
   } else { /* 2D: cells clipped at the walls x = xmin, xmax; periodic y: the box reaches one period beyond */
-    svph->box_lo[0] = r->xmin;
-    svph->box_hi[0] = r->xmax;
-    svph->lo[1]     = 0.0;
-    svph->hi[1]     = r->ly;
-    svph->bc[1][0] = svph->bc[1][1] = SVPH_BC_PERIODIC;
-    svph->box_lo[1] = -r->ly;
-    svph->box_hi[1] = 2.0 * r->ly;
+    const PetscReal lo[2] = {r->xmin, 0.0}, hi[2] = {r->xmax, r->ly}, blo[2] = {r->xmin, -r->ly}, bhi[2] = {r->xmax, 2.0 * r->ly};
+    PetscCall(SVPHDomainSetBox(dom, lo, hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi));
+    PetscCall(SVPHDomainSetBoundary(dom, 1, 0, SVPH_BC_PERIODIC));
+    PetscCall(SVPHDomainSetBoundary(dom, 1, 1, SVPH_BC_PERIODIC));
   }
+  PetscCall(SVPHDomainSetBoundary(dom, 0, 0, r->bc));
+  PetscCall(SVPHDomainSetBoundary(dom, 0, 1, r->bc));
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &r->rs.gamma));
   r->rs.rhoL = r->rhoL;
   r->rs.vL   = r->vL;

@@ -80,12 +80,16 @@ static PetscErrorCode SVPHProblemSetUp_Sedov(SVPHProblem pr, SVPH svph)
   PetscFunctionBeginUser;
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &g));
   PetscCheck(g == sd->gamma_tf, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Sedov: the EOS gamma %g differs from the gamma %g the final time was computed with (set gamma with -svph_eos_gamma)", (double)g, (double)sd->gamma_tf);
-  for (PetscInt d = 0; d < sd->dim; d++) { /* walls on the planes through the origin and on the far sides */
-    svph->lo[d]     = 0.0;
-    svph->hi[d]     = 1.0;
-    svph->box_lo[d] = 0.0;
-    svph->box_hi[d] = 1.0;
-    svph->bc[d][0] = svph->bc[d][1] = SVPH_BC_WALL;
+  { /* walls on the planes through the origin and on the far sides */
+    const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {1.0, 1.0};
+    SVPHDomain      dom;
+    PetscCall(SVPHGetDomain(svph, &dom));
+    PetscCall(SVPHDomainSetBox(dom, lo, hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, lo, hi));
+    for (PetscInt d = 0; d < sd->dim; d++) {
+      PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_WALL));
+      PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_WALL));
+    }
   }
   sd->esector = sd->E / PetscPowRealInt(2.0, sd->dim);
   sd->u0      = svph->eos->ops.u_from_p(svph->eos, 0, sd->rho0, sd->p0);

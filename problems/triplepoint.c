@@ -76,12 +76,16 @@ static PetscErrorCode SVPHProblemSetUp_TriplePoint(SVPHProblem pr, SVPH svph)
   PetscFunctionBeginUser;
   PetscCall(SVPHEOSGetNumMaterials(svph->eos, &nmat));
   PetscCheck(nmat == TP_NMAT, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "The triple point has %d materials, but the EOS serves %" PetscInt_FMT, TP_NMAT, nmat);
-  for (PetscInt d = 0; d < 2; d++) { /* walls on every side: the cells are clipped at the domain, the walls' images are ghosts */
-    svph->lo[d]     = 0.0;
-    svph->hi[d]     = d ? 3.0 : 7.0;
-    svph->box_lo[d] = svph->lo[d];
-    svph->box_hi[d] = svph->hi[d];
-    svph->bc[d][0] = svph->bc[d][1] = SVPH_BC_WALL;
+  { /* walls on every side: the cells are clipped at the domain, the walls' images are ghosts */
+    const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {7.0, 3.0};
+    SVPHDomain      dom;
+    PetscCall(SVPHGetDomain(svph, &dom));
+    PetscCall(SVPHDomainSetBox(dom, lo, hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, lo, hi));
+    for (PetscInt d = 0; d < 2; d++) {
+      PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_WALL));
+      PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_WALL));
+    }
   }
   if (tp->snap_time >= 0.0) {
     tp->snap_done = PETSC_FALSE;

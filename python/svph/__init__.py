@@ -133,6 +133,22 @@ _prototypes = {
     "SVPHGetNumFields": [_pInt],
     "SVPHGetFieldInfo": [PetscInt, ctypes.POINTER(ctypes.c_char_p), _pInt, ctypes.POINTER(PetscBool)],
     "SVPHVoronoiViewVTU": [_vp, ctypes.c_char_p],
+    "SVPHGetDomain": [_vp, ctypes.POINTER(_vp)],
+    "SVPHDomainCreate": [PetscInt, ctypes.POINTER(_vp)],
+    "SVPHDomainDestroy": [ctypes.POINTER(_vp)],
+    "SVPHDomainGetDimension": [_vp, _pInt],
+    "SVPHDomainSetBox": [_vp, _pReal, _pReal],
+    "SVPHDomainGetBox": [_vp, _ppReal, _ppReal],
+    "SVPHDomainSetBoundary": [_vp, PetscInt, PetscInt, ctypes.c_int],
+    "SVPHDomainGetBoundary": [_vp, PetscInt, PetscInt, ctypes.POINTER(ctypes.c_int)],
+    "SVPHDomainSetTessellationBox": [_vp, _pReal, _pReal],
+    "SVPHDomainGetTessellationBox": [_vp, _ppReal, _ppReal],
+    "SVPHDomainSetPolygon": [_vp, PetscInt, _pReal],
+    "SVPHDomainGetPolygon": [_vp, _pInt, _ppReal],
+    "SVPHDomainGetClipPolygon": [_vp, _pInt, _ppReal],
+    "SVPHDomainGetHalfSpace": [_vp, PetscInt, _pReal, _pReal],
+    "SVPHDomainGetTolerance": [_vp, _pReal],
+    "SVPHDomainLocate": [_vp, ctypes.c_int, _pReal, PetscReal, ctypes.POINTER(PetscBool), _pInt, _pReal],
     # PETSc itself (resolved through libsvph's dependencies)
     "PetscErrorMessage": [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_char_p)],
     "PetscObjectSetOptionsPrefix": [_vp, ctypes.c_char_p],
@@ -591,6 +607,13 @@ class Solver(_Handle):
         _call("SVPHGetDimension", self._check(), ctypes.byref(d))
         return int(d.value)
 
+    def domain(self):
+        """The solver's :class:`Domain` (``SVPHGetDomain``), as the problem set it at set-up; it
+        belongs to the solver (and keeps it alive)."""
+        h = _vp()
+        _call("SVPHGetDomain", self._check(), ctypes.byref(h))
+        return Domain(_handle=h, _owner=self)
+
     @staticmethod
     def _copy(ptr, count, dtype):
         if count == 0:
@@ -769,6 +792,155 @@ def run(options_file=None, **options):
         return solver.report()
 
 
+# --------------------------------------------------------------------------- the domain
+BOUNDARY_TYPES = ("wall", "periodic", "open")
+"""The boundary kinds of a side of the domain box (``SVPHBoundaryType``), in enum order."""
+REGIONS = ("domain", "tessellation")
+"""The regions :meth:`Domain.locate` tests against (``SVPHDomainRegion``), in enum order."""
+
+
+class Domain(_Handle):
+    """The domain of a scene (``SVPHDomain``, src/interface/domain.c): the box ``[lo, hi]`` with a
+    boundary kind per side, the tessellation box and, in 2D, an optional convex polygon, whose sides
+    (or the tessellation box's) are kept as half-spaces ``n . x <= c``.
+
+    :kwarg dim: the dimension (1, 2 or 3) of a new domain.
+    :kwarg box: ``(lo, hi)`` of the box (default the unit box).
+    :kwarg boundary: one kind for every side, or per axis a kind or a ``(lo, hi)`` pair of kinds
+        (names of :data:`BOUNDARY_TYPES`; default ``"wall"``).
+    :kwarg tessellation_box: ``(lo, hi)`` (default the box).
+    :kwarg polygon: (k, 2) convex polygon (2D), clockwise or counter-clockwise.
+    :raises Error: bad dimension, sides or polygon (not strictly convex, zero area).
+
+    :meth:`Solver.domain` gives the solver's own (read it; the problem sets it).
+    """
+
+    def __init__(self, dim=2, box=None, boundary=None, tessellation_box=None, polygon=None, _handle=None, _owner=None):
+        self._owner = _owner
+        if _handle is not None:
+            self._h, self._owned = _handle, False
+            return
+        self._h, self._owned = _vp(), True
+        _call("SVPHDomainCreate", PetscInt(int(dim)), ctypes.byref(self._h))
+        if box is not None:
+            lo, hi = (np.ascontiguousarray(b, dtype=_RealDtype).reshape(-1) for b in box)
+            _call("SVPHDomainSetBox", self._h, lo.ctypes.data_as(_pReal), hi.ctypes.data_as(_pReal))
+            if tessellation_box is None:
+                tessellation_box = box
+        if tessellation_box is not None:
+            lo, hi = (np.ascontiguousarray(b, dtype=_RealDtype).reshape(-1) for b in tessellation_box)
+            _call("SVPHDomainSetTessellationBox", self._h, lo.ctypes.data_as(_pReal), hi.ctypes.data_as(_pReal))
+        if boundary is not None:
+            per_axis = [boundary] * int(dim) if isinstance(boundary, str) else list(boundary)
+            for d, b in enumerate(per_axis):
+                for side, kind in enumerate((b, b) if isinstance(b, str) else b):
+                    _call("SVPHDomainSetBoundary", self._h, PetscInt(d), PetscInt(side), BOUNDARY_TYPES.index(kind))
+        if polygon is not None:
+            xy = np.ascontiguousarray(polygon, dtype=_RealDtype).reshape(-1, 2)
+            _call("SVPHDomainSetPolygon", self._h, PetscInt(xy.shape[0]), xy.ctypes.data_as(_pReal))
+
+    def _check(self):
+        if not self._h:
+            raise ValueError("Domain has been destroyed")
+        return self._h
+
+    def destroy(self):
+        """Free a domain created here (idempotent; the solver's own is left to the solver)."""
+        if getattr(self, "_h", None) and getattr(self, "_owned", False) and not PETSc.Sys.isFinalized():
+            _call("SVPHDomainDestroy", ctypes.byref(self._h))
+        self._h, self._owner = _vp(), None
+
+    @property
+    def dim(self):
+        """The dimension."""
+        d = PetscInt()
+        _call("SVPHDomainGetDimension", self._check(), ctypes.byref(d))
+        return int(d.value)
+
+    def _pair(self, getter):
+        lo, hi = _pReal(), _pReal()
+        _call(getter, self._check(), ctypes.byref(lo), ctypes.byref(hi))
+        return Solver._copy(lo, self.dim, _RealDtype), Solver._copy(hi, self.dim, _RealDtype)
+
+    @property
+    def box(self):
+        """``(lo, hi)``, arrays of the box corners."""
+        return self._pair("SVPHDomainGetBox")
+
+    @property
+    def tessellation_box(self):
+        """``(lo, hi)``, arrays of the tessellation box corners."""
+        return self._pair("SVPHDomainGetTessellationBox")
+
+    @property
+    def boundaries(self):
+        """Per axis the ``(lo, hi)`` boundary kinds, names of :data:`BOUNDARY_TYPES`."""
+        k = ctypes.c_int()
+        out = []
+        for d in range(self.dim):
+            pair = []
+            for side in (0, 1):
+                _call("SVPHDomainGetBoundary", self._check(), PetscInt(d), PetscInt(side), ctypes.byref(k))
+                pair.append(BOUNDARY_TYPES[k.value])
+            out.append(tuple(pair))
+        return out
+
+    def _vertices(self, getter):
+        n, xy = PetscInt(), _pReal()
+        _call(getter, self._check(), ctypes.byref(n), ctypes.byref(xy))
+        return Solver._copy(xy, 2 * int(n.value), _RealDtype).reshape(-1, 2)
+
+    @property
+    def polygon(self):
+        """(k, 2) the polygon, counter-clockwise; (0, 2) if none."""
+        return self._vertices("SVPHDomainGetPolygon")
+
+    @property
+    def clip_polygon(self):
+        """(k, 2) what the 2D tessellation is clipped to: the polygon, else the tessellation box."""
+        return self._vertices("SVPHDomainGetClipPolygon")
+
+    @property
+    def half_spaces(self):
+        """``(normals, offsets)`` of the clip polygon's sides: unit outward normals (k, 2) and
+        offsets (k,), inside is ``normals @ x <= offsets``."""
+        k = self.clip_polygon.shape[0]
+        normals, offsets = np.empty((k, 2), dtype=_RealDtype), np.empty(k, dtype=_RealDtype)
+        c = PetscReal()
+        for s in range(k):
+            _call("SVPHDomainGetHalfSpace", self._check(), PetscInt(s), normals[s].ctypes.data_as(_pReal), ctypes.byref(c))
+            offsets[s] = c.value
+        return normals, offsets
+
+    @property
+    def tolerance(self):
+        """The on-the-side distance of the tessellation and the domain checks (64 eps times the
+        clip polygon's diameter; 0 in 1D)."""
+        t = PetscReal()
+        _call("SVPHDomainGetTolerance", self._check(), ctypes.byref(t))
+        return float(t.value)
+
+    def locate(self, x, region="domain", tol=None):
+        """The point-inside test of the solver (``SVPHDomainLocate``).
+
+        :arg x: a point (dim numbers).
+        :kwarg region: ``"domain"`` (the polygon, else the box at its wall sides) or
+            ``"tessellation"`` (the polygon, else the tessellation box, every side).
+        :kwarg tol: distance beyond a side still inside (default :attr:`tolerance`).
+        :returns: ``(inside, side, dist)``: the first side ``x`` lies beyond (a polygon side, else
+            ``2 axis + (0 lo, 1 hi)``; -1 if inside) and how far beyond it (0 if inside).
+        """
+        p = np.ascontiguousarray(x, dtype=_RealDtype).reshape(-1)
+        inside, side, dist = PetscBool(), PetscInt(), PetscReal()
+        t = self.tolerance if tol is None else float(tol)
+        _call("SVPHDomainLocate", self._check(), REGIONS.index(region), p.ctypes.data_as(_pReal), PetscReal(t),
+              ctypes.byref(inside), ctypes.byref(side), ctypes.byref(dist))
+        return bool(inside.value), int(side.value), float(dist.value)
+
+    def __repr__(self):
+        return f"svph.Domain(dim={self.dim}, box={tuple(a.tolist() for a in self.box)}, boundaries={self.boundaries}, polygon vertices={self.polygon.shape[0]})"
+
+
 # --------------------------------------------------------------------------- bare 2D tessellation
 class _Voronoi2DCells(ctypes.Structure):
     _fields_ = [("ncell", PetscInt), ("nvert", PetscInt), ("nedge", PetscInt),
@@ -782,51 +954,59 @@ def voronoi2d(points, clip=None, nlocal=None, gid=None, tol=None):
 
     :arg points: (n, 2) generators; the first ``nlocal`` (default all) get cells, the others only
         shape them (as ghosts do in the solver).
-    :kwarg clip: (k, 2) convex clip polygon, counter-clockwise (default the unit square).
+    :kwarg clip: (k, 2) strictly convex clip polygon, clockwise or counter-clockwise (default the
+        unit square), or a 2D :class:`Domain` (its :attr:`Domain.clip_polygon`); side ``s`` is the
+        counter-clockwise side from vertex ``s``.
     :kwarg gid: ids used in error messages (default 0..n-1).
     :kwarg tol: on-the-side band of the clipping (default 64 eps times the clip diameter, as the
-        solver uses).
+        solver uses: :attr:`Domain.tolerance`).
     :returns: a dict: ``cells`` (list of vertex-index arrays, counter-clockwise), ``neighbours``
         (list of arrays: the generator across each edge of the cell, ``-1 - s`` for clip side s),
         ``vertices`` (m, 2), ``edges`` (e, 2) vertex pairs, ``ea``/``eb`` (the cell each edge is
         counter-clockwise for, and the other side), ``area`` (per cell), ``merged`` (edges
         collapsed by the degeneracy rule).
-    :raises Error: duplicate points, points outside the clip polygon (named by id and position).
+    :raises Error: duplicate points, points outside the clip polygon (named by id and position),
+        a clip polygon that is not strictly convex.
     """
     x = np.ascontiguousarray(points, dtype=_RealDtype).reshape(-1, 2)
     n = x.shape[0]
     nl = n if nlocal is None else int(nlocal)
-    c = np.ascontiguousarray([[0, 0], [1, 0], [1, 1], [0, 1]] if clip is None else clip,
-                             dtype=_RealDtype).reshape(-1, 2)
     g = np.ascontiguousarray(np.arange(n) if gid is None else gid, dtype=_IntDtype)
-    if tol is None:
-        tol = 64 * np.finfo(_RealDtype).eps * float(np.hypot(*(c.max(0) - c.min(0))))
-    # the solver checks "inside the domain" before tessellating; do the same here
-    e = np.roll(c, -1, axis=0) - c
-    dist = (e[:, 0][None, :] * (x[:nl, None, 1] - c[None, :, 1]) - e[:, 1][None, :] * (x[:nl, None, 0] - c[None, :, 0])) / np.hypot(e[:, 0], e[:, 1])[None, :]
-    bad = np.nonzero((dist < -tol).any(axis=1))[0]
-    if bad.size:
-        i = int(bad[0])
-        raise Error(63, f"Particle {int(g[i])} at ({x[i, 0]!r}, {x[i, 1]!r}) lies outside the clip polygon",
-                    function="voronoi2d")
-    ctx = _vp()
-    _call("SVPHVoronoi2DCreate", ctypes.byref(ctx))
+    if isinstance(clip, Domain):
+        dom, own = clip, False
+    else:
+        c = np.ascontiguousarray([[0, 0], [1, 0], [1, 1], [0, 1]] if clip is None else clip,
+                                 dtype=_RealDtype).reshape(-1, 2)
+        dom, own = Domain(dim=2, polygon=c), True
     try:
-        out = _Voronoi2DCells()
-        _call("SVPHVoronoi2DCompute", ctx, PetscInt(n), PetscInt(nl), x.ctypes.data_as(_pReal),
-              g.ctypes.data_as(_pInt), PetscInt(c.shape[0]), c.ctypes.data_as(_pReal), PetscReal(tol),
-              ctypes.byref(out))
-        nc, nv, ne = int(out.ncell), int(out.nvert), int(out.nedge)
-        cp = lambda ptr, k, dt: np.ctypeslib.as_array(ptr, shape=(k,)).astype(dt, copy=True) if k else np.empty(0, dt)
-        cstart = cp(out.cstart, nc + 1, _IntDtype)
-        cslot = cp(out.cslot, nc, _IntDtype)
-        cedge = cp(out.cedge, int(cstart[-1]), _IntDtype)
-        ev = cp(out.ev, 2 * ne, _IntDtype).reshape(ne, 2)
-        ea, eb = cp(out.ea, ne, _IntDtype), cp(out.eb, ne, _IntDtype)
-        vx = cp(out.vx, 2 * nv, _RealDtype).reshape(nv, 2)
-        merged = int(out.nmerged)
+        if tol is None:
+            tol = dom.tolerance
+        # the solver checks "inside the domain" before tessellating, with the same test
+        for i in range(nl):
+            inside, side, dist = dom.locate(x[i], "tessellation", tol)
+            if not inside:
+                raise Error(63, f"Particle {int(g[i])} at ({x[i, 0]!r}, {x[i, 1]!r}) lies outside the clip polygon, "
+                            f"{dist:g} beyond side {side}", function="voronoi2d")
+        ctx = _vp()
+        _call("SVPHVoronoi2DCreate", ctypes.byref(ctx))
+        try:
+            out = _Voronoi2DCells()
+            _call("SVPHVoronoi2DCompute", ctx, PetscInt(n), PetscInt(nl), x.ctypes.data_as(_pReal),
+                  g.ctypes.data_as(_pInt), dom._check(), PetscReal(tol), ctypes.byref(out))
+            nc, nv, ne = int(out.ncell), int(out.nvert), int(out.nedge)
+            cp = lambda ptr, k, dt: np.ctypeslib.as_array(ptr, shape=(k,)).astype(dt, copy=True) if k else np.empty(0, dt)
+            cstart = cp(out.cstart, nc + 1, _IntDtype)
+            cslot = cp(out.cslot, nc, _IntDtype)
+            cedge = cp(out.cedge, int(cstart[-1]), _IntDtype)
+            ev = cp(out.ev, 2 * ne, _IntDtype).reshape(ne, 2)
+            ea, eb = cp(out.ea, ne, _IntDtype), cp(out.eb, ne, _IntDtype)
+            vx = cp(out.vx, 2 * nv, _RealDtype).reshape(nv, 2)
+            merged = int(out.nmerged)
+        finally:
+            _call("SVPHVoronoi2DDestroy", ctypes.byref(ctx))
     finally:
-        _call("SVPHVoronoi2DDestroy", ctypes.byref(ctx))
+        if own:
+            dom.destroy()
     cells, nbrs, area = [], [], np.empty(nc)
     for k in range(nc):
         es = cedge[cstart[cslot[k]]:cstart[cslot[k] + 1]]

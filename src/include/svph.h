@@ -68,6 +68,73 @@ PETSC_EXTERN PetscErrorCode SVPHGetSwarm(SVPH, DM *);
 PETSC_EXTERN PetscErrorCode SVPHGetTessellation(SVPH, DM *);
 PETSC_EXTERN PetscErrorCode SVPHGetDimension(SVPH, PetscInt *);
 
+/*S
+   SVPHDomain - the domain of a scene: the box [lo, hi] per axis with a boundary kind per side, the
+   tessellation box, and in 2D an optional convex polygon, kept also as half-spaces (src/interface/domain.c)
+
+   Level: intermediate
+
+.seealso: `SVPHGetDomain()`, `SVPHDomainCreate()`, `SVPHDomainLocate()`
+S*/
+typedef struct _n_SVPHDomain *SVPHDomain;
+
+/*E
+   SVPHBoundaryType - the kind of one side of the domain box
+
+$  SVPH_BC_WALL     - reflecting wall: mirror images (ghosts), particles mirrored back after a step
+$  SVPH_BC_PERIODIC - periodic: translated images; both sides of the axis are periodic
+$  SVPH_BC_OPEN     - open: no images; cells end at the clip polygon (or at void generators)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetBoundary()`
+E*/
+typedef enum {
+  SVPH_BC_WALL,
+  SVPH_BC_PERIODIC,
+  SVPH_BC_OPEN
+} SVPHBoundaryType;
+PETSC_EXTERN const char *const SVPHBoundaryTypes[];
+
+/*E
+   SVPHDomainRegion - the region SVPHDomainLocate() tests a point against
+
+$  SVPH_REGION_DOMAIN       - where the particles must stay: the polygon (2D, if set), else the box
+$                             [lo, hi] at its wall sides (a periodic side wraps, an open side confines nothing)
+$  SVPH_REGION_TESSELLATION - what the tessellation covers: the polygon (2D, if set), else the
+$                             tessellation box, every side
+
+   Level: intermediate
+
+.seealso: `SVPHDomainLocate()`
+E*/
+typedef enum {
+  SVPH_REGION_DOMAIN,
+  SVPH_REGION_TESSELLATION
+} SVPHDomainRegion;
+PETSC_EXTERN const char *const SVPHDomainRegions[];
+
+PETSC_EXTERN PetscErrorCode SVPHGetDomain(SVPH, SVPHDomain *);
+PETSC_EXTERN PetscErrorCode SVPHDomainCreate(PetscInt, SVPHDomain *);
+PETSC_EXTERN PetscErrorCode SVPHDomainDestroy(SVPHDomain *);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetDimension(SVPHDomain, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetDimension(SVPHDomain, PetscInt *);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetBox(SVPHDomain, const PetscReal[], const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetBox(SVPHDomain, const PetscReal **, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetBoundary(SVPHDomain, PetscInt, PetscInt, SVPHBoundaryType);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetBoundary(SVPHDomain, PetscInt, PetscInt, SVPHBoundaryType *);
+PETSC_EXTERN PetscErrorCode SVPHDomainHasBoundary(SVPHDomain, SVPHBoundaryType, PetscBool *);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetTessellationBox(SVPHDomain, const PetscReal[], const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetTessellationBox(SVPHDomain, const PetscReal **, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetPolygon(SVPHDomain, PetscInt, const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetPolygon(SVPHDomain, PetscInt *, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetClipPolygon(SVPHDomain, PetscInt *, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain, PetscInt, PetscReal[], PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetTolerance(SVPHDomain, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHDomainLocate(SVPHDomain, SVPHDomainRegion, const PetscReal[], PetscReal, PetscBool *, PetscInt *, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetUp(SVPHDomain);
+PETSC_EXTERN PetscErrorCode SVPHDomainView(SVPHDomain, PetscViewer);
+
 /* Report: errors against the exact solution, conservation drifts, run time */
 PETSC_EXTERN PetscErrorCode SVPHReportView(SVPH, PetscViewer);
 PETSC_EXTERN PetscErrorCode SVPHReportGetJSON(SVPH, const char **);

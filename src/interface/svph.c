@@ -44,11 +44,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->voids          = PETSC_FALSE;
   s->p_ext          = 0.0;
   s->jitter_seed    = 14892042;
-  for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) {
-    s->lo[d] = 0.0;
-    s->hi[d] = 1.0;
-    s->bc[d][0] = s->bc[d][1] = SVPH_BC_WALL;
-  }
+  PetscCall(SVPHDomainCreate(s->dim, &s->domain)); /* the problem sets it in its setup op */
   *svph = s;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -126,6 +122,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsInt("-svph_problem_n", "Total number of particles of the scene (>= 2; a 2D lattice takes a perfect square)", "SVPHSetFromOptions", svph->n_global, &svph->n_global, NULL));
   PetscCheck(svph->n_global >= 2, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_problem_n %" PetscInt_FMT ": a scene needs at least 2 particles", svph->n_global);
   if (svph->problem->ops.setfromoptions) PetscCall(svph->problem->ops.setfromoptions(svph->problem, svph, PetscOptionsObject));
+  PetscCall(SVPHDomainSetDimension(svph->domain, svph->dim)); /* the problem chose the dimension */
   if (svph->eos->ops.setfromoptions) PetscCall(svph->eos->ops.setfromoptions(svph->eos, PetscOptionsObject));
   if (svph->visc->ops.setfromoptions) PetscCall(svph->visc->ops.setfromoptions(svph->visc, PetscOptionsObject));
   PetscCheck(!svph->visc->active || (svph->method->faces ? (svph->visc->ops.face || svph->visc->ops.facetensor) : svph->visc->ops.pair != NULL), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_visc_type %s has no %s form: -svph_method_type %s needs one of the other viscosities", svph->visc->type, svph->method->faces ? "face" : "SPH pair", svph->method->type);
@@ -238,21 +235,28 @@ static PetscErrorCode SVPHPreStep(TS ts)
    x <- lo + (x - lo) mod L (positions only; the images and the tessellation follow). */
 static PetscErrorCode SVPHWrapPeriodic(SVPH svph, Vec X)
 {
-  const PetscInt dim = svph->dim, bs = 2 * dim + 2;
-  PetscBool      any = PETSC_FALSE;
-  PetscScalar   *x;
-  PetscInt       n;
+  const PetscInt   dim = svph->dim, bs = 2 * dim + 2;
+  PetscBool        any, periodic[SVPH_MAX_DIM];
+  const PetscReal *blo, *bhi;
+  PetscScalar     *x;
+  PetscInt         n;
 
   PetscFunctionBeginUser;
-  for (PetscInt d = 0; d < dim; d++) any = (PetscBool)(any || svph->bc[d][0] == SVPH_BC_PERIODIC);
+  PetscCall(SVPHDomainHasBoundary(svph->domain, SVPH_BC_PERIODIC, &any));
   if (!any) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(SVPHDomainGetBox(svph->domain, &blo, &bhi));
+  for (PetscInt d = 0; d < dim; d++) {
+    SVPHBoundaryType bc;
+    PetscCall(SVPHDomainGetBoundary(svph->domain, d, 0, &bc));
+    periodic[d] = (PetscBool)(bc == SVPH_BC_PERIODIC);
+  }
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArray(X, &x));
   for (PetscInt i = 0; i < n / bs; i++)
     for (PetscInt d = 0; d < dim; d++) {
-      const PetscReal lo = svph->lo[d], hi = svph->hi[d], L = hi - lo;
+      const PetscReal lo = blo[d], hi = bhi[d], L = hi - lo;
       PetscScalar    *xd = &x[i * bs + d];
-      if (svph->bc[d][0] == SVPH_BC_PERIODIC && (*xd < lo || *xd >= hi)) *xd = lo + (*xd - lo) - L * PetscFloorReal((*xd - lo) / L);
+      if (periodic[d] && (*xd < lo || *xd >= hi)) *xd = lo + (*xd - lo) - L * PetscFloorReal((*xd - lo) / L);
     }
   PetscCall(VecRestoreArray(X, &x));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -264,22 +268,30 @@ static PetscErrorCode SVPHWrapPeriodic(SVPH svph, Vec X)
    change m (v' - v) is booked as wall impulse, so the reported momentum drift stays meaningful. */
 static PetscErrorCode SVPHReflectWalls(SVPH svph, Vec X)
 {
-  const PetscInt dim = svph->dim, bs = 2 * dim + 2;
-  PetscBool      any = PETSC_FALSE;
-  PetscScalar   *x;
-  PetscInt       n;
+  const PetscInt   dim = svph->dim, bs = 2 * dim + 2;
+  PetscBool        any, wall[SVPH_MAX_DIM][2];
+  const PetscReal *blo, *bhi;
+  PetscScalar     *x;
+  PetscInt         n;
 
   PetscFunctionBeginUser;
-  for (PetscInt d = 0; d < dim; d++) any = (PetscBool)(any || svph->bc[d][0] == SVPH_BC_WALL || svph->bc[d][1] == SVPH_BC_WALL);
+  PetscCall(SVPHDomainHasBoundary(svph->domain, SVPH_BC_WALL, &any));
   if (!any) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(SVPHDomainGetBox(svph->domain, &blo, &bhi));
+  for (PetscInt d = 0; d < dim; d++)
+    for (PetscInt side = 0; side < 2; side++) {
+      SVPHBoundaryType bc;
+      PetscCall(SVPHDomainGetBoundary(svph->domain, d, side, &bc));
+      wall[d][side] = (PetscBool)(bc == SVPH_BC_WALL);
+    }
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArray(X, &x));
   for (PetscInt i = 0; i < n / bs; i++)
     for (PetscInt d = 0; d < dim; d++) {
       PetscScalar *xd = &x[i * bs + d], *vd = &x[i * bs + dim + d];
       for (PetscInt side = 0; side < 2; side++) {
-        const PetscReal w = side ? svph->hi[d] : svph->lo[d], out = side ? *xd - w : w - *xd; /* > 0: beyond */
-        if (svph->bc[d][side] != SVPH_BC_WALL || !(out > 0.0)) continue;
+        const PetscReal w = side ? bhi[d] : blo[d], out = side ? *xd - w : w - *xd; /* > 0: beyond */
+        if (!wall[d][side] || !(out > 0.0)) continue;
         *xd = 2.0 * w - *xd;
         if (side ? *vd > 0.0 : *vd < 0.0) {
           svph->Ib[d] += -2.0 * svph->p->m[i] * *vd;
@@ -315,44 +327,35 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
 {
   SVPH               svph;
   const PetscScalar *x;
-  PetscInt           dim, bs, n;
+  PetscInt           dim, bs, n, npoly;
   PetscBool          ok = PETSC_TRUE;
   PetscReal          tol;
+  const PetscReal   *lo, *hi;
 
   PetscFunctionBeginUser;
   PetscCall(TSGetApplicationContext(ts, &svph));
   dim = svph->dim;
   bs  = 2 * dim + 2;
-  tol = svph->tess.clip_tol;
+  PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
+  PetscCall(SVPHDomainGetPolygon(svph->domain, &npoly, NULL));
+  PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArrayRead(X, &x));
   for (PetscInt i = 0; i < n / bs && ok; i++) {
     const PetscScalar *xi = &x[i * bs];
+    PetscBool          inside;
+    PetscInt           side;
+    PetscReal          dist;
     if (!(xi[2 * dim] >= 0.0) || !(xi[2 * dim + 1] > 0.0)) {
       PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %g has u = %g, rho = %g at t = %g", svph->p->id[i], (double)xi[0], (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
       ok = PETSC_FALSE;
     }
-    if (!svph->method->needs_tess) continue; /* no tessellation inside the step: SVPHReflectWalls() mends it */
-    if (dim == 2 && svph->nclip) {
-      for (PetscInt sd = 0; sd < svph->nclip && ok; sd++) {
-        const PetscReal *a = &svph->clip[2 * sd], *b = &svph->clip[2 * ((sd + 1) % svph->nclip)];
-        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], cr = ex * (xi[1] - a[1]) - ey * (xi[0] - a[0]);
-        PetscReal        dist;
-        if (cr >= 0.0) continue; /* inside this side: no square root needed */
-        dist = cr / PetscSqrtReal(ex * ex + ey * ey);
-        if (dist < -tol) {
-          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)-dist, sd, (double)t));
-          ok = PETSC_FALSE;
-        }
-      }
-    } else {
-      for (PetscInt d = 0; d < dim && ok; d++) {
-        if ((svph->bc[d][0] == SVPH_BC_WALL && xi[d] < svph->lo[d] - tol) || (svph->bc[d][1] == SVPH_BC_WALL && xi[d] > svph->hi[d] + tol)) {
-          PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->id[i], d, (double)xi[d], (double)svph->lo[d], (double)svph->hi[d], (double)t));
-          ok = PETSC_FALSE;
-        }
-      }
-    }
+    if (!svph->method->needs_tess || !ok) continue; /* no tessellation inside the step: SVPHReflectWalls() mends it */
+    PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_DOMAIN, xi, tol, &inside, &side, &dist));
+    if (inside) continue;
+    if (dim == 2 && npoly) PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)dist, side, (double)t));
+    else PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->id[i], side / 2, (double)xi[side / 2], (double)lo[side / 2], (double)hi[side / 2], (double)t));
+    ok = PETSC_FALSE;
   }
   PetscCall(VecRestoreArrayRead(X, &x));
   if (!ok) PetscCall(PetscInfo(svph, "Domain error: %s\n", svph->domain_msg));
@@ -473,7 +476,8 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(PetscLogStagePush(SVPH_StageSetup));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   PetscCheck(size == 1, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "svph runs on one rank in this version (%d ranks requested): the MPI halo exchange is not implemented yet", (int)size);
-  PetscCall(svph->problem->ops.setup(svph->problem, svph));
+  PetscCall(svph->problem->ops.setup(svph->problem, svph)); /* sets the domain */
+  PetscCall(SVPHDomainSetUp(svph->domain));
   PetscCall(SVPHSwarmCreate(svph));
   PetscCall(svph->problem->ops.particles(svph->problem, svph));
   {
@@ -611,7 +615,7 @@ PetscErrorCode SVPHView(SVPH svph, PetscViewer viewer)
       PetscCall(svph->problem->ops.view(svph->problem, viewer));
       PetscCall(PetscViewerASCIIPopTab(viewer));
     }
-    for (PetscInt d = 0; d < svph->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "Domain axis %" PetscInt_FMT ": [%g, %g], boundaries %s / %s; tessellation box [%g, %g]\n", d, (double)svph->lo[d], (double)svph->hi[d], SVPHBoundaryTypes[svph->bc[d][0]], SVPHBoundaryTypes[svph->bc[d][1]], (double)svph->box_lo[d], (double)svph->box_hi[d]));
+    PetscCall(SVPHDomainView(svph->domain, viewer));
   }
   if (svph->method && svph->method->ops.view) PetscCall(svph->method->ops.view(svph->method, svph, viewer));
   if (svph->kernel) PetscCall(PetscViewerASCIIPrintf(viewer, "Kernel: %s (kappa %g), n_h %g, h in [%g, %g] (%" PetscInt_FMT " bound activations)\n", svph->kernel->type, (double)svph->kernel->kappa, (double)svph->nperh, (double)svph->hmin, (double)svph->hmax, svph->hclamp));
@@ -662,7 +666,7 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(PetscFree(s->work));
   PetscCall(PetscFree(s->nbr));
   PetscCall(PetscFree(s->json));
-  PetscCall(PetscFree(s->clip));
+  PetscCall(SVPHDomainDestroy(&s->domain));
   PetscCall(PetscViewerDestroy(&s->particles_viewer));
   PetscCall(PetscFree2(s->vtu_time, s->vtu_step));
   PetscCall(PetscHeaderDestroy(svph));

@@ -5,8 +5,6 @@
 #include <svph/private/svphimpl.h>
 #include <stddef.h>
 
-const char *const SVPHBoundaryTypes[] = {"wall", "periodic", "open", "SVPHBoundaryType", "SVPH_BC_", NULL};
-
 #define BOTH (SVPH_OUTPUT_PARTICLES | SVPH_OUTPUT_CELLS)
 #define F(name, shape, type, ghost, out, ckpt, need, member, help) {name, shape, type, ghost, out, ckpt, need, offsetof(struct _p_SVPHParticles, member), help}
 /* The particle fields, in the order of the CSV columns (id first). Every other list of fields is
@@ -280,21 +278,26 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph)
   SVPHParticles   p   = svph->p;
   const PetscInt  dim = svph->dim, nl = p->nlocal;
   const PetscReal R   = svph->ghost_reach;
+  const PetscReal *blo, *bhi;
   PetscInt        ng;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Ghosts, 0, 0, 0, 0));
   PetscCall(SVPHParticlesOpen(p));
+  PetscCall(SVPHDomainGetBox(svph->domain, &blo, &bhi));
   ng        = p->nghost; /* the swarm's current ghost slots; the list is rebuilt in the metadata */
   p->nghost = 0;
   for (PetscInt d = 0; d < dim; d++) {
-    const PetscInt  n0 = nl + p->nghost;
-    const PetscReal lo = svph->lo[d], hi = svph->hi[d], L = hi - lo;
+    const PetscInt   n0 = nl + p->nghost;
+    const PetscReal  lo = blo[d], hi = bhi[d], L = hi - lo;
+    SVPHBoundaryType bc0, bc1;
+    PetscCall(SVPHDomainGetBoundary(svph->domain, d, 0, &bc0));
+    PetscCall(SVPHDomainGetBoundary(svph->domain, d, 1, &bc1));
     for (PetscInt j = 0; j < n0; j++) {
       const PetscReal xd = j < nl ? p->x[j * dim + d] : p->gx[(j - nl) * dim + d];
-      if (svph->bc[d][0] == SVPH_BC_WALL && xd - lo < R && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
-      if (svph->bc[d][1] == SVPH_BC_WALL && hi - xd < R && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
-      if (svph->bc[d][0] == SVPH_BC_PERIODIC) {
+      if (bc0 == SVPH_BC_WALL && xd - lo < R && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
+      if (bc1 == SVPH_BC_WALL && hi - xd < R && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
+      if (bc0 == SVPH_BC_PERIODIC) {
         if (hi - xd < R) PetscCall(GhostAppend(p, j, d, 1, -L, PETSC_TRUE));
         if (xd - lo < R) PetscCall(GhostAppend(p, j, d, 1, L, PETSC_TRUE));
       }

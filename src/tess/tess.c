@@ -190,47 +190,6 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
 }
 
 /*@C
-   SVPHSetClipPolygon - sets the convex polygon the 2D Voronoi cells are clipped to (the talk's
-   "constrained Voronoi diagram"); called by a problem's setup. Without it the tessellation box is used.
-
-   Input Parameters:
-+  svph - the solver
-.  n - number of vertices (at least 3)
--  xy - the vertices, 2 n numbers, clockwise or counter-clockwise (stored counter-clockwise)
-
-   Notes:
-   The polygon must be strictly convex: every vertex turns the same way, no repeated vertex.
-
-   Level: developer
-@*/
-PetscErrorCode SVPHSetClipPolygon(SVPH svph, PetscInt n, const PetscReal xy[])
-{
-  PetscReal area2 = 0.0;
-
-  PetscFunctionBeginUser;
-  PetscCheck(n >= 3, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "A clip polygon needs at least 3 vertices, got %" PetscInt_FMT, n);
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt l = (k + 1) % n;
-    area2 += xy[2 * k] * xy[2 * l + 1] - xy[2 * l] * xy[2 * k + 1];
-  }
-  PetscCheck(area2 != 0.0 && PetscIsNormalReal(area2), PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "The clip polygon has zero (or non-finite) area");
-  PetscCall(PetscFree(svph->clip));
-  PetscCall(PetscMalloc1(2 * n, &svph->clip));
-  svph->nclip = n;
-  for (PetscInt k = 0; k < n; k++) { /* counter-clockwise */
-    const PetscInt s = area2 > 0.0 ? k : n - 1 - k;
-    svph->clip[2 * k]     = xy[2 * s];
-    svph->clip[2 * k + 1] = xy[2 * s + 1];
-  }
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscReal *a = &svph->clip[2 * k], *b = &svph->clip[2 * ((k + 1) % n)], *c = &svph->clip[2 * ((k + 2) % n)];
-    const PetscReal  cr = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
-    PetscCheck(cr > 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "The clip polygon is not strictly convex at vertex %" PetscInt_FMT " (%g, %g)", (k + 1) % n, (double)b[0], (double)b[1]);
-  }
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/*@C
    SVPHGetFaceTags - for each face of SVPHGetFaces(): the side of the clip polygon an open (clipped)
    face lies on, -1 for faces between two generators and in 1D
 

@@ -12,7 +12,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
   SVPHTess      *t  = &svph->tess;
   const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
   PetscInt      *perm, *fL, *fR, nf = 0, c = 0;
-  PetscReal     *key, *vx;
+  PetscReal     *key, *vx, tol;
+  const PetscReal *blo, *bhi;
 
   PetscFunctionBeginUser;
   PetscCheck(nl >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Nothing to tessellate: no local particles");
@@ -24,7 +25,13 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
     perm[i] = i;
     key[i]  = p->x[i];
   }
-  for (PetscInt i = 0; i < nl; i++) PetscCheck(p->x[i] >= svph->box_lo[0] && p->x[i] <= svph->box_hi[0], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at x = %.17g lies outside the tessellation box [%g, %g]", p->id[i], (double)p->x[i], (double)svph->box_lo[0], (double)svph->box_hi[0]);
+  PetscCall(SVPHDomainGetTessellationBox(svph->domain, &blo, &bhi));
+  PetscCall(SVPHDomainGetTolerance(svph->domain, &tol)); /* 0 in 1D: the cells end exactly at the box */
+  for (PetscInt i = 0; i < nl; i++) {
+    PetscBool inside;
+    PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_TESSELLATION, &p->x[i], tol, &inside, NULL, NULL));
+    PetscCheck(inside, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at x = %.17g lies outside the tessellation box [%g, %g]", p->id[i], (double)p->x[i], (double)blo[0], (double)bhi[0]);
+  }
   PetscCall(PetscSortRealWithPermutation(n, key, perm));
   for (PetscInt k = 0; k + 1 < n; k++) {
     const PetscInt i = perm[k], j = perm[k + 1];
@@ -42,8 +49,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
       PetscReal xl, xr;
       /* left face */
       if (k == 0) {
-        xl = k + 1 < n ? p->x[i] - 0.5 * (p->x[perm[k + 1]] - p->x[i]) : svph->box_lo[0];
-        xl = PetscMax(xl, svph->box_lo[0]);
+        xl = k + 1 < n ? p->x[i] - 0.5 * (p->x[perm[k + 1]] - p->x[i]) : blo[0];
+        xl = PetscMax(xl, blo[0]);
         t->fa[nf] = i;
         t->fb[nf] = -1;
         t->fA[nf] = -1.0;
@@ -67,8 +74,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
       }
       /* right face */
       if (k == n - 1) {
-        xr        = k > 0 ? p->x[i] + 0.5 * (p->x[i] - p->x[perm[k - 1]]) : svph->box_hi[0];
-        xr        = PetscMin(xr, svph->box_hi[0]);
+        xr        = k > 0 ? p->x[i] + 0.5 * (p->x[i] - p->x[perm[k - 1]]) : bhi[0];
+        xr        = PetscMin(xr, bhi[0]);
         t->fa[nf] = i;
         t->fb[nf] = -1;
         t->fA[nf] = 1.0;

@@ -147,7 +147,7 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
    clip polygon (this replaces Spheral's convex-hull test: outside the domain a void has no use) and
    no closer than half that spacing to a generator of c's faces or to a void kept before. The kept
    points follow the n generators in t->xgen. */
-static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, const PetscReal clip[])
+static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, const SVPHDomainSide side[], PetscReal tol)
 {
   SVPHParticles  p  = svph->p;
   SVPHTess      *t  = &svph->tess;
@@ -182,11 +182,8 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
       l = PetscSqrtReal(SVPHDot(2, xv, xv)) / svph->nperh;
       xv[0] = xc[0] + xv[0] / svph->nperh;
       xv[1] = xc[1] + xv[1] / svph->nperh;
-      for (PetscInt sd = 0; sd < nclip && ok; sd++) {
-        const PetscReal *a = &clip[2 * sd], *b = &clip[2 * ((sd + 1) % nclip)];
-        const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1];
-        if (!((ex * (xv[1] - a[1]) - ey * (xv[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey) > t->clip_tol)) ok = PETSC_FALSE;
-      }
+      for (PetscInt sd = 0; sd < nclip && ok; sd++)
+        if (!(SVPHDomainSideDistance(&side[sd], xv) > tol)) ok = PETSC_FALSE; /* strictly inside, by more than tol */
       for (PetscInt qq = vc->cstart[k]; qq < vc->cstart[k + 1] && ok; qq++) {
         const PetscInt ee = vc->cedge[qq], oo = vc->ea[ee] == c ? vc->eb[ee] : vc->ea[ee];
         if (oo >= 0 && PetscSqr(xv[0] - p->x[2 * oo]) + PetscSqr(xv[1] - p->x[2 * oo + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
@@ -224,7 +221,7 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
    volumes, centroids and the DMPlex dual
 
    Notes:
-   The clip polygon is the problem's (SVPHSetClipPolygon()) or the tessellation box. Every local
+   The clip polygon is the domain's (SVPHDomainGetClipPolygon(): the problem's polygon or the tessellation box). Every local
    particle must lie inside it; the error names the particle otherwise.
    With -svph_voids a second pass adds void generators about one spacing beyond every
    open or gapped face (method.md 3.2, VoidGenerators()); their cells are dropped and the faces of
@@ -239,43 +236,30 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   SVPHParticles      p  = svph->p;
   SVPHTess          *t  = &svph->tess;
   const PetscInt     nl = p->nlocal, n = p->nlocal + p->nghost;
-  PetscReal          box[8];
-  const PetscReal   *clip;
-  PetscInt           nclip;
-  PetscReal          lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL};
-  SVPHVoronoi2DCells vc;
+  const SVPHDomainSide *side;
+  PetscInt              nclip;
+  PetscReal             tol;
+  SVPHVoronoi2DCells    vc;
 
   PetscFunctionBeginUser;
   PetscCheck(nl >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Nothing to tessellate: no local particles");
-  if (svph->nclip) {
-    nclip = svph->nclip;
-    clip  = svph->clip;
-  } else {
-    box[0] = svph->box_lo[0], box[1] = svph->box_lo[1], box[2] = svph->box_hi[0], box[3] = svph->box_lo[1];
-    box[4] = svph->box_hi[0], box[5] = svph->box_hi[1], box[6] = svph->box_lo[0], box[7] = svph->box_hi[1];
-    nclip = 4;
-    clip  = box;
-  }
-  for (PetscInt k = 0; k < nclip; k++)
-    for (PetscInt d = 0; d < 2; d++) {
-      lo[d] = PetscMin(lo[d], clip[2 * k + d]);
-      hi[d] = PetscMax(hi[d], clip[2 * k + d]);
-    }
-  t->clip_tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(PetscSqr(hi[0] - lo[0]) + PetscSqr(hi[1] - lo[1]));
+  PetscCall(SVPHDomainGetClipSides(svph->domain, &nclip, NULL, &side));
+  PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
   for (PetscInt i = 0; i < nl; i++) { /* locals inside the clip polygon */
-    for (PetscInt s = 0; s < nclip; s++) {
-      const PetscReal *a = &clip[2 * s], *b = &clip[2 * ((s + 1) % nclip)], *x = &p->x[2 * i];
-      const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], dist = (ex * (x[1] - a[1]) - ey * (x[0] - a[0])) / PetscSqrtReal(ex * ex + ey * ey);
-      PetscCheck(dist >= -t->clip_tol, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->id[i], (double)x[0], (double)x[1], (double)-dist, s, (double)a[0], (double)a[1], (double)b[0], (double)b[1]);
-    }
+    const PetscReal *x = &p->x[2 * i];
+    PetscBool        inside;
+    PetscInt         s;
+    PetscReal        dist;
+    PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_TESSELLATION, x, tol, &inside, &s, &dist));
+    PetscCheck(inside, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->id[i], (double)x[0], (double)x[1], (double)dist, s, (double)side[s].a[0], (double)side[s].a[1], (double)side[(s + 1) % nclip].a[0], (double)side[(s + 1) % nclip].a[1]);
   }
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
-  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, nclip, clip, t->clip_tol, &vc));
+  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, svph->domain, tol, &vc));
   t->nvoid = 0;
   if (svph->voids) {
-    PetscCall(VoidGenerators(svph, &vc, nclip, clip));
-    if (t->nvoid) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, nclip, clip, t->clip_tol, &vc)); /* insert the voids only */
+    PetscCall(VoidGenerators(svph, &vc, nclip, side, tol));
+    if (t->nvoid) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, svph->domain, tol, &vc)); /* insert the voids only */
   }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");

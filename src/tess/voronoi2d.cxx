@@ -88,7 +88,6 @@ struct Vor2D {
   std::vector<PetscInt>                  parent;  /* union-find over faces */
   std::vector<PetscInt>                  vid;     /* per merged face: vertex id, or -1 */
   std::vector<PV>                        poly, tmp;
-  std::vector<double>                    side;    /* per clip side: unscaled normal (-ey, ex), 1/length, a (the fast test) */
   std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
   /* output */
   std::vector<PetscInt>  cstart, cslot, cedge, ev, ea, eb;
@@ -103,66 +102,57 @@ struct Vor2D {
   }
 };
 
-inline double SideDistance(const PetscReal *c, PetscInt nclip, PetscInt s, const Pt &p)
+inline double SideDistance(const SVPHDomainSide *side, PetscInt s, const Pt &p)
 {
-  const PetscReal *a = &c[2 * s], *b = &c[2 * ((s + 1) % nclip)];
-  const double     ex = b[0] - a[0], ey = b[1] - a[1];
-  return (ex * (p.y - a[1]) - ey * (p.x - a[0])) / std::sqrt(ex * ex + ey * ey);
+  const PetscReal q[2] = {p.x, p.y};
+  return SVPHDomainSideDistance(&side[s], q);
 }
 
 /* intersection of the segment pq with the line of side s, from the lexicographically ordered ends */
-Pt ClipPoint(const PetscReal *c, PetscInt nclip, PetscInt s, Pt p, Pt q)
+Pt ClipPoint(const SVPHDomainSide *side, PetscInt s, Pt p, Pt q)
 {
   if (LexLess(q, p)) std::swap(p, q);
-  const double dp = SideDistance(c, nclip, s, p), dq = SideDistance(c, nclip, s, q);
+  const double dp = SideDistance(side, s, p), dq = SideDistance(side, s, q);
   const double t  = dp / (dp - dq);
   return Pt{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
 }
 
-/* Per side of the clip polygon: what the fast outside test needs, computed once per tessellation */
-void ClipSides(Vor2D &V, const PetscReal *c, PetscInt nclip)
+/* (e x (p - a)) / |e| with a multiply by the domain's 1/|e| instead of the division: the fast test */
+inline double FastDistance(const SVPHDomainSide &d, double x, double y)
 {
-  V.side.resize(5 * nclip);
-  for (PetscInt s = 0; s < nclip; s++) {
-    const PetscReal *a = &c[2 * s], *b = &c[2 * ((s + 1) % nclip)];
-    const double     ex = b[0] - a[0], ey = b[1] - a[1];
-    double          *d  = &V.side[5 * s];
-    d[0] = -ey, d[1] = ex, d[2] = 1.0 / std::sqrt(ex * ex + ey * ey), d[3] = a[0], d[4] = a[1];
-  }
+  return (d.e[0] * (y - d.a[1]) - d.e[1] * (x - d.a[0])) * d.ilen;
 }
 
 /* Is vertex p beyond side s (SideDistance < -tol)? A multiply instead of SideDistance's division
    and square root; only inside a band of half a tol around the threshold (where the two
    roundings could disagree) is the exact SideDistance consulted, so the answer is the exact one. */
-inline bool Beyond(const Vor2D &V, const PetscReal *clip, PetscInt nclip, PetscInt s, const Pt &p, double tol, double band)
+inline bool Beyond(const SVPHDomainSide *side, PetscInt s, const Pt &p, double tol, double band)
 {
-  const double *d  = &V.side[5 * s];
-  const double  dd = (d[1] * (p.y - d[4]) + d[0] * (p.x - d[3])) * d[2];
+  const double dd = FastDistance(side[s], p.x, p.y);
   if (dd < -tol - band) return true;
   if (dd > -tol + band) return false;
-  return SideDistance(clip, nclip, s, p) < -tol;
+  return SideDistance(side, s, p) < -tol;
 }
 
 /* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
-void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, double tol, const PetscReal *xi)
+void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide *side, PetscInt nclip, double tol, const PetscReal *xi)
 {
   const double band = 0.5 * tol; /* tol = 64 eps diam: far wider than the two roundings can differ near a side */
   double       R    = 0.0;     /* the cell lies in the disk of radius R about its generator */
   for (const PV &v : V.poly) R = std::max(R, std::hypot(v.p.x - xi[0], v.p.y - xi[1]));
   R *= 1.0 + 1e-12;
   for (PetscInt s = 0; s < nclip; s++) {
-    const size_t  n   = V.poly.size();
-    bool          any = false;
-    const double *d   = &V.side[5 * s];
+    const size_t n   = V.poly.size();
+    bool         any = false;
     /* no vertex can be beyond side s if the disk is inside it by more than the band (the cells
        clipped by earlier sides only shrink, so the disk stays a bound) */
-    if ((d[1] * (xi[1] - d[4]) + d[0] * (xi[0] - d[3])) * d[2] - R > -tol + 2.0 * band) continue;
-    for (size_t k = 0; k < n && !any; k++) any = Beyond(V, clip, nclip, s, V.poly[k].p, tol, band);
+    if (FastDistance(side[s], xi[0], xi[1]) - R > -tol + 2.0 * band) continue;
+    for (size_t k = 0; k < n && !any; k++) any = Beyond(side, s, V.poly[k].p, tol, band);
     if (!any) continue;
     V.tmp.clear();
     for (size_t k = 0; k < n; k++) {
       const PV    &A = V.poly[k], &B = V.poly[(k + 1) % n];
-      const double dA = SideDistance(clip, nclip, s, A.p), dB = SideDistance(clip, nclip, s, B.p);
+      const double dA = SideDistance(side, s, A.p), dB = SideDistance(side, s, B.p);
       const bool   Aout = dA < -tol, Bout = dB < -tol, Aon = !Aout && dA <= tol, Bon = !Bout && dB <= tol;
       if (!Aout) {
         PV out = A;
@@ -170,7 +160,7 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, doubl
           if (Aon) out.label = -1 - s;
           else {
             V.tmp.push_back(out);
-            out = PV{ClipPoint(clip, nclip, s, A.p, B.p), 1, 0, 0, s, -1 - s};
+            out = PV{ClipPoint(side, s, A.p, B.p), 1, 0, 0, s, -1 - s};
             if (A.label >= 0) {
               out.a = PetscMin(i, A.label);
               out.b = PetscMax(i, A.label);
@@ -184,7 +174,7 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, PetscInt nclip, doubl
         }
         V.tmp.push_back(out);
       } else if (!Bout && !Bon) {
-        PV in{ClipPoint(clip, nclip, s, A.p, B.p), 1, 0, 0, s, A.label};
+        PV in{ClipPoint(side, s, A.p, B.p), 1, 0, 0, s, A.label};
         if (A.label >= 0) {
           in.a = PetscMin(i, A.label);
           in.b = PetscMax(i, A.label);
@@ -235,9 +225,15 @@ void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, cons
   V.dt.insert(V.pts.begin(), V.pts.end());
 }
 
-PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, PetscInt nkeep, SVPHVoronoi2DCells *out)
+PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain dom, PetscReal tol, PetscInt nkeep, SVPHVoronoi2DCells *out)
 {
+  const PetscReal      *clip;
+  const SVPHDomainSide *side;
+  PetscInt              nclip;
+
   PetscFunctionBeginUser;
+  PetscCall(SVPHDomainGetClipSides(dom, &nclip, &clip, &side));
+  PetscCheck(nclip >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "The 2D tessellation needs a 2D domain (its clip polygon)");
   /* 1. triangulate generators + frame (or insert the generators after the first nkeep into the last triangulation) */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
   if (nkeep > 0) {
@@ -247,7 +243,6 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     V.dt.insert(V.pts.begin() + n0, V.pts.end());
   } else Triangulate(V, n, x, nclip, clip);
   V.ntri = n;
-  ClipSides(V, clip, nclip);
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 4) { /* duplicates: name the first pair */
     std::vector<char> seen(n, 0);
@@ -359,7 +354,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     } while (++fc != done);
     while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
-    ClipCell(V, i, clip, nclip, tol, &x[2 * i]);
+    ClipCell(V, i, clip, side, nclip, tol, &x[2 * i]);
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g): its Voronoi cell is empty after clipping to the domain (outside it?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
     /* start at the lexicographically smallest vertex */
     size_t s0 = 0;
@@ -435,19 +430,20 @@ PetscErrorCode SVPHVoronoi2DDestroy(void **ctx)
 .  n, nl - generators and how many of them (the first) are local
 .  x - positions, 2 n
 .  gid - global ids (for error messages)
-.  nclip, clip - the convex clip polygon, counter-clockwise
--  tol - distance within which a vertex counts as on a clip side
+.  dom - the domain: its clip polygon (SVPHDomainGetClipPolygon(), counter-clockwise) and that
+         polygon's sides as half-spaces, computed once by the domain
+-  tol - distance within which a vertex counts as on a clip side (usually SVPHDomainGetTolerance())
 
    Output Parameter:
 .  cells - cycles, edges and vertices (see SVPHVoronoi2DCells), valid until the next call
 
    Level: developer
 @*/
-PetscErrorCode SVPHVoronoi2DCompute(void *ctx, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *cells)
+PetscErrorCode SVPHVoronoi2DCompute(void *ctx, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain dom, PetscReal tol, SVPHVoronoi2DCells *cells)
 {
   PetscFunctionBeginUser;
   try {
-    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, 0, cells));
+    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, dom, tol, 0, cells));
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "2D Voronoi tessellation (CGAL) failed: %s", e.what());
   }
@@ -464,11 +460,11 @@ PetscErrorCode SVPHVoronoi2DCompute(void *ctx, PetscInt n, PetscInt nl, const Pe
 
 .seealso: `SVPHVoronoi2DCompute()`
 @*/
-PetscErrorCode SVPHVoronoi2DComputeAppend(void *ctx, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *cells)
+PetscErrorCode SVPHVoronoi2DComputeAppend(void *ctx, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], SVPHDomain dom, PetscReal tol, SVPHVoronoi2DCells *cells)
 {
   PetscFunctionBeginUser;
   try {
-    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, nclip, clip, tol, nkeep, cells));
+    PetscCall(Compute(*static_cast<Vor2D *>(ctx), n, nl, x, gid, dom, tol, nkeep, cells));
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "2D Voronoi tessellation (CGAL) failed: %s", e.what());
   }

@@ -183,7 +183,6 @@ typedef struct {
   PetscInt  *cvert, cvert_alloc;   /* vertex cycle of each local cell, counter-clockwise */
   PetscInt   nedge;                /* plex edges (every edge of a local cell, periodic duplicates too) */
   void      *vor;                  /* the CGAL tessellator (src/tess/voronoi2d.cxx), kept across steps */
-  PetscReal  clip_tol;             /* distance below which a vertex counts as on a clip side */
   PetscInt   nmerged;              /* Voronoi edges collapsed by the degeneracy rule in the last build */
   /* 2D void generators (method.md 3.2): the generator set of the second pass, n + nvoid points */
   PetscInt   nvoid, gen_alloc;
@@ -191,8 +190,28 @@ typedef struct {
   PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
 } SVPHTess;
 
+/* ------------------------------------------------------------------ the domain (src/interface/domain.c)
+   Each side of the 2D clip polygon (the problem's polygon, else the tessellation box) as a half-space,
+   computed once when the domain changes: inside is n . x <= c (n the unit outward normal). The
+   distances themselves are computed from the side's start a and edge e = b - a, as
+   (e x (x - a)) / |e| (positive inside): robust far from the origin, and the one formula the
+   tessellator's clipping, the domain checks and the void generators all use. */
+typedef struct {
+  PetscReal n[2], c;  /* unit outward normal and offset */
+  PetscReal a[2], e[2]; /* start vertex and edge vector (counter-clockwise) */
+  PetscReal len, ilen;  /* |e| and 1/|e| */
+} SVPHDomainSide;
+
+/* signed distance of x inside side s (negative beyond it) */
+static inline PetscReal SVPHDomainSideDistance(const SVPHDomainSide *s, const PetscReal x[])
+{
+  return (s->e[0] * (x[1] - s->a[1]) - s->e[1] * (x[0] - s->a[0])) / s->len;
+}
+PETSC_EXTERN PetscErrorCode SVPHDomainGetClipSides(SVPHDomain, PetscInt *, const PetscReal **, const SVPHDomainSide **);
+
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
-   Input: n generators x[2n], the first nl local; a convex clip polygon (nclip vertices, CCW).
+   Input: n generators x[2n], the first nl local; the domain, whose clip polygon (nclip vertices, CCW)
+   and its sides as half-spaces (SVPHDomainGetClipSides()) the cells are clipped to.
    Output (owned by the tessellator, valid until the next compute): for each local cell c, with
    k = cslot[c], its edges counter-clockwise, cedge[cstart[k] .. cstart[k+1]); edge e runs
    ev[2e] -> ev[2e+1], which is counter-clockwise for cell ea[e] (a local generator); eb[e] is the
@@ -206,8 +225,8 @@ typedef struct {
 } SVPHVoronoi2DCells;
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
-PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
-PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nclip, const PetscReal clip[], PetscReal tol, SVPHVoronoi2DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
@@ -262,8 +281,6 @@ struct _n_SVPHMethod {
 };
 
 /* ------------------------------------------------------------------ problems */
-typedef enum { SVPH_BC_WALL, SVPH_BC_PERIODIC, SVPH_BC_OPEN } SVPHBoundaryType;
-PETSC_EXTERN const char *const SVPHBoundaryTypes[];
 typedef struct {
   PetscErrorCode (*setfromoptions)(SVPHProblem, SVPH, PetscOptionItems *);
   PetscErrorCode (*view)(SVPHProblem, PetscViewer);
@@ -312,11 +329,7 @@ struct _p_SVPH {
   PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
 
-  /* domain: box [lo, hi] with a boundary kind per side; the tessellation box */
-  PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM];
-  SVPHBoundaryType bc[SVPH_MAX_DIM][2];
-  PetscInt         nclip; /* 2D: convex clip polygon, CCW (default: the tessellation box), set by the problem */
-  PetscReal       *clip;  /* [2 nclip] */
+  SVPHDomain domain; /* box, boundary kinds, tessellation box, 2D polygon: set by the problem's setup op (src/interface/domain.c) */
 
   /* PETSc objects */
   DM  swarm, celldm;
@@ -401,7 +414,6 @@ PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, Pet
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveScratch(SVPHTess *, PetscInt, PetscInt);
-PETSC_EXTERN PetscErrorCode SVPHSetClipPolygon(SVPH, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHTessDestroy(SVPHTess *);
 
 PETSC_EXTERN PetscErrorCode SVPHInteractionsReserve(SVPHInteractions *, PetscInt, PetscInt);

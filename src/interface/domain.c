@@ -1,0 +1,732 @@
+/* domain.c - the domain of a scene (architecture.md 4, "The domain"): the box [lo, hi] per axis with a
+   boundary kind per side, the tessellation box, and in 2D an optional convex polygon. The 2D clip
+   region (the polygon, else the tessellation box) is kept as half-spaces, computed once when the
+   domain changes; SVPHDomainLocate() is the one point-inside test (the domain-error check, the
+   tessellators' outside-particle errors, Python). Problems set the domain in their setup op through
+   this API only. */
+#include <svph/private/svphimpl.h>
+
+const char *const SVPHBoundaryTypes[] = {"wall", "periodic", "open", "SVPHBoundaryType", "SVPH_BC_", NULL};
+const char *const SVPHDomainRegions[] = {"domain", "tessellation", "SVPHDomainRegion", "SVPH_REGION_", NULL};
+
+struct _n_SVPHDomain {
+  PetscInt         dim;
+  PetscReal        lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM];         /* the box */
+  SVPHBoundaryType bc[SVPH_MAX_DIM][2];                        /* kind of the lo (0) and hi (1) side of each axis */
+  PetscReal        box_lo[SVPH_MAX_DIM], box_hi[SVPH_MAX_DIM]; /* the tessellation box */
+  PetscInt         npoly;                                      /* 2D: the problem's convex polygon, CCW (0: none) */
+  PetscReal       *poly;                                       /* [2 npoly] */
+  /* 2D: the clip region of the tessellation, the polygon or else the tessellation box (CCW from box_lo) */
+  PetscInt        nclip, clip_alloc;
+  PetscReal      *clip; /* [2 nclip] vertices */
+  SVPHDomainSide *side; /* [nclip] half-spaces */
+  PetscReal       tol;  /* 64 eps times the diameter of the clip region; 0 in 1D */
+};
+
+/* The clip region and its half-spaces, from the polygon or the tessellation box */
+static PetscErrorCode DomainSetClip(SVPHDomain dom)
+{
+  PetscReal box[8], lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL};
+  const PetscReal *xy;
+  PetscInt         n;
+
+  PetscFunctionBeginUser;
+  dom->nclip = 0;
+  dom->tol   = 0.0;
+  if (dom->dim != 2) PetscFunctionReturn(PETSC_SUCCESS);
+  if (dom->npoly) {
+    n  = dom->npoly;
+    xy = dom->poly;
+  } else {
+    box[0] = dom->box_lo[0], box[1] = dom->box_lo[1], box[2] = dom->box_hi[0], box[3] = dom->box_lo[1];
+    box[4] = dom->box_hi[0], box[5] = dom->box_hi[1], box[6] = dom->box_lo[0], box[7] = dom->box_hi[1];
+    n  = 4;
+    xy = box;
+  }
+  if (n > dom->clip_alloc) {
+    PetscCall(PetscFree2(dom->clip, dom->side));
+    PetscCall(PetscMalloc2(2 * n, &dom->clip, n, &dom->side));
+    dom->clip_alloc = n;
+  }
+  dom->nclip = n;
+  PetscCall(PetscArraycpy(dom->clip, xy, 2 * n));
+  for (PetscInt s = 0; s < n; s++) {
+    const PetscReal *a = &dom->clip[2 * s], *b = &dom->clip[2 * ((s + 1) % n)];
+    SVPHDomainSide  *sd = &dom->side[s];
+    sd->a[0] = a[0];
+    sd->a[1] = a[1];
+    sd->e[0] = b[0] - a[0];
+    sd->e[1] = b[1] - a[1];
+    sd->len  = PetscSqrtReal(sd->e[0] * sd->e[0] + sd->e[1] * sd->e[1]);
+    sd->ilen = 1.0 / sd->len;
+    sd->n[0] = sd->e[1] / sd->len; /* outward: the interior is to the left of a CCW edge */
+    sd->n[1] = -sd->e[0] / sd->len;
+    sd->c    = sd->n[0] * a[0] + sd->n[1] * a[1];
+  }
+  for (PetscInt k = 0; k < n; k++)
+    for (PetscInt d = 0; d < 2; d++) {
+      lo[d] = PetscMin(lo[d], dom->clip[2 * k + d]);
+      hi[d] = PetscMax(hi[d], dom->clip[2 * k + d]);
+    }
+  dom->tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(PetscSqr(hi[0] - lo[0]) + PetscSqr(hi[1] - lo[1]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainCreate - creates a domain: the box [0, 1] on every axis with walls on every side, the
+   tessellation box equal to the box, no polygon
+
+   Not Collective
+
+   Input Parameter:
+.  dim - the dimension (1, 2 or 3)
+
+   Output Parameter:
+.  dom - the domain
+
+   Notes:
+   The solver owns one (SVPHGetDomain()), which the problem's setup op sets; a domain of one's own
+   serves scripts and tests (the Python voronoi2d() uses one for its clip polygon).
+
+   Level: intermediate
+
+.seealso: `SVPHDomainDestroy()`, `SVPHGetDomain()`, `SVPHDomainSetBox()`, `SVPHDomainSetPolygon()`
+@*/
+PetscErrorCode SVPHDomainCreate(PetscInt dim, SVPHDomain *dom)
+{
+  SVPHDomain d;
+
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 2);
+  PetscCall(PetscNew(&d));
+  for (PetscInt k = 0; k < SVPH_MAX_DIM; k++) {
+    d->lo[k]     = 0.0;
+    d->hi[k]     = 1.0;
+    d->box_lo[k] = 0.0;
+    d->box_hi[k] = 1.0;
+    d->bc[k][0] = d->bc[k][1] = SVPH_BC_WALL;
+  }
+  *dom = d;
+  PetscCall(SVPHDomainSetDimension(d, dim));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainDestroy - destroys a domain
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain (set to NULL)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainCreate()`
+@*/
+PetscErrorCode SVPHDomainDestroy(SVPHDomain *dom)
+{
+  PetscFunctionBeginUser;
+  if (!dom || !*dom) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscFree((*dom)->poly));
+  PetscCall(PetscFree2((*dom)->clip, (*dom)->side));
+  PetscCall(PetscFree(*dom));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetDimension - sets the dimension of the domain (the solver does, from the problem's)
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+-  dim - 1, 2 or 3
+
+   Notes:
+   The box, boundary kinds and tessellation box of every axis are kept; a polygon is dropped when the
+   dimension changes.
+
+   Level: developer
+
+.seealso: `SVPHDomainGetDimension()`
+@*/
+PetscErrorCode SVPHDomainSetDimension(SVPHDomain dom, PetscInt dim)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(dim >= 1 && dim <= SVPH_MAX_DIM, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain dimension %" PetscInt_FMT " must be 1, 2 or 3", dim);
+  if (dim != dom->dim) {
+    PetscCall(PetscFree(dom->poly));
+    dom->npoly = 0;
+  }
+  dom->dim = dim;
+  PetscCall(DomainSetClip(dom));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetDimension - the dimension of the domain
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameter:
+.  dim - the dimension
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetDimension()`
+@*/
+PetscErrorCode SVPHDomainGetDimension(SVPHDomain dom, PetscInt *dim)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  *dim = dom->dim;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetBox - sets the box [lo, hi] of the domain: the planes of the walls and the periods
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  lo - the lower corner, dim numbers
+-  hi - the upper corner, dim numbers
+
+   Notes:
+   The tessellation box is set separately (SVPHDomainSetTessellationBox()): it may reach beyond an
+   open or periodic side.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetBox()`, `SVPHDomainSetBoundary()`, `SVPHDomainSetTessellationBox()`
+@*/
+PetscErrorCode SVPHDomainSetBox(SVPHDomain dom, const PetscReal lo[], const PetscReal hi[])
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    dom->lo[d] = lo[d];
+    dom->hi[d] = hi[d];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetBox - the box [lo, hi] of the domain
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  lo - the lower corner (dim numbers, owned by the domain; NULL if not wanted)
+-  hi - the upper corner
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetBox()`
+@*/
+PetscErrorCode SVPHDomainGetBox(SVPHDomain dom, const PetscReal **lo, const PetscReal **hi)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (lo) *lo = dom->lo;
+  if (hi) *hi = dom->hi;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetBoundary - sets the kind of one side of the box
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  axis - the axis, 0 .. dim - 1
+.  side - 0 for the lo side, 1 for the hi side
+-  kind - `SVPH_BC_WALL`, `SVPH_BC_PERIODIC` or `SVPH_BC_OPEN`
+
+   Notes:
+   A periodic axis has both sides periodic (checked by SVPHDomainSetUp()).
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetBoundary()`, `SVPHBoundaryType`
+@*/
+PetscErrorCode SVPHDomainSetBoundary(SVPHDomain dom, PetscInt axis, PetscInt side, SVPHBoundaryType kind)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(axis >= 0 && axis < dom->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT " not in [0, %" PetscInt_FMT ")", axis, dom->dim);
+  PetscCheck(side == 0 || side == 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain side %" PetscInt_FMT " must be 0 (lo) or 1 (hi)", side);
+  PetscCheck(kind >= SVPH_BC_WALL && kind <= SVPH_BC_OPEN, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Unknown boundary kind %d", (int)kind);
+  dom->bc[axis][side] = kind;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetBoundary - the kind of one side of the box
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  axis - the axis, 0 .. dim - 1
+-  side - 0 for the lo side, 1 for the hi side
+
+   Output Parameter:
+.  kind - the boundary kind
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetBoundary()`
+@*/
+PetscErrorCode SVPHDomainGetBoundary(SVPHDomain dom, PetscInt axis, PetscInt side, SVPHBoundaryType *kind)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(axis >= 0 && axis < dom->dim && (side == 0 || side == 1), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT " side %" PetscInt_FMT " out of range", axis, side);
+  *kind = dom->bc[axis][side];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainHasBoundary - whether any side of the box has the given kind
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+-  kind - the boundary kind
+
+   Output Parameter:
+.  has - `PETSC_TRUE` if some side has it
+
+   Level: developer
+
+.seealso: `SVPHDomainGetBoundary()`
+@*/
+PetscErrorCode SVPHDomainHasBoundary(SVPHDomain dom, SVPHBoundaryType kind, PetscBool *has)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  *has = PETSC_FALSE;
+  for (PetscInt d = 0; d < dom->dim; d++) *has = (PetscBool)(*has || dom->bc[d][0] == kind || dom->bc[d][1] == kind);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetTessellationBox - sets the box the tessellation covers (the clip region in 2D when
+   there is no polygon; the ends of the outermost 1D cells)
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  lo - the lower corner, dim numbers
+-  hi - the upper corner, dim numbers
+
+   Notes:
+   Beyond a periodic side it reaches one period, so that the cells there are not clipped; beyond an
+   open 1D end it bounds the end cell.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetTessellationBox()`, `SVPHDomainSetBox()`
+@*/
+PetscErrorCode SVPHDomainSetTessellationBox(SVPHDomain dom, const PetscReal lo[], const PetscReal hi[])
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    dom->box_lo[d] = lo[d];
+    dom->box_hi[d] = hi[d];
+  }
+  PetscCall(DomainSetClip(dom));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetTessellationBox - the box the tessellation covers
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  lo - the lower corner (dim numbers, owned by the domain; NULL if not wanted)
+-  hi - the upper corner
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetTessellationBox()`
+@*/
+PetscErrorCode SVPHDomainGetTessellationBox(SVPHDomain dom, const PetscReal **lo, const PetscReal **hi)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (lo) *lo = dom->box_lo;
+  if (hi) *hi = dom->box_hi;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetPolygon - sets the convex polygon of a 2D domain: the 2D Voronoi cells are clipped to
+   it (the talk's "constrained Voronoi diagram") and particles must stay inside it
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain (2D)
+.  n - number of vertices (at least 3)
+-  xy - the vertices, 2 n numbers, clockwise or counter-clockwise (stored counter-clockwise)
+
+   Notes:
+   The polygon must be strictly convex: every vertex turns the same way, no repeated vertex. Without
+   a polygon the tessellation box is the clip region. Side s runs from vertex s to vertex s + 1; open
+   faces on it carry the tag s (SVPHGetFaceTags()).
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetPolygon()`, `SVPHDomainGetClipPolygon()`, `SVPHDomainGetHalfSpace()`, `SVPHDomainLocate()`
+@*/
+PetscErrorCode SVPHDomainSetPolygon(SVPHDomain dom, PetscInt n, const PetscReal xy[])
+{
+  PetscReal  area2 = 0.0;
+  PetscReal *poly;
+
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(dom->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "A clip polygon needs a 2D domain, not %" PetscInt_FMT "D", dom->dim);
+  PetscCheck(n >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "A clip polygon needs at least 3 vertices, got %" PetscInt_FMT, n);
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt l = (k + 1) % n;
+    area2 += xy[2 * k] * xy[2 * l + 1] - xy[2 * l] * xy[2 * k + 1];
+  }
+  PetscCheck(area2 != 0.0 && PetscIsNormalReal(area2), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The clip polygon has zero (or non-finite) area");
+  PetscCall(PetscMalloc1(2 * n, &poly));
+  for (PetscInt k = 0; k < n; k++) { /* counter-clockwise */
+    const PetscInt s = area2 > 0.0 ? k : n - 1 - k;
+    poly[2 * k]     = xy[2 * s];
+    poly[2 * k + 1] = xy[2 * s + 1];
+  }
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscReal *a = &poly[2 * k], *b = &poly[2 * ((k + 1) % n)], *c = &poly[2 * ((k + 2) % n)];
+    const PetscReal  cr = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+    if (!(cr > 0.0)) {
+      const PetscReal bx = b[0], by = b[1];
+      PetscCall(PetscFree(poly));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The clip polygon is not strictly convex at vertex %" PetscInt_FMT " (%g, %g)", (k + 1) % n, (double)bx, (double)by);
+    }
+  }
+  PetscCall(PetscFree(dom->poly));
+  dom->poly  = poly;
+  dom->npoly = n;
+  PetscCall(DomainSetClip(dom));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetPolygon - the polygon set by SVPHDomainSetPolygon()
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  n - number of vertices (0: no polygon)
+-  xy - the vertices, counter-clockwise (owned by the domain; NULL if not wanted)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetPolygon()`, `SVPHDomainGetClipPolygon()`
+@*/
+PetscErrorCode SVPHDomainGetPolygon(SVPHDomain dom, PetscInt *n, const PetscReal **xy)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (n) *n = dom->npoly;
+  if (xy) *xy = dom->poly;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetClipPolygon - the convex polygon the 2D tessellation is clipped to: the domain's
+   polygon, else the tessellation box (counter-clockwise from its lower corner)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  n - number of vertices (0 unless 2D)
+-  xy - the vertices, counter-clockwise (owned by the domain; NULL if not wanted)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetPolygon()`, `SVPHDomainGetHalfSpace()`
+@*/
+PetscErrorCode SVPHDomainGetClipPolygon(SVPHDomain dom, PetscInt *n, const PetscReal **xy)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (n) *n = dom->nclip;
+  if (xy) *xy = dom->clip;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetClipSides - the clip polygon with its sides as half-spaces (the tessellator's view)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  n - number of sides (0 unless 2D)
+.  xy - the vertices, counter-clockwise
+-  side - the sides as `SVPHDomainSide` (owned by the domain)
+
+   Level: developer
+
+.seealso: `SVPHDomainGetClipPolygon()`, `SVPHDomainSideDistance()`
+@*/
+PetscErrorCode SVPHDomainGetClipSides(SVPHDomain dom, PetscInt *n, const PetscReal **xy, const SVPHDomainSide **side)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (n) *n = dom->nclip;
+  if (xy) *xy = dom->clip;
+  if (side) *side = dom->side;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetHalfSpace - side s of the 2D clip polygon as a half-space n . x <= c
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain (2D)
+-  s - the side, 0 .. n - 1 (from vertex s to vertex s + 1 of SVPHDomainGetClipPolygon())
+
+   Output Parameters:
++  normal - the unit outward normal (2 numbers; NULL if not wanted)
+-  offset - c (NULL if not wanted)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetClipPolygon()`, `SVPHDomainLocate()`
+@*/
+PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain dom, PetscInt s, PetscReal normal[], PetscReal *offset)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(s >= 0 && s < dom->nclip, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Side %" PetscInt_FMT " not in [0, %" PetscInt_FMT ")", s, dom->nclip);
+  if (normal) {
+    normal[0] = dom->side[s].n[0];
+    normal[1] = dom->side[s].n[1];
+  }
+  if (offset) *offset = dom->side[s].c;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetTolerance - the distance within which a point counts as on a side: 64 machine
+   epsilons times the diameter of the 2D clip polygon; 0 in 1D (the 1D cells end exactly at the
+   tessellation box)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameter:
+.  tol - the tolerance
+
+   Notes:
+   The tessellator clips with it, the domain-error check and the outside-particle errors test with it.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainLocate()`
+@*/
+PetscErrorCode SVPHDomainGetTolerance(SVPHDomain dom, PetscReal *tol)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  *tol = dom->tol;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainLocate - the point-inside test: is x inside a region of the domain, within tol?
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  region - `SVPH_REGION_DOMAIN` (the polygon, else the box at its wall sides) or
+            `SVPH_REGION_TESSELLATION` (the polygon, else the tessellation box, every side)
+.  x - the point, dim numbers
+-  tol - the distance beyond a side still counted inside (>= 0; usually SVPHDomainGetTolerance())
+
+   Output Parameters:
++  inside - `PETSC_TRUE` if x lies inside, or within tol beyond, every side
+.  side - the first side x lies beyond: a polygon side s (2D), else 2 axis + (0 lo, 1 hi) of the box;
+          -1 if inside (NULL if not wanted)
+-  dist - how far beyond that side x lies (> tol); 0 if inside (NULL if not wanted)
+
+   Notes:
+   A polygon side's distance is (e x (x - a)) / |e| for the side from a to a + e, the same formula the
+   tessellator clips with; a box side's test is x_d >= lo_d - tol and x_d <= hi_d + tol. A coordinate
+   that is NaN lies outside.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetTolerance()`, `SVPHDomainGetHalfSpace()`, `SVPHDomainRegion`
+@*/
+PetscErrorCode SVPHDomainLocate(SVPHDomain dom, SVPHDomainRegion region, const PetscReal x[], PetscReal tol, PetscBool *inside, PetscInt *side, PetscReal *dist)
+{
+  PetscInt  s = -1;
+  PetscReal beyond = 0.0;
+
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(region == SVPH_REGION_DOMAIN || region == SVPH_REGION_TESSELLATION, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Unknown domain region %d", (int)region);
+  if (dom->dim == 2 && (dom->npoly || region == SVPH_REGION_TESSELLATION)) {
+    for (PetscInt k = 0; k < dom->nclip; k++) {
+      const SVPHDomainSide *sd = &dom->side[k];
+      const PetscReal       cr = sd->e[0] * (x[1] - sd->a[1]) - sd->e[1] * (x[0] - sd->a[0]);
+      PetscReal             d;
+      if (cr >= 0.0 && tol >= 0.0) continue; /* inside this side: no division needed */
+      d = cr / sd->len;
+      if (!(d >= -tol)) {
+        s      = k;
+        beyond = -d;
+        break;
+      }
+    }
+  } else {
+    const PetscReal *lo = region == SVPH_REGION_DOMAIN ? dom->lo : dom->box_lo, *hi = region == SVPH_REGION_DOMAIN ? dom->hi : dom->box_hi;
+    for (PetscInt d = 0; d < dom->dim && s < 0; d++) {
+      if ((region == SVPH_REGION_TESSELLATION || dom->bc[d][0] == SVPH_BC_WALL) && !(x[d] >= lo[d] - tol)) {
+        s      = 2 * d;
+        beyond = lo[d] - x[d];
+      } else if ((region == SVPH_REGION_TESSELLATION || dom->bc[d][1] == SVPH_BC_WALL) && !(x[d] <= hi[d] + tol)) {
+        s      = 2 * d + 1;
+        beyond = x[d] - hi[d];
+      }
+    }
+  }
+  *inside = (PetscBool)(s < 0);
+  if (side) *side = s;
+  if (dist) *dist = beyond;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainSetUp - checks that the domain is consistent (called by SVPHSetUp() after the problem
+   set it)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Notes:
+   Every axis needs lo < hi inside the tessellation box, and a periodic axis periodic sides at both
+   ends; a polygon domain may not have periodic sides.
+
+   Level: developer
+
+.seealso: `SVPHDomainSetBox()`, `SVPHDomainSetBoundary()`
+@*/
+PetscErrorCode SVPHDomainSetUp(SVPHDomain dom)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    PetscCheck(dom->lo[d] < dom->hi[d], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT ": the box [%g, %g] is empty", d, (double)dom->lo[d], (double)dom->hi[d]);
+    PetscCheck(dom->box_lo[d] <= dom->lo[d] && dom->box_hi[d] >= dom->hi[d], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT ": the tessellation box [%g, %g] does not contain the box [%g, %g]", d, (double)dom->box_lo[d], (double)dom->box_hi[d], (double)dom->lo[d], (double)dom->hi[d]);
+    PetscCheck((dom->bc[d][0] == SVPH_BC_PERIODIC) == (dom->bc[d][1] == SVPH_BC_PERIODIC), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "Domain axis %" PetscInt_FMT ": boundaries %s / %s; a periodic axis is periodic at both sides", d, SVPHBoundaryTypes[dom->bc[d][0]], SVPHBoundaryTypes[dom->bc[d][1]]);
+    PetscCheck(!dom->npoly || dom->bc[d][0] != SVPH_BC_PERIODIC, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "Domain axis %" PetscInt_FMT ": a polygon domain cannot be periodic", d);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainView - prints the domain: per axis the box, the boundary kinds and the tessellation box;
+   the polygon's vertices in 2D
+
+   Collective on the viewer
+
+   Input Parameters:
++  dom - the domain
+-  viewer - an ASCII viewer
+
+   Level: intermediate
+
+.seealso: `SVPHView()`
+@*/
+PetscErrorCode SVPHDomainView(SVPHDomain dom, PetscViewer viewer)
+{
+  PetscBool iascii;
+
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
+  if (!iascii) PetscFunctionReturn(PETSC_SUCCESS);
+  for (PetscInt d = 0; d < dom->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "Domain axis %" PetscInt_FMT ": [%g, %g], boundaries %s / %s; tessellation box [%g, %g]\n", d, (double)dom->lo[d], (double)dom->hi[d], SVPHBoundaryTypes[dom->bc[d][0]], SVPHBoundaryTypes[dom->bc[d][1]], (double)dom->box_lo[d], (double)dom->box_hi[d]));
+  if (dom->npoly) { /* the vertices themselves for a small polygon only */
+    PetscReal lo[2] = {PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL};
+    for (PetscInt k = 0; k < dom->npoly; k++)
+      for (PetscInt d = 0; d < 2; d++) {
+        lo[d] = PetscMin(lo[d], dom->poly[2 * k + d]);
+        hi[d] = PetscMax(hi[d], dom->poly[2 * k + d]);
+      }
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Domain polygon: %" PetscInt_FMT " vertices, counter-clockwise, in [%g, %g] x [%g, %g]%s", dom->npoly, (double)lo[0], (double)hi[0], (double)lo[1], (double)hi[1], dom->npoly <= 8 ? ":" : "\n"));
+    if (dom->npoly <= 8) {
+      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
+      for (PetscInt k = 0; k < dom->npoly; k++) PetscCall(PetscViewerASCIIPrintf(viewer, " (%g, %g)", (double)dom->poly[2 * k], (double)dom->poly[2 * k + 1]));
+      PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
+      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetDomain - the domain of the solver (set by the problem's setup op, read by the boundaries,
+   the tessellation and the domain checks)
+
+   Not Collective
+
+   Input Parameter:
+.  svph - the solver
+
+   Output Parameter:
+.  dom - the domain (owned by the solver)
+
+   Level: intermediate
+
+.seealso: `SVPHDomain`, `SVPHDomainSetBox()`, `SVPHDomainLocate()`
+@*/
+PetscErrorCode SVPHGetDomain(SVPH svph, SVPHDomain *dom)
+{
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscValidPointer(dom, 2);
+  *dom = svph->domain;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
