@@ -12,17 +12,34 @@
    key ranges of equal particle counts. */
 #include <svph/private/svphimpl.h>
 
+/* The domain data the image rule needs, read once per build */
+typedef struct {
+  PetscInt         dim;
+  const PetscReal *lo, *hi;
+  SVPHBoundaryType bc[SVPH_MAX_DIM][2];
+} ImageRule;
+
+static PetscErrorCode ImageRuleGet(SVPH svph, ImageRule *r)
+{
+  PetscFunctionBeginUser;
+  r->dim = svph->dim;
+  PetscCall(SVPHDomainGetBox(svph->domain, &r->lo, &r->hi));
+  for (PetscInt d = 0; d < svph->dim; d++)
+    for (PetscInt s = 0; s < 2; s++) PetscCall(SVPHDomainGetBoundary(svph->domain, d, s, &r->bc[d][s]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* Per-axis image choices of a generator (the rule of SVPHGhostsBuild()): 0 none, 1 the mirror at the
    low wall, 2 at the high wall, 3 the translate +L (near the low side of a periodic axis), 4 the
    translate -L (near the high side). */
-static PetscInt AxisChoices(SVPH svph, PetscInt d, PetscReal xd, PetscReal R, PetscInt c[])
+static PetscInt AxisChoices(const ImageRule *r, PetscInt d, PetscReal xd, PetscReal R, PetscInt c[])
 {
-  const PetscReal lo = svph->lo[d], hi = svph->hi[d];
+  const PetscReal lo = r->lo[d], hi = r->hi[d];
   PetscInt        n  = 0;
   c[n++]             = 0;
-  if (svph->bc[d][0] == SVPH_BC_WALL && xd - lo < R && xd > lo) c[n++] = 1;
-  if (svph->bc[d][1] == SVPH_BC_WALL && hi - xd < R && xd < hi) c[n++] = 2;
-  if (svph->bc[d][0] == SVPH_BC_PERIODIC) {
+  if (r->bc[d][0] == SVPH_BC_WALL && xd - lo < R && xd > lo) c[n++] = 1;
+  if (r->bc[d][1] == SVPH_BC_WALL && hi - xd < R && xd < hi) c[n++] = 2;
+  if (r->bc[d][0] == SVPH_BC_PERIODIC) {
     if (hi - xd < R) c[n++] = 4;
     if (xd - lo < R) c[n++] = 3;
   }
@@ -30,14 +47,14 @@ static PetscInt AxisChoices(SVPH svph, PetscInt d, PetscReal xd, PetscReal R, Pe
 }
 
 /* the transform x'_d = s_d x_d + o_d of per-axis choices code = sum_d choice_d 5^d */
-static void ChoiceTransform(SVPH svph, PetscInt code, PetscInt s[], PetscReal o[], PetscBool *translate)
+static void ChoiceTransform(const ImageRule *r, PetscInt code, PetscInt s[], PetscReal o[], PetscBool *translate)
 {
   *translate = PETSC_TRUE;
-  for (PetscInt d = 0; d < svph->dim; d++, code /= 5) {
+  for (PetscInt d = 0; d < r->dim; d++, code /= 5) {
     const PetscInt  c = code % 5;
-    const PetscReal L = svph->hi[d] - svph->lo[d];
+    const PetscReal L = r->hi[d] - r->lo[d];
     s[d]              = c == 1 || c == 2 ? -1 : 1;
-    o[d]              = c == 1 ? 2.0 * svph->lo[d] : c == 2 ? 2.0 * svph->hi[d] : c == 3 ? L : c == 4 ? -L : 0.0;
+    o[d]              = c == 1 ? 2.0 * r->lo[d] : c == 2 ? 2.0 * r->hi[d] : c == 3 ? L : c == 4 ? -L : 0.0;
     if (c == 1 || c == 2) *translate = PETSC_FALSE;
   }
 }
@@ -68,11 +85,13 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscInt       *cnt, *start, *send, nsend = 0, *fromcnt = NULL, *tocnt = NULL, nrecv = 0, *recv;
   PetscSFNode    *iremote;
   MPI_Request    *req;
+  ImageRule       rule;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(SVPHHaloDestroy(p));
   if (size == 1) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(ImageRuleGet(svph, &rule));
   PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   /* the boxes: (min_d, -max_d) so that one MPI_MIN-free gather serves; an empty rank has an empty box */
@@ -94,7 +113,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
       const PetscReal *xi = &p->x[i * dim];
       PetscInt         ch[SVPH_MAX_DIM][5], nch[SVPH_MAX_DIM], ncomb = 1;
       for (PetscInt d = 0; d < dim; d++) {
-        nch[d] = AxisChoices(svph, d, xi[d], R, ch[d]);
+        nch[d] = AxisChoices(&rule, d, xi[d], R, ch[d]);
         ncomb *= nch[d];
       }
       for (PetscInt c = 0; c < ncomb; c++) {
@@ -105,7 +124,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
           code += ch[d][rest % nch[d]] * pw;
           rest /= nch[d];
         }
-        ChoiceTransform(svph, code, s, o, &tr);
+        ChoiceTransform(&rule, code, s, o, &tr);
         for (PetscInt d = 0; d < dim; d++) y[d] = s[d] * xi[d] + o[d];
         for (PetscMPIInt q = 0; q < size; q++) {
           const PetscReal *bq = &box[2 * dim * q];
@@ -165,7 +184,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
       for (PetscInt e = off[k]; e < off[k + 1]; e++) {
         const PetscInt g = p->nghost + e;
         PetscBool      tr;
-        ChoiceTransform(svph, recv[2 * e + 1], &p->sgn[g * dim], &p->off[g * dim], &tr);
+        ChoiceTransform(&rule, recv[2 * e + 1], &p->sgn[g * dim], &p->off[g * dim], &tr);
         p->src[g]         = -1;
         p->periodic[g]    = tr;
         p->remote[g]      = PETSC_TRUE;
@@ -250,6 +269,7 @@ PetscErrorCode SVPHPartitionInitial(SVPH svph)
   PetscMPIInt    size, rank;
   PetscInt       n, first, nkeep, nmin, nmax;
   KeyItem       *items;
+  const PetscReal *blo, *bhi;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -260,9 +280,10 @@ PetscErrorCode SVPHPartitionInitial(SVPH svph)
   PetscCall(MPIU_Allreduce(&n, &nmin, 1, MPIU_INT, MPI_MIN, comm));
   PetscCall(MPIU_Allreduce(&n, &nmax, 1, MPIU_INT, MPI_MAX, comm));
   PetscCheck(nmin == nmax, comm, PETSC_ERR_PLIB, "Problem %s: the ranks hold %" PetscInt_FMT " to %" PetscInt_FMT " particles before the partition (each must hold the whole scene)", svph->problem->type, nmin, nmax);
+  PetscCall(SVPHDomainGetTessellationBox(svph->domain, &blo, &bhi));
   PetscCall(PetscMalloc1(n, &items));
   for (PetscInt i = 0; i < n; i++) {
-    items[i].key = MortonKey(dim, &p->x[i * dim], svph->box_lo, svph->box_hi);
+    items[i].key = MortonKey(dim, &p->x[i * dim], blo, bhi);
     items[i].id  = p->id[i];
     items[i].i   = i;
   }
