@@ -158,8 +158,9 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
       tl[3] = dim == 1 ? tl[1] : svph->tess.nvert;
     }
     /* sums over the ranks: cells, faces (a face shared by two ranks is listed by one), open faces, the
-       ranks' vertices (shared ones once per rank), merged edges, voids; the volume */
-    PetscCall(MPIU_Allreduce(tl, tg, 6, MPIU_INT, MPI_SUM, comm));
+       ranks' vertices (shared ones once per rank), merged edges; the volume; the voids (the same on every rank) */
+    PetscCall(MPIU_Allreduce(tl, tg, 5, MPIU_INT, MPI_SUM, comm));
+    PetscCall(MPIU_Allreduce(&tl[5], &tg[5], 1, MPIU_INT, MPI_MAX, comm)); /* every rank holds all the voids */
     PetscCall(MPIU_Allreduce(&V, &Vg, 1, MPIU_REAL, MPIU_SUM, comm));
     if (tg[0]) PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], (double)Vg));
   }

@@ -235,6 +235,17 @@ static uint64_t MortonKey(PetscInt dim, const PetscReal x[], const PetscReal lo[
   return key;
 }
 
+const char *const SVPHPartitionTypes[] = {"morton", "random", "SVPHPartitionType", "SVPH_PARTITION_", NULL};
+
+/* a fixed scramble of the id (splitmix64): the random partition is the same on every run */
+static uint64_t ScrambleId(PetscInt id)
+{
+  uint64_t z = (uint64_t)id + 0x9e3779b97f4a7c15ULL;
+  z          = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z          = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 typedef struct {
   uint64_t key;
   PetscInt id, i;
@@ -249,8 +260,12 @@ static int KeyCompare(const void *a, const void *b)
 
 /*@C
    SVPHPartitionInitial - keeps this rank's share of the particles a problem created on every rank:
-   the particles are ordered by their Morton key over the domain box (ties by id) and cut into size
-   contiguous ranges of equal counts (to one particle); rank r keeps range r, in key order
+   the particles are ordered by their Morton key over the tessellation box (ties by id) and cut into
+   size contiguous ranges of equal counts (to one particle); rank r keeps range r, in key order
+
+   Options Database Key:
+.  -svph_partition <morton> - morton, or random: the key is a fixed scramble of the id, so every rank
+   holds particles from everywhere (a test of every halo path; the answer must not change)
 
    Collective
 
@@ -283,7 +298,7 @@ PetscErrorCode SVPHPartitionInitial(SVPH svph)
   PetscCall(SVPHDomainGetTessellationBox(svph->domain, &blo, &bhi));
   PetscCall(PetscMalloc1(n, &items));
   for (PetscInt i = 0; i < n; i++) {
-    items[i].key = MortonKey(dim, &p->x[i * dim], blo, bhi);
+    items[i].key = svph->partition == SVPH_PARTITION_RANDOM ? ScrambleId(p->id[i]) : MortonKey(dim, &p->x[i * dim], blo, bhi);
     items[i].id  = p->id[i];
     items[i].i   = i;
   }

@@ -309,6 +309,8 @@ struct _n_SVPHProblem {
   PetscReal      t_final; /* default -ts_max_time */
 };
 
+typedef enum { SVPH_PARTITION_MORTON, SVPH_PARTITION_RANDOM } SVPHPartitionType;
+PETSC_EXTERN const char *const SVPHPartitionTypes[];
 /* Where the run is: set up (startup iterations may run) or solving (state updates of the steps) */
 typedef enum { SVPH_PHASE_SETUP, SVPH_PHASE_SOLVE } SVPHPhase;
 typedef enum { SVPH_DENSITY_DEFAULT, SVPH_DENSITY_FACESUM, SVPH_DENSITY_SPHSUM, SVPH_DENSITY_VORONOISUM, SVPH_DENSITY_VORONOICELL, SVPH_DENSITY_INTEGRATE } SVPHDensityUpdate;
@@ -340,6 +342,7 @@ struct _p_SVPH {
   PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   SVPHPhase         phase;
+  SVPHPartitionType partition;
 
   SVPHDomain domain; /* box, boundary kinds, tessellation box, 2D polygon: set by the problem's setup op (src/interface/domain.c) */
 

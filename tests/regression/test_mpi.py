@@ -1,0 +1,118 @@
+"""N ranks give the answer of one rank (issue 9): the final particles of every scene, matched by id, agree
+with the one-rank run to <= 1e-10 relative (measured <= 5e-12), and mass, momentum and energy are
+conserved as on one rank. The runs go through mpiexec (oversubscribed on this 2-core machine): 2 and 3
+ranks in the quick set, 4 ranks in the slow one.
+
+Measured (max relative difference of x, v, rho, P, eps over the particles, 2 / 3 ranks): sod-1d svph
+3.6e-13 / 3.6e-13, sph 1.7e-12 / 1.9e-12, asph 5.3e-13 / 4.3e-13; planar Noh 3.6e-14; Sod 2D (periodic in
+y: images whose source is on another rank) 2.2e-12 / 2.6e-12; cylindrical Noh paved (void generators)
+7e-15; the lattice with the tensor viscosity 2e-15; Sedov 2.1e-12; the triple point 4e-15. The random
+partition (every rank holds particles from everywhere, so every halo path is taken) 1.5e-13."""
+import numpy as np
+import pytest
+
+from svph import runner
+
+SCENES = {
+    "sod1d-svph": ("sod-1d.opts",),
+    "sod1d-sph": ("sod-1d.opts", "-svph_method_type", "sph"),
+    "sod1d-asph": ("sod-1d.opts", "-svph_method_type", "asph"),
+    "noh1d": ("noh-planar-1d.opts",),
+    "sod2d": ("sod-2d.opts", "-ts_max_time", 0.05),
+    "sod2d-sph": ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "sph"),
+    "noh-paved": ("noh-cyl-2d-paved.opts", "-svph_noh_nr", 20),
+    "noh-lattice-tensor": ("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 20, "-svph_visc_type", "tensor"),
+    "noh-paved-asph": ("noh-cyl-2d-paved.opts", "-svph_noh_nr", 20, "-svph_method_type", "asph"),
+    "sedov": ("sedov-cyl-2d.opts", "-svph_sedov_nx", 20),
+    "triple": ("triple-point-2d.opts", "-svph_triplepoint_refine", 0.5, "-ts_max_time", 1),
+}
+GROUPS = (("x", "y"), ("vx", "vy"), ("rho",), ("P",), ("eps",))  # a vector's components share its scale
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    cache, d = {}, tmp_path_factory.mktemp("mpi")
+
+    def _run(scene, np_, *extra):
+        key = (scene, np_) + tuple(map(str, extra))
+        if key not in cache:
+            opts, *args = SCENES[scene]
+            tag = "-".join(map(str, key))
+            cache[key] = runner.run(*args, *extra, options_file=opts, np=np_, cwd=d, tag=tag, csv=True, timeout=900)
+        return cache[key]
+
+    return _run
+
+
+def max_rel_diff(a, b):
+    """The largest difference of the particle fields (rows matched by id) relative to each field's scale."""
+    pa, pb = a.particles(), b.particles()
+    assert np.array_equal(pa["id"], pb["id"]), "the particles differ (ids lost or duplicated)"
+    worst = 0.0
+    for g in GROUPS:
+        g = [k for k in g if k in pa.dtype.names]
+        scale = max(np.abs(pa[k]).max() for k in g)
+        worst = max(worst, max(np.abs(pa[k] - pb[k]).max() for k in g) / max(scale, 1e-300))
+    return worst
+
+
+def check_parallel(runs, scene, np_, *extra):
+    one, many = runs(scene, 1), runs(scene, np_, *extra)
+    assert many.report["n_ranks"] == np_ and one.report["n_ranks"] == 1
+    assert many.report["n_particles"] == one.report["n_particles"] and many.report["steps"] == one.report["steps"]
+    diff = max_rel_diff(one, many)
+    assert diff <= 1e-10, diff
+    c = many.report["conservation"]
+    assert c["mass_rel"] <= 1e-13 and c["momentum_abs"] <= 1e-14 and c["energy_rel"] <= 1e-13, c
+    # the report's sums are the one-rank ones (up to the order of the sums)
+    for f in ("rho", "v", "P", "eps"):
+        if one.report["errors"][f] is not None:  # null without an exact solution (the triple point)
+            assert many.report["errors"][f]["L1"] == pytest.approx(one.report["errors"][f]["L1"], rel=1e-9)
+    assert many.report["conservation"]["boundary_work"] == pytest.approx(one.report["conservation"]["boundary_work"], rel=1e-9, abs=1e-15)
+    if "tessellation" in one.report:  # (n_faces may differ by faces of zero length at co-circular points)
+        for k in ("n_cells", "n_open_faces", "n_voids"):
+            assert many.report["tessellation"][k] == one.report["tessellation"][k], k
+        assert many.report["tessellation"]["volume"] == pytest.approx(one.report["tessellation"]["volume"], rel=1e-12)
+    return diff
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("np_", [2, 3])
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_same_answer_on_n_ranks(runs, scene, np_):
+    check_parallel(runs, scene, np_)
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("scene", ["noh-paved", "sod2d", "sod1d-sph"])
+def test_random_partition(runs, scene):
+    """Particles scattered over the ranks by a scramble of their ids: every particle has neighbours on
+    other ranks, so the halo carries most of the interactions; the answer is the same."""
+    check_parallel(runs, scene, 3, "-svph_partition", "random")
+
+
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_four_ranks(runs, scene):
+    check_parallel(runs, scene, 4)
+
+
+@pytest.mark.mpi
+def test_error_on_one_rank_ends_all(tmp_path):
+    """A particle leaving the domain through an open side is an error on the rank that owns it: every
+    rank stops (no hang) and the message names the particle and its position."""
+    r = runner.run("-svph_problem_type", "points", "-svph_problem_n", 400, "-svph_points_bc", "open", "-ts_max_steps", 20,
+                   np=2, cwd=tmp_path, check=False, timeout=120)
+    assert r.returncode != 0 and r.report is None
+    assert "lies outside the domain" in r.stderr and "Particle 331 at (" in r.stderr, r
+
+
+@pytest.mark.mpi
+def test_csv_in_id_order(runs):
+    """-svph_particles_view writes one file with every particle in id order on any number of ranks:
+    the 3-rank file is the 1-rank file up to the last digits."""
+    one, many = runs("sod1d-svph", 1), runs("sod1d-svph", 3)
+    ids = np.loadtxt(many.csv, delimiter=",", skiprows=1, usecols=0)
+    assert np.array_equal(ids, np.arange(400))
+    assert one.csv.read_text().splitlines()[0] == many.csv.read_text().splitlines()[0]
