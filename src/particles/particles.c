@@ -464,3 +464,37 @@ static PetscErrorCode GhostsRefreshStore(SVPHParticles p)
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
+
+/*@C
+   SVPHGetFieldInfo - the k-th particle field of the field table: its name, its shape (0 scalar,
+   1 vector, 2 tensor) and whether it holds integers; k runs over [0, SVPHGetNumFields())
+
+   Not Collective
+
+   Level: intermediate
+
+.seealso: `SVPHGetParticleField()`, `SVPHGetParticleIntField()`
+@*/
+PetscErrorCode SVPHGetFieldInfo(PetscInt k, const char **name, PetscInt *shape, PetscBool *isint)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(k >= 0 && k < SVPHNumFields, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Field %" PetscInt_FMT " is not in [0, %" PetscInt_FMT ")", k, SVPHNumFields);
+  if (name) *name = SVPHFieldTable[k].name;
+  if (shape) *shape = (PetscInt)SVPHFieldTable[k].shape;
+  if (isint) *isint = (PetscBool)(SVPHFieldTable[k].type == PETSC_INT);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetNumFields - the number of particle fields in the field table
+
+   Not Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode SVPHGetNumFields(PetscInt *n)
+{
+  PetscFunctionBeginUser;
+  *n = SVPHNumFields;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

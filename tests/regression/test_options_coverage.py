@@ -133,12 +133,14 @@ def test_tensor_balsara(module_runs):
 
 def test_tensor_clip(module_runs):
     """-svph_visc_clip 0 (the talk-era M = h sym(G), Q = 0 unless tr < 0) drops the viscosity of the
-    compressive eigen-direction where the other expands: on the lattice Noh (nr 20) the sector spread
-    goes 0.00046 -> 0.0060 and the plateau up a little (11.161 -> 11.173). In 1D there is one
-    eigenvalue and the two forms are the same run (checked bitwise)."""
+    compressive eigen-direction where the other expands: on the lattice Noh (nr 20) the plateau rises
+    (11.1608 -> 11.1728) and L1(rho) falls (2.3266 -> 2.3149); the same on the paved seeding (11.250 ->
+    11.263). (With the void generators taken in particle order, before they were taken in id order, the
+    sector spread also went 0.00046 -> 0.0060; in id order it is 0.00045 for both: that was one sector's
+    outlier, not the clip.) In 1D there is one eigenvalue and the two forms are the same run (checked
+    bitwise)."""
     d0, d1 = _tensor_lattice(module_runs), _tensor_lattice(module_runs, "-svph_visc_clip", 0)
-    assert d0["shock_radius_sector_spread"] < 0.0006 and d1["shock_radius_sector_spread"] > 0.0046
-    assert d1["plateau_mean"] > d0["plateau_mean"]
+    assert d1["plateau_mean"] > d0["plateau_mean"] + 0.005, (d0["plateau_mean"], d1["plateau_mean"])
     a, b = (module_runs("-svph_visc_type", "tensor", *x, options_file=NOH).report for x in ((), ("-svph_visc_clip", 0)))
     assert a["errors"] == b["errors"]
 
