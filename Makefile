@@ -22,6 +22,8 @@ RUN_OPTS    ?=
 # `make run NP=4` runs under $(MPIEXEC) -n 4.
 NP          ?=
 MPIEXEC     ?= mpiexec
+# more ranks than cores (this 2-core machine) needs Open MPI's --oversubscribe
+MPIEXEC_ARGS ?= --oversubscribe
 # Extra pytest arguments, e.g. PYTEST_ARGS='-k sod -x'.
 PYTEST_ARGS ?=
 
@@ -34,7 +36,7 @@ OMPI_ENV    := OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 PYTEST_ENV  := $(OMPI_ENV) PYTHONPATH=$(CURDIR)/python SVPH_BUILD_DIR=$(abspath $(BUILD_DIR))
 PYTEST      := $(PYTEST_ENV) $(PYTHON) -m pytest -q tests
 
-RUN_PREFIX  := $(if $(strip $(NP)),$(OMPI_ENV) $(MPIEXEC) -n $(NP))
+RUN_PREFIX  := $(if $(strip $(NP)),$(OMPI_ENV) $(MPIEXEC) -n $(NP) $(MPIEXEC_ARGS))
 
 .DEFAULT_GOAL := build
 # Keep the nested (cmake-driven) make output free of "Entering directory" noise.
