@@ -94,7 +94,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(ImageRuleGet(svph, &rule));
   PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  /* the boxes: (min_d, -max_d) so that one MPI_MIN-free gather serves; an empty rank has an empty box */
+  /* every rank's box as (min_d, -max_d): an empty rank's (+inf, +inf) contains nothing */
   for (PetscInt d = 0; d < dim; d++) {
     lbox[d]       = PETSC_MAX_REAL;
     lbox[dim + d] = PETSC_MAX_REAL;

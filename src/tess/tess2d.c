@@ -226,9 +226,7 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
   }
   /* every rank's candidates, in key order */
   if (size > 1) {
-    PetscMPIInt  lc = (PetscMPIInt)(5 * nc), *cnts, *offs;
-    MPI_Datatype dummy = MPI_DATATYPE_NULL;
-    (void)dummy;
+    PetscMPIInt lc = (PetscMPIInt)(5 * nc), *cnts, *offs; /* a candidate is 5 reals */
     PetscCall(PetscMalloc2(size, &cnts, size + 1, &offs));
     PetscCallMPI(MPI_Allgather(&lc, 1, MPI_INT, cnts, 1, MPI_INT, comm));
     offs[0] = 0;
