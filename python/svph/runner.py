@@ -18,6 +18,8 @@ import pathlib
 import re
 import shlex
 import subprocess
+import tempfile
+import time
 
 import numpy as np
 
@@ -134,9 +136,6 @@ def run(*args, options_file=None, np=1, cwd=None, tag="run", csv=False, report=T
     :class:`RunError` is raised with the run's output. ``check=False`` returns whatever happened
     (a test of an error path then asserts on ``returncode`` and ``stderr`` itself).
     """
-    import tempfile
-    import time
-
     if cwd is None:
         cwd = pathlib.Path(tempfile.mkdtemp(prefix="svph-run-"))
     cwd = pathlib.Path(cwd)

@@ -428,7 +428,7 @@ PetscErrorCode SVPHGhostsReduce(SVPHParticles p, PetscInt bs, MPI_Op op, PetscRe
     PetscReal   *leaf = a + (p->nlocal + p->nimage) * bs;
     PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
     PetscCall(HaloUnit(p, bs, &unit));
-    PetscCheck(op == MPI_SUM || bs == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "SVPHGhostsReduce: MPI_MAX on blocks");
+    PetscCheck(op == MPI_SUM || bs == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "SVPHGhostsReduce: MPI_MAX is for one entry per generator (block size %" PetscInt_FMT ")", bs);
     PetscCall(PetscSFReduceBegin(p->halo, unit, leaf, a, op));
     PetscCall(PetscSFReduceEnd(p->halo, unit, leaf, a, op));
     PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));

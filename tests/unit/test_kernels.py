@@ -36,6 +36,18 @@ def _pieces(k):
     n = int(math.ceil(k.kappa - 1e-12))
     return [(float(j), min(float(j + 1), k.kappa)) for j in range(n)]
 
+def _radial_moment(kernel, dim, power):
+    """The integral of |x|^power W(|x|) over R^dim, by Gauss-Legendre of degree 20 on every polynomial piece
+    of the C kernel (exact for the piecewise polynomials up to that degree)."""
+    t, w = np.polynomial.legendre.leggauss(20)
+    measure = {1: lambda q: 2.0 * np.ones_like(q), 2: lambda q: 2.0 * math.pi * q, 3: lambda q: 4.0 * math.pi * q**2}[dim]
+    total = 0.0
+    for a, b in _pieces(kernel):
+        q = 0.5 * (b - a) * t + 0.5 * (a + b)
+        W, _ = kernel.evaluate(dim, q)
+        total += 0.5 * (b - a) * np.sum(w * measure(q) * q**power * W)
+    return total
+
 
 def test_registry_is_not_empty():
     assert {"cubic", "quintic", "wendlandc4"} <= set(KERNELS)
@@ -44,13 +56,7 @@ def test_registry_is_not_empty():
 @pytest.mark.parametrize("dim", DIMS)
 def test_normalisation(kernel, dim):
     """The integral of W over R^dim is 1 (Gauss-Legendre of degree 20 on every unit piece)."""
-    t, w = np.polynomial.legendre.leggauss(20)
-    measure = {1: lambda q: 2.0 * np.ones_like(q), 2: lambda q: 2.0 * math.pi * q, 3: lambda q: 4.0 * math.pi * q**2}[dim]
-    total = 0.0
-    for a, b in _pieces(kernel):
-        q = 0.5 * (b - a) * t + 0.5 * (a + b)
-        W, _ = kernel.evaluate(dim, q)
-        total += 0.5 * (b - a) * np.sum(w * measure(q) * W)
+    total = _radial_moment(kernel, dim, 0)
     assert total == pytest.approx(1.0, abs=1e-10), f"{kernel.name} {dim}D: integral of W = {total!r}"
 
 
@@ -253,13 +259,7 @@ def test_second_moment_1d_closed_forms():
 def test_second_moment(kernel, dim):
     """The integral of |x|^2 det(H) W over R^dim (in units of h^2) by Gauss-Legendre quadrature of the C
     kernel equals the exact moment of the documented profile (built-ins); positive and below kappa^2 for any."""
-    t, w = np.polynomial.legendre.leggauss(20)
-    measure = {1: lambda q: 2.0 * np.ones_like(q), 2: lambda q: 2.0 * math.pi * q, 3: lambda q: 4.0 * math.pi * q**2}[dim]
-    total = 0.0
-    for a, b in _pieces(kernel):
-        q = 0.5 * (b - a) * t + 0.5 * (a + b)
-        W, _ = kernel.evaluate(dim, q)
-        total += 0.5 * (b - a) * np.sum(w * measure(q) * q**2 * W)
+    total = _radial_moment(kernel, dim, 2)
     assert 0.0 < total < kernel.kappa**2
     if kernel.name in SPEC:
         exact, pi_power = _exact_moment(kernel.name, dim, 2)
