@@ -451,6 +451,40 @@ PetscErrorCode SVPHIdealHPostStep(SVPHIdealH ih)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHIdealHHistory - the committed ideal-H state of the local particles, which persists from one step
+   to the next (H_s, H_n and rho_n of method.md 8.3: 2 dim^2 + 1 reals per particle), packed into or
+   unpacked from buf[i stride + ...] when particles move between ranks; with buf NULL only *nper is set
+
+   Level: developer
+@*/
+PetscErrorCode SVPHIdealHHistory(SVPH svph, SVPHIdealH ih, PetscBool pack, PetscInt stride, PetscReal buf[], PetscInt *nper)
+{
+  const PetscInt dim = svph->dim, dd = dim * dim;
+  PetscInt       nl;
+
+  PetscFunctionBeginUser;
+  *nper = 2 * dd + 1;
+  if (!buf) PetscFunctionReturn(PETSC_SUCCESS); /* the size is asked before the particles exist */
+  nl = svph->p->nlocal;
+  PetscCheck(stride >= *nper, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "History stride %" PetscInt_FMT " < %" PetscInt_FMT, stride, *nper);
+  if (!pack) PetscCall(Reserve(ih, nl, dd));
+  if (!ih->started) PetscFunctionReturn(PETSC_SUCCESS); /* nothing committed yet */
+  for (PetscInt i = 0; i < nl; i++) {
+    PetscReal *b = &buf[i * stride];
+    if (pack) {
+      PetscCall(PetscArraycpy(b, &ih->Hs[i * dd], dd));
+      PetscCall(PetscArraycpy(b + dd, &ih->Hn[i * dd], dd));
+      b[2 * dd] = ih->rhon[i];
+    } else {
+      PetscCall(PetscArraycpy(&ih->Hs[i * dd], b, dd));
+      PetscCall(PetscArraycpy(&ih->Hn[i * dd], b + dd, dd));
+      ih->rhon[i] = b[2 * dd];
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode SVPHIdealHDestroy(SVPHIdealH *ih)
 {
   PetscFunctionBeginUser;

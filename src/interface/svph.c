@@ -27,6 +27,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   PetscCall(PetscHeaderCreate(s, SVPH_CLASSID, "SVPH", "Smoothed Voronoi Particle Hydrodynamics", "SVPH", comm, SVPHDestroy, SVPHView));
   s->dim            = 1;
   s->n_global       = 400;
+  s->rebalance_threshold = 0.1;
   s->nperh          = 2.01;
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
@@ -162,6 +163,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsReal("-svph_jitter", "Displace every particle at set-up by this fraction of its spacing times U(-1,1) (in [0, 0.5))", "SVPHSetFromOptions", svph->jitter, &svph->jitter, NULL));
   PetscCheck(svph->jitter >= 0.0 && svph->jitter < 0.5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_jitter %g must be in [0, 0.5)", (double)svph->jitter);
   PetscCall(PetscOptionsInt("-svph_jitter_seed", "Seed of the set-up jitter", "SVPHSetFromOptions", svph->jitter_seed, &svph->jitter_seed, NULL));
+  PetscCall(PetscOptionsReal("-svph_rebalance_threshold", "N ranks: repartition when the largest rank's particle count exceeds the mean by more than this fraction", "SVPHMigrateStep", svph->rebalance_threshold, &svph->rebalance_threshold, NULL));
+  PetscCheck(svph->rebalance_threshold >= 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_rebalance_threshold %g must be >= 0", (double)svph->rebalance_threshold);
   PetscCall(PetscOptionsEnum("-svph_partition", "How N ranks share the particles: morton (contiguous ranges of the space-filling curve) or random (a test of every halo path: particles scattered over the ranks)", "SVPHPartitionInitial", SVPHPartitionTypes, (PetscEnum)svph->partition, (PetscEnum *)&svph->partition, NULL));
   PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsBool("-svph_compatible_energy", "Compatible (conservative) energy update in the svph TS type", "SVPHSetFromOptions", svph->compatible, &svph->compatible, NULL));
@@ -317,7 +320,8 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscCall(SVPHWrapPeriodic(svph, X));
   PetscCall(SVPHReflectWalls(svph, X));
   if (svph->method->ops.poststep) PetscCall(svph->method->ops.poststep(svph));
-  PetscCall(SVPHStateFinish(svph, X));
+  PetscCall(SVPHMigrateStep(svph, X)); /* N ranks: particles go to their owners; X may be replaced */
+  PetscCall(SVPHStateFinish(svph, svph->X));
   svph->steps++;
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_FALSE));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -420,7 +424,8 @@ static PetscErrorCode SVPHSwarmCreate(SVPH svph)
   PetscCall(DMSetDimension(svph->swarm, svph->dim));
   PetscCall(DMSwarmSetType(svph->swarm, DMSWARM_BASIC));
   FieldNeeds(svph, need);
-  PetscCall(SVPHParticlesRegister(svph->swarm, svph->dim, need));
+  PetscCall(SVPHHistorySize(svph, &svph->nhistory));
+  PetscCall(SVPHParticlesRegister(svph->swarm, svph->dim, need, svph->nhistory));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -437,7 +442,12 @@ PetscErrorCode SVPHSwarmSync(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode PackState(SVPH svph)
+/*@C
+   SVPHStatePack - writes x, v, eps, rho of the local particles into the packed state X (bs 2 dim + 2)
+
+   Level: developer
+@*/
+PetscErrorCode SVPHStatePack(SVPH svph, Vec X)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim, bs = 2 * dim + 2;
@@ -445,7 +455,7 @@ static PetscErrorCode PackState(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(SVPHParticlesOpen(p));
-  PetscCall(VecGetArrayWrite(svph->X, &x));
+  PetscCall(VecGetArrayWrite(X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     for (PetscInt d = 0; d < dim; d++) {
       x[i * bs + d]       = p->x[i * dim + d];
@@ -454,7 +464,7 @@ static PetscErrorCode PackState(SVPH svph)
     x[i * bs + 2 * dim]     = p->eps[i];
     x[i * bs + 2 * dim + 1] = p->rho[i];
   }
-  PetscCall(VecRestoreArrayWrite(svph->X, &x));
+  PetscCall(VecRestoreArrayWrite(X, &x));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -524,7 +534,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));
   PetscCall(VecSetBlockSize(svph->X, bs));
   PetscCall(PetscObjectSetName((PetscObject)svph->X, "state"));
-  PetscCall(PackState(svph));
+  PetscCall(SVPHStatePack(svph, svph->X));
   PetscCall(SVPHStateUpdate(svph, svph->X));
   if (svph->mass_from_volume) { /* m_i = rho_i V_i, then the state again with these masses */
     for (PetscInt i = 0; i < nl; i++) svph->p->m[i] = svph->p->rho[i] * svph->p->vol[i];
@@ -570,7 +580,9 @@ PetscErrorCode SVPHSolve(SVPH svph)
   PetscCall(PetscLogStagePop());
   PetscCall(PetscLogStagePush(SVPH_StageSolve));
   PetscCall(PetscTime(&t0));
-  PetscCall(TSSolve(svph->ts, svph->X));
+  /* the TS's own solution (TSSetSolution() in SVPHSetUp()): a migration replaces it by a vector of the
+     new layout (svph->X), which TSSolve(ts, X) would try to copy back into the old X */
+  PetscCall(TSSolve(svph->ts, NULL));
   PetscCall(PetscTime(&t1));
   PetscCall(PetscLogStagePop());
   svph->wall   = t1 - t0;
@@ -661,6 +673,7 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(TSDestroy(&s->ts));
   PetscCall(DMDestroy(&s->swarm));
   PetscCall(VecDestroy(&s->X));
+  PetscCall(PetscFree(s->split));
   PetscCall(SVPHParticlesDestroy(&s->p));
   PetscCall(SVPHTessDestroy(&s->tess));
   PetscCall(SVPHCellListDestroy(&s->cl));

@@ -37,6 +37,19 @@ static PetscErrorCode ScratchReserve(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHStateReserve - sizes the rates and the scratch for the current local particles and ghosts (the
+   rates of the particles already there are kept)
+
+   Level: developer
+@*/
+PetscErrorCode SVPHStateReserve(SVPH svph)
+{
+  PetscFunctionBeginUser;
+  PetscCall(ScratchReserve(svph));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* Copy x, v, u, rho of the local particles from the packed state; non-finite values are fatal and named. */
 PetscErrorCode SVPHStateLoad(SVPH svph, Vec X)
 {

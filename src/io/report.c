@@ -164,6 +164,14 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscCall(MPIU_Allreduce(&V, &Vg, 1, MPIU_REAL, MPIU_SUM, comm));
     if (tg[0]) PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], (double)Vg));
   }
+  { /* the layout over the ranks: particles and halo copies per rank, migrations, balance */
+    const PetscInt nh = p->nghost - p->nimage;
+    PetscInt       l[4] = {p->nlocal, -p->nlocal, nh, -nh}, gmax[4], s2[2] = {p->nlocal, nh}, gsum[2];
+    PetscCall(MPIU_Allreduce(l, gmax, 4, MPIU_INT, MPI_MAX, comm));
+    PetscCall(MPIU_Allreduce(s2, gsum, 2, MPIU_INT, MPI_SUM, comm));
+    PetscCall(Append(&buf, &len, &cap, ", \"parallel\": {\"n_ranks\": %d, \"partition\": \"%s\", \"particles_per_rank\": {\"min\": %" PetscInt_FMT ", \"mean\": %.6g, \"max\": %" PetscInt_FMT "}, \"halo_per_rank\": {\"min\": %" PetscInt_FMT ", \"mean\": %.6g, \"max\": %" PetscInt_FMT "}, \"halo_fraction\": %.6g", (int)size, SVPHPartitionTypes[svph->partition], -gmax[1], (double)gsum[0] / size, gmax[0], -gmax[3], (double)gsum[1] / size, gmax[2], gsum[0] ? (double)gsum[1] / gsum[0] : 0.0));
+    PetscCall(Append(&buf, &len, &cap, ", \"migrations\": %" PetscInt_FMT ", \"migrated_particles\": %" PetscInt_FMT ", \"rebalances\": %" PetscInt_FMT ", \"rebalance_threshold\": %.6g, \"imbalance\": %.6g, \"imbalance_max\": %.6g}", svph->migrations, svph->migrated, svph->rebalances, (double)svph->rebalance_threshold, gsum[0] ? (double)gmax[0] * size / gsum[0] - 1.0 : 0.0, (double)svph->imbalance_max));
+  }
   {
     char frag[2048];
     if (svph->problem->ops.params) {
@@ -181,14 +189,20 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     }
   }
   {
-    PetscLogEvent evs[] = {SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL, SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force, SVPH_Density, SVPH_Energy, SVPH_Timestep};
-    const char   *evn[] = {"SVPHStateUpdate", "SVPHGhosts", "SVPHHalo", "SVPHVorBuild", "SVPHVorPlex", "SVPHVorCGAL", "SVPHNeighbors", "SVPHSmoothing", "SVPHEOS", "SVPHFacePressure", "SVPHViscosity", "SVPHForce", "SVPHDensity", "SVPHEnergy", "SVPHTimestep"};
+    PetscLogEvent evs[] = {SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_HaloExchange, SVPH_Migrate, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL, SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force, SVPH_Density, SVPH_Energy, SVPH_Timestep};
+    const char   *evn[] = {"SVPHStateUpdate", "SVPHGhosts", "SVPHHalo", "SVPHHaloExchange", "SVPHMigrate", "SVPHVorBuild", "SVPHVorPlex", "SVPHVorCGAL", "SVPHNeighbors", "SVPHSmoothing", "SVPHEOS", "SVPHFacePressure", "SVPHViscosity", "SVPHForce", "SVPHDensity", "SVPHEnergy", "SVPHTimestep"};
     const size_t nev = sizeof(evs) / sizeof(evs[0]);
     PetscReal    sec[sizeof(evs) / sizeof(evs[0])];
     PetscInt     cnt[sizeof(evs) / sizeof(evs[0])];
+    PetscReal    smax[sizeof(evs) / sizeof(evs[0])], smean[sizeof(evs) / sizeof(evs[0])];
     for (size_t k = 0; k < nev; k++) PetscCall(EventSeconds(evs[k], &sec[k], &cnt[k]));
+    /* the slowest rank's seconds (what the run waited for) and the mean over the ranks */
+    PetscCall(MPIU_Allreduce(sec, smax, (PetscMPIInt)nev, MPIU_REAL, MPIU_MAX, comm));
+    PetscCall(MPIU_Allreduce(sec, smean, (PetscMPIInt)nev, MPIU_REAL, MPIU_SUM, comm));
     PetscCall(Append(&buf, &len, &cap, ", \"timings\": {"));
-    for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %.6g", k ? ", " : "", evn[k], (double)sec[k]));
+    for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %.6g", k ? ", " : "", evn[k], (double)smax[k]));
+    PetscCall(Append(&buf, &len, &cap, "}, \"timings_mean\": {"));
+    for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %.6g", k ? ", " : "", evn[k], (double)(smean[k] / size)));
     PetscCall(Append(&buf, &len, &cap, "}, \"event_counts\": {"));
     for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %" PetscInt_FMT, k ? ", " : "", evn[k], cnt[k]));
     PetscCall(Append(&buf, &len, &cap, "}}"));

@@ -8,8 +8,7 @@
    with another rank's particle is computed once, on the rank of the smaller global id (the rule of the
    periodic images on one rank), so mass, momentum and energy are conserved on any number of ranks.
 
-   The partition: particles are ordered by a Morton key over the domain box and split into contiguous
-   key ranges of equal particle counts. */
+   The partition and the migration of particles between ranks are in partition.c. */
 #include <svph/private/svphimpl.h>
 
 /* The domain data the image rule needs, read once per build */
@@ -216,112 +215,5 @@ PetscErrorCode SVPHHaloDestroy(SVPHParticles p)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscSFDestroy(&p->halo));
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/* Morton key of x in the box [lo, hi]: 2^(62/dim) cells per axis, bits interleaved */
-static uint64_t MortonKey(PetscInt dim, const PetscReal x[], const PetscReal lo[], const PetscReal hi[])
-{
-  const PetscInt bits = 62 / dim;
-  uint64_t       c[SVPH_MAX_DIM], key = 0;
-  for (PetscInt d = 0; d < dim; d++) {
-    const PetscReal L = hi[d] - lo[d];
-    PetscReal       f = L > 0 ? (x[d] - lo[d]) / L : 0.0;
-    f                 = PetscMin(PetscMax(f, 0.0), 1.0 - PETSC_MACHINE_EPSILON);
-    c[d]              = (uint64_t)(f * (PetscReal)((uint64_t)1 << bits));
-  }
-  for (PetscInt b = bits - 1; b >= 0; b--)
-    for (PetscInt d = 0; d < dim; d++) key = (key << 1) | ((c[d] >> b) & 1);
-  return key;
-}
-
-const char *const SVPHPartitionTypes[] = {"morton", "random", "SVPHPartitionType", "SVPH_PARTITION_", NULL};
-
-/* a fixed scramble of the id (splitmix64): the random partition is the same on every run */
-static uint64_t ScrambleId(PetscInt id)
-{
-  uint64_t z = (uint64_t)id + 0x9e3779b97f4a7c15ULL;
-  z          = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z          = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-typedef struct {
-  uint64_t key;
-  PetscInt id, i;
-} KeyItem;
-
-static int KeyCompare(const void *a, const void *b)
-{
-  const KeyItem *x = (const KeyItem *)a, *y = (const KeyItem *)b;
-  if (x->key != y->key) return x->key < y->key ? -1 : 1;
-  return x->id < y->id ? -1 : (x->id > y->id ? 1 : 0);
-}
-
-/*@C
-   SVPHPartitionInitial - keeps this rank's share of the particles a problem created on every rank:
-   the particles are ordered by their Morton key over the tessellation box (ties by id) and cut into
-   size contiguous ranges of equal counts (to one particle); rank r keeps range r, in key order
-
-   Options Database Key:
-.  -svph_partition <morton> - morton, or random: the key is a fixed scramble of the id, so every rank
-   holds particles from everywhere (a test of every halo path; the answer must not change)
-
-   Collective
-
-   Notes:
-   Every rank holds the same particles here (the problems fill the whole scene), so the cut needs no
-   communication; a check on the global count catches a problem that did not. On one rank nothing is
-   done (the order of the particles is the problem's).
-
-   Level: developer
-@*/
-PetscErrorCode SVPHPartitionInitial(SVPH svph)
-{
-  MPI_Comm       comm = PetscObjectComm((PetscObject)svph);
-  SVPHParticles  p    = svph->p;
-  const PetscInt dim  = svph->dim;
-  PetscMPIInt    size, rank;
-  PetscInt       n, first, nkeep, nmin, nmax;
-  KeyItem       *items;
-  const PetscReal *blo, *bhi;
-
-  PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  if (size == 1) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(SVPHParticlesOpen(p));
-  n = p->nlocal;
-  PetscCall(MPIU_Allreduce(&n, &nmin, 1, MPIU_INT, MPI_MIN, comm));
-  PetscCall(MPIU_Allreduce(&n, &nmax, 1, MPIU_INT, MPI_MAX, comm));
-  PetscCheck(nmin == nmax, comm, PETSC_ERR_PLIB, "Problem %s: the ranks hold %" PetscInt_FMT " to %" PetscInt_FMT " particles before the partition (each must hold the whole scene)", svph->problem->type, nmin, nmax);
-  PetscCall(SVPHDomainGetTessellationBox(svph->domain, &blo, &bhi));
-  PetscCall(PetscMalloc1(n, &items));
-  for (PetscInt i = 0; i < n; i++) {
-    items[i].key = svph->partition == SVPH_PARTITION_RANDOM ? ScrambleId(p->id[i]) : MortonKey(dim, &p->x[i * dim], blo, bhi);
-    items[i].id  = p->id[i];
-    items[i].i   = i;
-  }
-  qsort(items, (size_t)n, sizeof(KeyItem), KeyCompare);
-  first = (n * rank) / size;
-  nkeep = (n * (rank + 1)) / size - first;
-  /* gather the kept particles, in key order, to the front of every field */
-  for (PetscInt k = 0; k < SVPHNumFields; k++) {
-    void          *a  = SVPHParticlesFieldArray(p, k);
-    const PetscInt bs = SVPHFieldBlockSize(&SVPHFieldTable[k], dim);
-    const size_t   es = SVPHFieldTable[k].type == PETSC_INT ? sizeof(PetscInt) : sizeof(PetscReal);
-    char          *tmp;
-    if (!a) continue;
-    PetscCall(PetscMalloc1((size_t)nkeep * bs * es, &tmp));
-    for (PetscInt j = 0; j < nkeep; j++) PetscCall(PetscMemcpy(tmp + (size_t)j * bs * es, (char *)a + (size_t)items[first + j].i * bs * es, (size_t)bs * es));
-    PetscCall(PetscMemcpy(a, tmp, (size_t)nkeep * bs * es));
-    PetscCall(PetscFree(tmp));
-  }
-  PetscCall(PetscFree(items));
-  PetscCall(SVPHParticlesClose(p));
-  PetscCall(DMSwarmSetLocalSizes(svph->swarm, nkeep, -1));
-  p->nlocal = nkeep;
-  p->nghost = 0;
-  PetscCall(SVPHParticlesOpen(p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -79,11 +79,13 @@ void *SVPHParticlesFieldArray(SVPHParticles p, PetscInt k)
    Input Parameters:
 +  swarm - a DMSwarm of type basic
 .  dim - the dimension
--  need - need[SVPH_FIELD_...]: which optional groups this run uses (need[SVPH_FIELD_ALWAYS] is ignored)
+.  need - need[SVPH_FIELD_...]: which optional groups this run uses (need[SVPH_FIELD_ALWAYS] is ignored)
+-  nhistory - reals per particle of the "history" field (0: none): the state outside the table that a
+   particle carries when it moves to another rank (SVPHMigrate()); not a table field, never output
 
    Level: developer
 @*/
-PetscErrorCode SVPHParticlesRegister(DM swarm, PetscInt dim, const PetscBool need[])
+PetscErrorCode SVPHParticlesRegister(DM swarm, PetscInt dim, const PetscBool need[], PetscInt nhistory)
 {
   PetscFunctionBeginUser;
   PetscCall(DMSwarmInitializeFieldRegister(swarm));
@@ -92,6 +94,7 @@ PetscErrorCode SVPHParticlesRegister(DM swarm, PetscInt dim, const PetscBool nee
     if (f->need != SVPH_FIELD_ALWAYS && !need[f->need]) continue;
     PetscCall(DMSwarmRegisterPetscDatatypeField(swarm, f->name, SVPHFieldBlockSize(f, dim), f->type));
   }
+  if (nhistory > 0) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm, "history", nhistory, PETSC_REAL));
   PetscCall(DMSwarmFinalizeFieldRegister(swarm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -379,13 +382,13 @@ PetscErrorCode SVPHGhostsScatter(SVPHParticles p, PetscInt bs, SVPHGhostRule rul
   if (p->halo) {
     MPI_Datatype unit;
     PetscReal   *leaf = a + (nl + p->nimage) * bs;
-    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventBegin(SVPH_HaloExchange, 0, 0, 0, 0));
     PetscCall(HaloUnit(p, bs, &unit));
     PetscCall(PetscSFBcastBegin(p->halo, unit, a, leaf, MPI_REPLACE));
     PetscCall(PetscSFBcastEnd(p->halo, unit, a, leaf, MPI_REPLACE));
     if (rule != SVPH_GHOST_COPY)
       for (PetscInt k = p->nimage; k < p->nghost; k++) GhostTransform(dim, &p->sgn[k * dim], &p->off[k * dim], rule, &a[(nl + k) * bs]);
-    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_HaloExchange, 0, 0, 0, 0));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -401,10 +404,10 @@ PetscErrorCode SVPHGhostsScatterInt(SVPHParticles p, PetscInt a[])
   for (PetscInt k = 0; k < p->nimage; k++) a[p->nlocal + k] = a[p->src[k]];
   if (p->halo) {
     PetscInt *leaf = a + p->nlocal + p->nimage;
-    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventBegin(SVPH_HaloExchange, 0, 0, 0, 0));
     PetscCall(PetscSFBcastBegin(p->halo, MPIU_INT, a, leaf, MPI_REPLACE));
     PetscCall(PetscSFBcastEnd(p->halo, MPIU_INT, a, leaf, MPI_REPLACE));
-    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_HaloExchange, 0, 0, 0, 0));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -426,12 +429,12 @@ PetscErrorCode SVPHGhostsReduce(SVPHParticles p, PetscInt bs, MPI_Op op, PetscRe
   if (p->halo) {
     MPI_Datatype unit;
     PetscReal   *leaf = a + (p->nlocal + p->nimage) * bs;
-    PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventBegin(SVPH_HaloExchange, 0, 0, 0, 0));
     PetscCall(HaloUnit(p, bs, &unit));
     PetscCheck(op == MPI_SUM || bs == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "SVPHGhostsReduce: MPI_MAX is for one entry per generator (block size %" PetscInt_FMT ")", bs);
     PetscCall(PetscSFReduceBegin(p->halo, unit, leaf, a, op));
     PetscCall(PetscSFReduceEnd(p->halo, unit, leaf, a, op));
-    PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
+    PetscCall(PetscLogEventEnd(SVPH_HaloExchange, 0, 0, 0, 0));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

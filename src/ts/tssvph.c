@@ -79,6 +79,60 @@ static PetscErrorCode TSStep_SVPH(TS ts)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+static PetscErrorCode TSSVPHGetPreviousRates_SVPH(TS ts, Vec *D, PetscBool *have)
+{
+  TS_SVPH *s = (TS_SVPH *)ts->data;
+
+  PetscFunctionBeginUser;
+  *D    = s->Dprev;
+  *have = s->have_prev;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode TSSVPHSetPreviousRatesValid_SVPH(TS ts, PetscBool have)
+{
+  TS_SVPH *s = (TS_SVPH *)ts->data;
+
+  PetscFunctionBeginUser;
+  PetscCheck(!have || s->Dprev, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "TS svph: set up the TS before marking its previous rates valid");
+  s->have_prev = have;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   TSSVPHGetPreviousRates - the previous step's mid-step rates D^prev that the cheap predictor of TS svph
+   reuses (method.md 7.2), laid out like the solution, and whether they are set; NULL and PETSC_FALSE for
+   any other TS type. SVPHMigrate() carries them with the particles; after TSSetUp() on the new
+   layout, the values are written into the new vector and TSSVPHSetPreviousRatesValid() marks them set.
+
+   Not Collective
+
+   Level: developer
+@*/
+PetscErrorCode TSSVPHGetPreviousRates(TS ts, Vec *D, PetscBool *have)
+{
+  PetscErrorCode (*f)(TS, Vec *, PetscBool *);
+
+  PetscFunctionBeginUser;
+  *D    = NULL;
+  *have = PETSC_FALSE;
+  PetscCall(PetscObjectQueryFunction((PetscObject)ts, "TSSVPHGetPreviousRates_C", &f));
+  if (f) PetscCall((*f)(ts, D, have));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   TSSVPHSetPreviousRatesValid - marks the previous rates of TS svph as set (or not); no-op for another TS type
+
+   Level: developer
+@*/
+PetscErrorCode TSSVPHSetPreviousRatesValid(TS ts, PetscBool have)
+{
+  PetscFunctionBeginUser;
+  PetscTryMethod(ts, "TSSVPHSetPreviousRatesValid_C", (TS, PetscBool), (ts, have));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode TSSetUp_SVPH(TS ts)
 {
   TS_SVPH *s = (TS_SVPH *)ts->data;
@@ -113,6 +167,8 @@ static PetscErrorCode TSDestroy_SVPH(TS ts)
 {
   PetscFunctionBeginUser;
   PetscCall(TSReset_SVPH(ts));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSSVPHGetPreviousRates_C", NULL));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSSVPHSetPreviousRatesValid_C", NULL));
   PetscCall(PetscFree(ts->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -166,5 +222,7 @@ PetscErrorCode TSCreate_SVPH(TS ts)
   ts->ops->view     = TSView_SVPH;
   ts->ops->setfromoptions = TSSetFromOptions_SVPH;
   ts->default_adapt_type = TSADAPTNONE;
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSSVPHGetPreviousRates_C", TSSVPHGetPreviousRates_SVPH));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "TSSVPHSetPreviousRatesValid_C", TSSVPHSetPreviousRatesValid_SVPH));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -152,6 +152,17 @@ static PetscErrorCode SVPHMethodPostStep_SPH(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The committed ideal H travels with a particle to another rank; h from the density has no history */
+static PetscErrorCode SVPHMethodHistory_SPH(SVPH svph, PetscBool pack, PetscInt stride, PetscReal buf[], PetscInt *nper)
+{
+  Method_SPH *s = (Method_SPH *)svph->method->data;
+
+  PetscFunctionBeginUser;
+  *nper = 0;
+  if (s->tensor || s->hupdate == SVPH_HUPDATE_IDEALH) PetscCall(SVPHIdealHHistory(svph, s->ih, pack, stride, buf, nper));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* h = clamp(n_h (m/rho)^{1/nu}, h_min, h_max), or the neighbour-based ideal H (method.md 8.3) */
 static PetscErrorCode SVPHMethodSmoothing_SPH(SVPH svph)
 {
@@ -357,6 +368,7 @@ static PetscErrorCode MethodCreate_SPH(SVPHMethod m, PetscBool tensor)
   m->ops.initialdensity = SVPHMethodInitialDensity_SPH;
   m->ops.timestep       = SVPHMethodTimestep_SPH;
   m->ops.poststep       = SVPHMethodPostStep_SPH;
+  m->ops.history        = SVPHMethodHistory_SPH;
   m->ops.view           = SVPHMethodView_SPH;
   m->ops.setfromoptions = SVPHMethodSetFromOptions_SPH;
   m->ops.destroy        = SVPHMethodDestroy_SPH;

@@ -35,6 +35,7 @@ PETSC_INTERN PetscErrorCode SVPHIdealHCreate(PetscBool, SVPHIdealH *);
 PETSC_INTERN PetscErrorCode SVPHIdealHDestroy(SVPHIdealH *);
 PETSC_INTERN PetscErrorCode SVPHIdealHSmoothing(SVPH, SVPHIdealH);
 PETSC_INTERN PetscErrorCode SVPHIdealHPostStep(SVPHIdealH);
+PETSC_INTERN PetscErrorCode SVPHIdealHHistory(SVPH, SVPHIdealH, PetscBool, PetscInt, PetscReal[], PetscInt *);
 PETSC_INTERN PetscErrorCode SVPHIdealHLookup(SVPH, SVPHIdealH, PetscReal, PetscReal *);
 PETSC_INTERN PetscErrorCode SVPHIdealHView(SVPH, SVPHIdealH, PetscViewer);
 PETSC_INTERN PetscErrorCode SVPHMeshIdealHTensor(SVPH, PetscInt, PetscReal[], PetscReal *);

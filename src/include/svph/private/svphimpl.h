@@ -12,7 +12,7 @@
 
 PETSC_EXTERN PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL;
 PETSC_EXTERN PetscLogEvent SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force;
-PETSC_EXTERN PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output;
+PETSC_EXTERN PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output, SVPH_HaloExchange, SVPH_Migrate;
 PETSC_EXTERN PetscLogStage SVPH_StageSetup, SVPH_StageSolve, SVPH_StageOutput;
 PETSC_EXTERN PetscFunctionList SVPHKernelList, SVPHEOSList, SVPHViscosityList, SVPHMethodList, SVPHProblemList;
 
@@ -279,6 +279,10 @@ typedef struct {
   PetscErrorCode (*timestep)(SVPH, PetscReal *); /* CFL vote, before the cfl factor */
   PetscErrorCode (*prestep)(SVPH);             /* optional: before a time step (t^n, after the time step is chosen) */
   PetscErrorCode (*poststep)(SVPH);            /* optional: the step is accepted, before the end-of-step update on x^{n+1} */
+  /* optional: per-particle state the method keeps outside the swarm fields from one step to the next
+     (the committed ideal H): with buf NULL, *nper = reals per particle; else pack (PETSC_TRUE) the
+     nlocal particles' state into, or unpack it from, buf[i stride + 0 .. nper-1] (SVPHMigrate()) */
+  PetscErrorCode (*history)(SVPH, PetscBool pack, PetscInt stride, PetscReal buf[], PetscInt *nper);
 } SVPHMethodOps;
 struct _n_SVPHMethod {
   char          type[32];
@@ -343,6 +347,11 @@ struct _p_SVPH {
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   SVPHPhase         phase;
   SVPHPartitionType partition;
+  PetscReal         rebalance_threshold; /* -svph_rebalance_threshold: repartition when max/mean - 1 of the rank counts exceeds it */
+  uint64_t         *split;               /* [size + 1] the key splitters: rank r owns the keys in [split[r], split[r + 1]) */
+  PetscInt          nhistory;            /* reals per particle of the "history" swarm field (0: not registered, one rank) */
+  PetscInt          migrations, migrated, rebalances; /* migration events, particles sent, repartitions (summed over ranks for migrated) */
+  PetscReal         imbalance_max;       /* largest max/mean - 1 of the rank counts seen after a step */
 
   SVPHDomain domain; /* box, boundary kinds, tessellation box, 2D polygon: set by the problem's setup op (src/interface/domain.c) */
 
@@ -404,7 +413,7 @@ PETSC_EXTERN PetscErrorCode SVPHMethodDestroy(SVPHMethod *);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate(const char[], SVPHProblem *);
 PETSC_EXTERN PetscErrorCode SVPHProblemDestroy(SVPHProblem *);
 
-PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[]);
+PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[], PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHParticlesCreate(DM, PetscInt, const PetscBool[], SVPHParticles *);
 PETSC_EXTERN PetscErrorCode SVPHParticlesDestroy(SVPHParticles *);
 PETSC_EXTERN PetscErrorCode SVPHParticlesOpen(SVPHParticles);
@@ -422,6 +431,13 @@ PETSC_EXTERN PetscErrorCode SVPHHaloBuild(SVPH);
 PETSC_INTERN PetscErrorCode SVPHGhostsReserve(SVPHParticles, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHHaloDestroy(SVPHParticles);
 PETSC_EXTERN PetscErrorCode SVPHPartitionInitial(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHMigrateStep(SVPH, Vec);
+PETSC_EXTERN PetscErrorCode SVPHStatePack(SVPH, Vec);
+PETSC_EXTERN PetscErrorCode SVPHStateReserve(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHHistorySize(SVPH, PetscInt *);
+PETSC_EXTERN PetscErrorCode TSSVPHGetPreviousRates(TS, Vec *, PetscBool *);
+PETSC_EXTERN PetscErrorCode TSSVPHSetPreviousRatesValid(TS, PetscBool);
+PETSC_EXTERN PetscErrorCode DMSwarmMigrate_Basic(DM, PetscBool); /* exported by libpetsc 3.18, missing from its header */
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
