@@ -508,6 +508,13 @@ PetscErrorCode SVPHSetUp(SVPH svph)
     }
     if (a && !filled) PetscCall(PetscMemzero(a, (size_t)(nl * SVPHFieldBlockSize(&SVPHFieldTable[k], svph->dim)) * (SVPHFieldTable[k].type == PETSC_INT ? sizeof(PetscInt) : sizeof(PetscReal))));
   }
+  for (PetscInt i = 0; i < nl; i++) { /* the starting smoothing scale n_h dx, dx = (m/rho)^{1/nu}: the first void rule reads it */
+    const PetscInt  dim = svph->dim;
+    const PetscReal dx  = PetscPowReal(svph->p->m[i] / svph->p->rho[i], 1.0 / dim), h = PetscMin(PetscMax(svph->nperh * dx, svph->hmin), svph->hmax);
+    svph->p->h[i] = h;
+    for (PetscInt d = 0; d < dim * dim; d++) svph->p->H[i * dim * dim + d] = 0.0;
+    for (PetscInt d = 0; d < dim; d++) svph->p->H[i * dim * dim + d * dim + d] = 1.0 / h;
+  }
   if (svph->jitter > 0.0) { /* random displacement by a fraction of the local spacing (m/rho)^(1/dim) */
     PetscRandom rnd;
     PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
@@ -674,6 +681,8 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(DMDestroy(&s->swarm));
   PetscCall(VecDestroy(&s->X));
   PetscCall(PetscFree(s->split));
+  PetscCall(PetscFree(s->preach));
+  PetscCall(PetscFree(s->hsave));
   PetscCall(SVPHParticlesDestroy(&s->p));
   PetscCall(SVPHTessDestroy(&s->tess));
   PetscCall(SVPHCellListDestroy(&s->cl));

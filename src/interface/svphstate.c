@@ -29,6 +29,16 @@ static PetscErrorCode ScratchReserve(SVPH svph)
     svph->a = a, svph->xdot = xdot, svph->udot = udot, svph->rhodot = rhodot, svph->G = G, svph->qmax = qmax;
     svph->rates_alloc = na;
   }
+  if (svph->p->nlocal > svph->preach_alloc) { /* N ranks: the halo reach of each particle, kept */
+    const PetscInt na = svph->p->nlocal + svph->p->nlocal / 4 + 16;
+    PetscReal     *r;
+    PetscCall(PetscMalloc1(na, &r));
+    for (PetscInt i = 0; i < na; i++) r[i] = svph->ghost_reach;
+    if (svph->preach_alloc) PetscCall(PetscArraycpy(r, svph->preach, svph->preach_alloc));
+    PetscCall(PetscFree(svph->preach));
+    svph->preach       = r;
+    svph->preach_alloc = na;
+  }
   if (need > svph->work_alloc) {
     PetscCall(PetscFree(svph->work));
     PetscCall(PetscMalloc1(need, &svph->work));
@@ -78,7 +88,8 @@ PetscErrorCode SVPHStateLoad(SVPH svph, Vec X)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* kappa * max h + 2 * max cell size over all ranks: every support and one Voronoi layer */
+/* The ghost reach the current state needs on one rank, and on N ranks for a method that does not
+   tessellate: kappa max h + 2 max cell size over all ranks (every kernel support and one Voronoi layer) */
 static PetscErrorCode GhostReach(SVPH svph, PetscReal *reach)
 {
   SVPHParticles p    = svph->p;
@@ -91,6 +102,100 @@ static PetscErrorCode GhostReach(SVPH svph, PetscReal *reach)
   }
   PetscCall(MPIU_Allreduce(m, g, 2, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
   *reach = svph->kernel->kappa * g[0] + 2.0 * g[1];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* N ranks, a tessellating method: the completeness test of every local cell (architecture.md 5).
+   The disk about a vertex w of the cell of x_i through x_i holds no other generator (the Voronoi
+   property), and lies within 2 r_i of x_i, r_i the largest vertex distance of the cell; a rank knows
+   every generator within the reach R_i of its particle x_i (SVPHHaloBuild()), so R_i >= 2 r_i makes
+   the cell exactly its one-rank cell. The first-pass cells of the void rule count too (they place the
+   voids, SVPHTessBuild()), and a face point lies within r_i of x_i, so its kernel stencil needs
+   kappa h_max + r_i. Every particle's reach becomes 1.25 times its need; if one fell short, *redo is
+   set on every rank. */
+static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
+{
+  SVPHParticles  p   = svph->p;
+  SVPHTess      *t   = &svph->tess;
+  const PetscInt dim = svph->dim, nl = p->nlocal;
+  PetscReal      hmax = 0.0, hg, rmax = 0.0, gr[2], lr[2];
+  PetscBool      ok = PETSC_TRUE, gok;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < nl; i++) hmax = PetscMax(hmax, p->h[i]);
+  PetscCall(MPIU_Allreduce(&hmax, &hg, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+  for (PetscInt k = 0; k < t->ncell; k++) {
+    const PetscInt   i  = t->cellgen[k];
+    const PetscReal *xi = &p->x[i * dim];
+    PetscReal        r = 0.0, need;
+    if (dim == 1) r = p->vol[i]; /* the cell [a, b] holds its generator: r <= b - a */
+    else {
+      for (PetscInt c = t->cvoff[k]; c < t->cvoff[k + 1]; c++) { /* the vertex cycle */
+        const PetscReal *w  = &t->vx[t->cvert[c] * dim];
+        PetscReal        d2 = 0.0;
+        for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(w[d] - xi[d]);
+        r = PetscMax(r, d2);
+      }
+      r = PetscSqrtReal(r);
+    }
+    need = PetscMax(svph->kernel->kappa * hg + r, 2.0 * r);
+    if (dim == 2 && svph->voids) need = PetscMax(need, 2.0 * t->r1[i]);
+    rmax = PetscMax(rmax, need);
+    if (need > svph->preach[i]) ok = PETSC_FALSE;
+    svph->preach[i] = 1.25 * need;
+  }
+  PetscCall(MPIU_Allreduce(&ok, &gok, 1, MPIU_BOOL, MPI_LAND, PetscObjectComm((PetscObject)svph)));
+  *redo = (PetscBool)!gok;
+  /* the boundary images of every rank reach as far as its farthest-reaching particle */
+  lr[0] = 0.0;
+  for (PetscInt i = 0; i < nl; i++) lr[0] = PetscMax(lr[0], svph->preach[i]);
+  lr[1] = rmax;
+  PetscCall(MPIU_Allreduce(lr, gr, 2, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+  svph->ghost_reach = gr[0];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The void rule reads the smoothing tensors (SVPHTessBuild()): a state update that tessellates again
+   (a wider ghost layer or halo) restores the tensors the first build read, so that the voids do not
+   depend on how many builds an update took (on one rank or N). save: keep H and h of the locals. */
+static PetscErrorCode SmoothingSave(SVPH svph, PetscBool save)
+{
+  SVPHParticles  p  = svph->p;
+  const PetscInt dd = svph->dim * svph->dim, nl = p->nlocal;
+
+  PetscFunctionBeginUser;
+  if (save && nl * (dd + 1) > svph->hsave_alloc) {
+    PetscCall(PetscFree(svph->hsave));
+    svph->hsave_alloc = nl * (dd + 1) + nl / 4 + 16;
+    PetscCall(PetscMalloc1(svph->hsave_alloc, &svph->hsave));
+  }
+  if (save) {
+    PetscCall(PetscArraycpy(svph->hsave, p->H, nl * dd));
+    PetscCall(PetscArraycpy(svph->hsave + nl * dd, p->h, nl));
+  } else {
+    PetscCall(PetscArraycpy(p->H, svph->hsave, nl * dd));
+    PetscCall(PetscArraycpy(p->h, svph->hsave + nl * dd, nl));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* N ranks, before the first tessellation: a reach from the particle spacing dx = (m/rho)^{1/nu}, so
+   that the first cells are not those of a rank alone (whose cells along its cut are huge and would
+   set a reach spanning the domain): 1.25 (kappa n_h + 2) max dx, for every particle */
+static PetscErrorCode GhostReachInitial(SVPH svph)
+{
+  SVPHParticles p = svph->p;
+  PetscReal     dx = 0.0, g;
+  PetscMPIInt   size;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (size == 1 || svph->ghost_reach > 0.0) PetscFunctionReturn(PETSC_SUCCESS);
+  for (PetscInt i = 0; i < p->nlocal; i++) dx = PetscMax(dx, PetscPowReal(p->m[i] / p->rho[i], 1.0 / svph->dim));
+  PetscCall(MPIU_Allreduce(&dx, &g, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+  svph->ghost_reach = 1.25 * (svph->kernel->kappa * svph->nperh + 2.0) * g;
+  PetscCall(SVPHStateReserve(svph));
+  for (PetscInt i = 0; i < p->nlocal; i++) svph->preach[i] = svph->ghost_reach;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -132,22 +237,38 @@ static PetscErrorCode NeighborsUpdate(SVPH svph)
 @*/
 PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
 {
+  PetscMPIInt     size;
+  const PetscBool keepH = (PetscBool)(svph->method->needs_tess && svph->voids && svph->dim == 2);
+
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_StateUpdate, 0, 0, 0, 0));
   PetscCall(SVPHStateLoad(svph, X));
+  PetscCall(GhostReachInitial(svph));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (keepH) PetscCall(SmoothingSave(svph, PETSC_TRUE));
   for (PetscInt it = 0;; it++) {
     PetscReal need;
+    PetscBool redo;
+    if (keepH && it > 0) PetscCall(SmoothingSave(svph, PETSC_FALSE)); /* a rebuild places the voids as the first build did */
     PetscCall(SVPHGhostsBuild(svph));
     PetscCall(SVPHGhostsRefresh(svph));
     PetscCall(ScratchReserve(svph));
     if (svph->method->needs_tess) PetscCall(SVPHTessBuild(svph));
     PetscCall(svph->method->ops.smoothing(svph));
+    if (size > 1 && svph->method->needs_tess) { /* the completeness test of every local cell */
+      PetscCall(HaloReachCheck(svph, &redo));
+      PetscCheck(!redo || it < 3, PetscObjectComm((PetscObject)svph), PETSC_ERR_PLIB, "The halo reach did not settle in %" PetscInt_FMT " rebuilds (reach %g)", it + 1, (double)svph->ghost_reach);
+      if (!redo) break;
+      continue;
+    }
     PetscCall(GhostReach(svph, &need));
     if (need <= svph->ghost_reach || it == 3) {
       PetscCheck(need <= svph->ghost_reach, PetscObjectComm((PetscObject)svph), PETSC_ERR_PLIB, "Ghost reach did not settle (%g > %g)", (double)need, (double)svph->ghost_reach);
       break;
     }
     svph->ghost_reach = 1.25 * need; /* smoothing scales grew: widen the ghost layer and redo */
+    if (size > 1)
+      for (PetscInt i = 0; i < svph->p->nlocal; i++) svph->preach[i] = svph->ghost_reach;
   }
   PetscCall(EOSUpdate(svph));
   PetscCall(SVPHGhostsRefresh(svph));

@@ -58,6 +58,93 @@ static void ChoiceTransform(const ImageRule *r, PetscInt code, PetscInt s[], Pet
   }
 }
 
+/* y within R = b[2 dim] (per axis) of the box b = (min_d, -max_d, R); an empty box (+inf, +inf) contains nothing */
+static inline PetscBool InBox(PetscInt dim, const PetscReal b[], const PetscReal y[])
+{
+  const PetscReal R = b[2 * dim];
+  for (PetscInt d = 0; d < dim; d++)
+    if (!(y[d] >= b[d] - R && -y[d] >= b[dim + d] - R)) return PETSC_FALSE;
+  return PETSC_TRUE;
+}
+
+/* What each rank publishes of where its particles are: the tight boxes of its particles in each block of
+   a Morton grid over the tessellation box (2^L cells per axis, 2^{L dim} >= 64 size, so about 64
+   blocks per rank of a Morton partition), each with the largest halo reach of its particles (N ranks,
+   a tessellating method: svph->preach, the completeness test of HaloReachCheck() in svphstate.c;
+   otherwise the ghost reach), gathered from every rank (boxes of rank q: box[boxoff[q] .. boxoff[q+1]),
+   as (min_d, -max_d, reach)), and each rank's bounding box rbox with its largest reach. The bounding
+   box of a Morton range alone can span the domain (a range that ends inside a quadrant), and with it
+   the halo. */
+static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, PetscReal **box, PetscReal **rbox)
+{
+  MPI_Comm         comm = PetscObjectComm((PetscObject)svph);
+  SVPHParticles    p    = svph->p;
+  const PetscInt   dim = svph->dim, nl = p->nlocal, bits = 62 / dim, bw = 2 * dim + 1;
+  PetscMPIInt      size, *rc, *rd, nmine = 0;
+  PetscBool        per = (PetscBool)(svph->preach && svph->method->needs_tess); /* the reach of each particle, or R for all */
+  const PetscReal *tlo, *thi;
+  PetscInt         L = 0, shift;
+  uint64_t         bmin = UINT64_MAX, bmax = 0, *blk;
+  PetscReal       *mine;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  while (L < bits && ((PetscInt64)1 << (L * dim)) < 64 * (PetscInt64)size) L++;
+  shift = (bits - L) * dim;
+  PetscCall(SVPHDomainGetTessellationBox(svph->domain, &tlo, &thi));
+  PetscCall(PetscMalloc1(nl, &blk));
+  for (PetscInt i = 0; i < nl; i++) {
+    blk[i] = SVPHMortonKey(dim, &p->x[i * dim], tlo, thi) >> shift;
+    bmin   = PetscMin(bmin, blk[i]);
+    bmax   = PetscMax(bmax, blk[i]);
+  }
+  {
+    const PetscInt nb = nl ? (PetscInt)(bmax - bmin + 1) : 0; /* at most 2^{L dim} < 128 size */
+    PetscReal     *bb;
+    PetscCall(PetscMalloc1(nb * bw + 1, &bb));
+    for (PetscInt k = 0; k < nb * bw; k++) bb[k] = (k % bw == bw - 1) ? 0.0 : PETSC_MAX_REAL;
+    for (PetscInt i = 0; i < nl; i++) {
+      PetscReal *b = &bb[(blk[i] - bmin) * bw];
+      for (PetscInt d = 0; d < dim; d++) {
+        b[d]       = PetscMin(b[d], p->x[i * dim + d]);
+        b[dim + d] = PetscMin(b[dim + d], -p->x[i * dim + d]);
+      }
+      b[2 * dim] = PetscMax(b[2 * dim], per ? svph->preach[i] : svph->ghost_reach);
+    }
+    PetscCall(PetscMalloc1(nb * bw + 1, &mine));
+    for (PetscInt k = 0; k < nb; k++)
+      if (bb[k * bw] < PETSC_MAX_REAL) PetscCall(PetscArraycpy(&mine[bw * nmine++], &bb[k * bw], bw));
+    PetscCall(PetscFree(bb));
+  }
+  PetscCall(PetscFree(blk));
+  PetscCall(PetscMalloc2(size, &rc, size + 1, &rd));
+  PetscCallMPI(MPI_Allgather(&nmine, 1, MPI_INT, rc, 1, MPI_INT, comm));
+  PetscCall(PetscMalloc1(size + 1, boxoff));
+  (*boxoff)[0] = 0;
+  rd[0]        = 0;
+  for (PetscMPIInt q = 0; q < size; q++) {
+    (*boxoff)[q + 1] = (*boxoff)[q] + rc[q];
+    rd[q + 1]        = rd[q] + rc[q] * (PetscMPIInt)bw;
+    rc[q] *= (PetscMPIInt)bw;
+  }
+  *nbox = (*boxoff)[size];
+  PetscCall(PetscMalloc1(*nbox * bw + 1, box));
+  PetscCallMPI(MPI_Allgatherv(mine, nmine * (PetscMPIInt)bw, MPIU_REAL, *box, rc, rd, MPIU_REAL, comm));
+  PetscCall(PetscMalloc1(size * bw, rbox));
+  for (PetscMPIInt q = 0; q < size; q++) {
+    PetscReal *r = &(*rbox)[q * bw];
+    for (PetscInt k = 0; k < bw - 1; k++) r[k] = PETSC_MAX_REAL;
+    r[bw - 1] = 0.0;
+    for (PetscInt b = (*boxoff)[q]; b < (*boxoff)[q + 1]; b++) {
+      for (PetscInt k = 0; k < bw - 1; k++) r[k] = PetscMin(r[k], (*box)[b * bw + k]);
+      r[bw - 1] = PetscMax(r[bw - 1], (*box)[b * bw + bw - 1]);
+    }
+  }
+  PetscCall(PetscFree2(rc, rd));
+  PetscCall(PetscFree(mine));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHHaloBuild - appends to the ghost list (after the boundary images) the generators of other ranks
    within the ghost reach of this rank's particles, and builds the star forest that refreshes them
@@ -65,8 +152,9 @@ static void ChoiceTransform(const ImageRule *r, PetscInt code, PetscInt s[], Pet
    Collective
 
    Notes:
-   Every rank publishes the bounding box of its particles; a particle (or one of its images) is sent to
-   every rank whose box, widened by the ghost reach R, contains it. R (kappa max h plus two cell sizes,
+   Every rank publishes the boxes of its particles with their reach (RankBoxes()); a particle (or one of
+   its images within the ghost reach R of a wall or periodic side) is sent to every rank one of whose
+   boxes, widened by its reach, contains it. R (kappa max h plus two cell sizes,
    SVPHStateUpdate()) covers the kernel supports and the Voronoi neighbours, as the boundary images do.
    The ghosts from a rank follow that rank's order; the transform of each (identity, a mirror or a
    translate per axis) is applied on arrival. On one rank this does nothing.
@@ -80,8 +168,8 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   const PetscInt  dim = svph->dim, nl = p->nlocal;
   const PetscReal R   = svph->ghost_reach;
   PetscMPIInt     size, rank, nto = 0, nfrom = 0, *toranks = NULL, *fromranks = NULL, tag;
-  PetscReal      *box, lbox[2 * SVPH_MAX_DIM];
-  PetscInt       *cnt, *start, *send, nsend = 0, *fromcnt = NULL, *tocnt = NULL, nrecv = 0, *recv;
+  PetscReal      *box, *rbox;
+  PetscInt       *boxoff, nbox, *cnt, *start, *send, nsend = 0, *fromcnt = NULL, *tocnt = NULL, nrecv = 0, *recv;
   PetscSFNode    *iremote;
   MPI_Request    *req;
   ImageRule       rule;
@@ -93,18 +181,8 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(ImageRuleGet(svph, &rule));
   PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  /* every rank's box as (min_d, -max_d): an empty rank's (+inf, +inf) contains nothing */
-  for (PetscInt d = 0; d < dim; d++) {
-    lbox[d]       = PETSC_MAX_REAL;
-    lbox[dim + d] = PETSC_MAX_REAL;
-  }
-  for (PetscInt i = 0; i < nl; i++)
-    for (PetscInt d = 0; d < dim; d++) {
-      lbox[d]       = PetscMin(lbox[d], p->x[i * dim + d]);
-      lbox[dim + d] = PetscMin(lbox[dim + d], -p->x[i * dim + d]);
-    }
-  PetscCall(PetscMalloc3(2 * dim * size, &box, size, &cnt, size + 1, &start));
-  PetscCallMPI(MPI_Allgather(lbox, (PetscMPIInt)(2 * dim), MPIU_REAL, box, (PetscMPIInt)(2 * dim), MPIU_REAL, comm));
+  PetscCall(RankBoxes(svph, &nbox, &boxoff, &box, &rbox));
+  PetscCall(PetscMalloc2(size, &cnt, size + 1, &start));
   /* the sends: (destination, local index, transform code), counted first, then filled per destination */
   for (PetscInt pass = 0; pass < 2; pass++) {
     PetscCall(PetscArrayzero(cnt, size));
@@ -126,9 +204,11 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
         ChoiceTransform(&rule, code, s, o, &tr);
         for (PetscInt d = 0; d < dim; d++) y[d] = s[d] * xi[d] + o[d];
         for (PetscMPIInt q = 0; q < size; q++) {
-          const PetscReal *bq = &box[2 * dim * q];
-          PetscBool        in = (PetscBool)(q != rank);
-          for (PetscInt d = 0; d < dim && in; d++) in = (PetscBool)(y[d] >= bq[d] - R && -y[d] >= bq[dim + d] - R);
+          PetscBool in = (PetscBool)(q != rank && InBox(dim, &rbox[(2 * dim + 1) * q], y)); /* the rank's box first */
+          if (in) {
+            in = PETSC_FALSE;
+            for (PetscInt b = boxoff[q]; b < boxoff[q + 1] && !in; b++) in = InBox(dim, &box[(2 * dim + 1) * b], y);
+          }
           if (!in) continue;
           if (pass == 1) {
             const PetscInt at = start[q] + cnt[q];
@@ -201,7 +281,11 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(PetscFree(fromcnt));
   PetscCall(PetscFree2(toranks, tocnt));
   PetscCall(PetscFree(send));
-  PetscCall(PetscFree3(box, cnt, start));
+  PetscCall(PetscFree2(cnt, start));
+  PetscCall(PetscFree(boxoff));
+  PetscCall(PetscFree(box));
+  PetscCall(PetscFree(rbox));
+  (void)nbox;
   PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -11,22 +11,6 @@
 
 const char *const SVPHPartitionTypes[] = {"morton", "random", "SVPHPartitionType", "SVPH_PARTITION_", NULL};
 
-/* Morton key of x in the box [lo, hi]: 2^(62/dim) cells per axis, bits interleaved (keys < 2^62) */
-static uint64_t MortonKey(PetscInt dim, const PetscReal x[], const PetscReal lo[], const PetscReal hi[])
-{
-  const PetscInt bits = 62 / dim;
-  uint64_t       c[SVPH_MAX_DIM], key = 0;
-  for (PetscInt d = 0; d < dim; d++) {
-    const PetscReal L = hi[d] - lo[d];
-    PetscReal       f = L > 0 ? (x[d] - lo[d]) / L : 0.0;
-    f                 = PetscMin(PetscMax(f, 0.0), 1.0 - PETSC_MACHINE_EPSILON);
-    c[d]              = (uint64_t)(f * (PetscReal)((uint64_t)1 << bits));
-  }
-  for (PetscInt b = bits - 1; b >= 0; b--)
-    for (PetscInt d = 0; d < dim; d++) key = (key << 1) | ((c[d] >> b) & 1);
-  return key;
-}
-
 /* a fixed scramble of the id (splitmix64): the random partition is the same on every run */
 static uint64_t ScrambleId(PetscInt id)
 {
@@ -51,7 +35,7 @@ static int KeyCompare(const void *a, const void *b)
 static uint64_t ParticleKey(SVPH svph, PetscInt i, const PetscReal lo[], const PetscReal hi[])
 {
   SVPHParticles p = svph->p;
-  return svph->partition == SVPH_PARTITION_RANDOM ? ScrambleId(p->id[i]) : MortonKey(svph->dim, &p->x[i * svph->dim], lo, hi);
+  return svph->partition == SVPH_PARTITION_RANDOM ? ScrambleId(p->id[i]) : SVPHMortonKey(svph->dim, &p->x[i * svph->dim], lo, hi);
 }
 
 /* the rank owning key (the largest r with split[r] <= key; split[0] = 0) */

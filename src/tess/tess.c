@@ -176,6 +176,7 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(VecDestroy(&t->facegeom));
   PetscCall(PetscFree(t->cone));
   PetscCall(PetscFree2(t->xgen, t->ggen));
+  PetscCall(PetscFree(t->r1));
   PetscCall(PetscFree(t->vx));
   PetscCall(PetscFree(t->cvoff));
   PetscCall(PetscFree(t->cvert));

@@ -175,6 +175,23 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1) { /* the first-pass cells set the voids: their vertices count in the halo reach (svphstate.c) */
+    if (nl > t->r1_alloc) {
+      PetscCall(PetscFree(t->r1));
+      t->r1_alloc = nl + nl / 4 + 16;
+      PetscCall(PetscMalloc1(t->r1_alloc, &t->r1));
+    }
+    for (PetscInt c = 0; c < nl; c++) {
+      const PetscInt k = vc->cslot[c];
+      PetscReal      r2 = 0.0;
+      for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++)
+        for (PetscInt s = 0; s < 2; s++) {
+          const PetscReal *w = &vc->vx[2 * vc->ev[2 * vc->cedge[q] + s]];
+          r2                 = PetscMax(r2, PetscSqr(w[0] - p->x[2 * c]) + PetscSqr(w[1] - p->x[2 * c + 1]));
+        }
+      t->r1[c] = PetscSqrtReal(r2);
+    }
+  }
   for (PetscInt c = 0; c < nl; c++) {
     const PetscInt   k = vc->cslot[c];
     const PetscReal *xc = &p->x[2 * c], *Hc = &p->H[4 * c];

@@ -116,3 +116,54 @@ def test_csv_in_id_order(runs):
     ids = np.loadtxt(many.csv, delimiter=",", skiprows=1, usecols=0)
     assert np.array_equal(ids, np.arange(400))
     assert one.csv.read_text().splitlines()[0] == many.csv.read_text().splitlines()[0]
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("scene,direction", [("noh-lattice-tensor", "inward"), ("sedov", "outward")])
+def test_heavy_migration(runs, scene, direction):
+    """Cylindrical Noh on 4 ranks (every particle falls inward across the cuts of the curve) and Sedov
+    (outward): particles migrate every few steps, no id is lost or duplicated (max_rel_diff matches the
+    ids), the answer is the one-rank answer, and the counts stay within -svph_rebalance_threshold."""
+    diff = check_parallel(runs, scene, 4)
+    par = runs(scene, 4).report["parallel"]
+    assert par["n_ranks"] == 4 and par["partition"] == "morton"
+    assert par["migrations"] >= 10 and par["migrated_particles"] >= 50, par  # measured: 151 / 1207 (Noh), see docs/parallel.md
+    assert par["imbalance_max"] <= par["rebalance_threshold"] == 0.1, par
+    assert par["particles_per_rank"]["max"] <= 1.1 * par["particles_per_rank"]["mean"], par
+    assert diff <= 1e-10
+
+
+@pytest.mark.mpi
+def test_rebalance_threshold(runs):
+    """A tight threshold repartitions more often and a huge one never, with the same answer: where a particle
+    lives changes only the order of sums."""
+    tight, never = runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 0.01), runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 1e9)
+    default = runs("noh-lattice-tensor", 2)
+    assert tight.report["parallel"]["rebalances"] > default.report["parallel"]["rebalances"] > 0, (tight.report["parallel"], default.report["parallel"])
+    assert never.report["parallel"]["rebalances"] == 0
+    assert tight.report["parallel"]["imbalance_max"] <= 0.01 + 2.0 / 158  # one particle of a ~158-particle rank
+    one = runs("noh-lattice-tensor", 1)
+    assert max_rel_diff(one, tight) <= 1e-10 and max_rel_diff(one, never) <= 1e-10
+
+
+@pytest.mark.mpi
+def test_random_partition_does_not_migrate(runs):
+    par = runs("noh-paved", 2, "-svph_partition", "random").report["parallel"]
+    assert par["partition"] == "random" and par["migrations"] == 0 and par["rebalances"] == 0
+
+
+@pytest.mark.mpi
+def test_halo_is_a_layer(tmp_path):
+    """The halo of a 2-rank Morton split of the 7857-particle Noh lattice is a layer along the cut: 16 % of
+    the local particles (measured 637 per rank of 3929). With the rank's bounding box as the published
+    region (a Morton range ending inside a quadrant spans the domain) it was 2758 and 211 %."""
+    r = runner.run("-svph_noh_nr", 100, "-ts_max_steps", 2, options_file="noh-cyl-2d-lattice.opts", np=2, cwd=tmp_path, timeout=300)
+    par = r.report["parallel"]
+    assert par["halo_fraction"] <= 0.21, par
+    assert par["halo_per_rank"]["min"] > 0
+
+
+@pytest.mark.mpi
+def test_bad_rebalance_threshold(tmp_path):
+    r = runner.run("-svph_rebalance_threshold", -0.5, options_file="sod-1d.opts", np=2, cwd=tmp_path, check=False, timeout=120)
+    assert r.returncode != 0 and "-svph_rebalance_threshold" in r.error_message, r.error_message

@@ -195,6 +195,8 @@ typedef struct {
   PetscInt   nvoid, gen_alloc;
   PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
   PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
+  PetscReal *r1;                   /* [nlocal] N ranks, 2D voids: the largest vertex distance of each first-pass cell */
+  PetscInt   r1_alloc;
 } SVPHTess;
 
 /* ------------------------------------------------------------------ the domain (src/interface/domain.c)
@@ -373,6 +375,10 @@ struct _p_SVPH {
   PetscInt         nbr_alloc;
   PetscBool        rates_valid;
   PetscReal        ghost_reach;
+  PetscReal       *preach;       /* [nlocal] N ranks: the halo reach each local particle needs (SVPHHaloBuild()) */
+  PetscInt         preach_alloc;
+  PetscReal       *hsave;        /* [nlocal (dim^2 + 1)] H and h at the start of a state update (the void rule) */
+  PetscInt         hsave_alloc;
 
   /* diagnostics */
   PetscReal      M0, E0, P0[SVPH_MAX_DIM], Wb, Ib[SVPH_MAX_DIM];
@@ -498,6 +504,22 @@ static inline void SVPHReactionsZero(const struct _p_SVPHParticles *p, PetscInt 
 }
 
 /* small dense helpers, dimension as data */
+/* Morton key of x in the box [lo, hi]: 2^(62/dim) cells per axis, bits interleaved (keys < 2^62) */
+static inline uint64_t SVPHMortonKey(PetscInt dim, const PetscReal x[], const PetscReal lo[], const PetscReal hi[])
+{
+  const PetscInt bits = 62 / dim;
+  uint64_t       c[SVPH_MAX_DIM], key = 0;
+  for (PetscInt d = 0; d < dim; d++) {
+    const PetscReal L = hi[d] - lo[d];
+    PetscReal       f = L > 0 ? (x[d] - lo[d]) / L : 0.0;
+    f                 = PetscMin(PetscMax(f, 0.0), 1.0 - PETSC_MACHINE_EPSILON);
+    c[d]              = (uint64_t)(f * (PetscReal)((uint64_t)1 << bits));
+  }
+  for (PetscInt b = bits - 1; b >= 0; b--)
+    for (PetscInt d = 0; d < dim; d++) key = (key << 1) | ((c[d] >> b) & 1);
+  return key;
+}
+
 static inline PetscReal SVPHDot(PetscInt dim, const PetscReal a[], const PetscReal b[])
 {
   PetscReal s = 0.0;
