@@ -726,11 +726,12 @@ class Solver(_Handle):
     def write_vtu(self, filename):
         """Write the current Voronoi dual as a VTU file of polygons (2D) or lines (1D), one cell per
         local particle with its fields as cell data (``SVPHVoronoiViewVTU``); read it with meshio or
-        ParaView.
+        ParaView. Collective: on N ranks every rank writes its cells as ``STEM_pRRRR.vtu`` and rank 0
+        the ``STEM.pvtu`` listing them (``STEM``: ``filename`` without a trailing ``.vtu``).
 
         :arg filename: the file to write (a ``str`` or path-like; ``.vtu`` is not appended).
         :returns: ``self``.
-        :raises Error: if the file cannot be opened.
+        :raises Error: on every rank, if a rank cannot open or write its file.
         """
         _call("SVPHVoronoiViewVTU", self._check(), os.fsencode(filename))
         return self

@@ -71,7 +71,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
 .  -svph_report_json <file> - write the JSON report
 .  -svph_particles_view <viewer> - write the final particles (ascii:f.csv:ascii_csv or hdf5:f.h5)
-.  -svph_voronoi_vtu PREFIX - write the Voronoi dual as PREFIX_NNNNNN.vtu (first, final, every K steps) and PREFIX.pvd
+.  -svph_voronoi_vtu PREFIX - write the Voronoi dual as PREFIX_NNNNNN.vtu (first, final, every K steps; on N ranks PREFIX_NNNNNN.pvtu and its pieces) and PREFIX.pvd
 .  -svph_voronoi_vtu_interval <0> - K, steps between Voronoi files (0: the first and the final state only)
 -  -svph_view - print every chosen type and parameter at the end of SVPHSetUp()
 
@@ -168,7 +168,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsString("-svph_report_json", "Write the run report as JSON to this file", "SVPHSetFromOptions", svph->report_json, svph->report_json, sizeof(svph->report_json), NULL));
   PetscCall(PetscViewerDestroy(&svph->particles_viewer));
   PetscCall(PetscOptionsViewer("-svph_particles_view", "Write the final particles: ascii:FILE.csv:ascii_csv or hdf5:FILE.h5", "SVPHParticlesView", &svph->particles_viewer, &svph->particles_format, NULL));
-  PetscCall(PetscOptionsString("-svph_voronoi_vtu", "Write the Voronoi dual as VTU polygons PREFIX_NNNNNN.vtu (step NNNNNN: the first, every -svph_voronoi_vtu_interval steps, the final) and the ParaView collection PREFIX.pvd", "SVPHVoronoiViewVTU", svph->vtu_prefix, svph->vtu_prefix, sizeof(svph->vtu_prefix), &set));
+  PetscCall(PetscOptionsString("-svph_voronoi_vtu", "Write the Voronoi dual as VTU polygons PREFIX_NNNNNN.vtu (step NNNNNN: the first, every -svph_voronoi_vtu_interval steps, the final; on N ranks PREFIX_NNNNNN.pvtu and one piece PREFIX_NNNNNN_pRRRR.vtu per rank) and the ParaView collection PREFIX.pvd", "SVPHVoronoiViewVTU", svph->vtu_prefix, svph->vtu_prefix, sizeof(svph->vtu_prefix), &set));
   PetscCheck(!set || svph->vtu_prefix[0], PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONG, "-svph_voronoi_vtu needs a file PREFIX");
   PetscCall(PetscOptionsInt("-svph_voronoi_vtu_interval", "Steps between Voronoi VTU files (0: only the first and the final state)", "SVPHVoronoiViewVTU", svph->vtu_interval, &svph->vtu_interval, NULL));
   PetscCheck(svph->vtu_interval >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_voronoi_vtu_interval %" PetscInt_FMT " must be >= 0", svph->vtu_interval);
@@ -625,7 +625,12 @@ PetscErrorCode SVPHView(SVPH svph, PetscViewer viewer)
   if (svph->eos && svph->eos->ops.view) PetscCall(svph->eos->ops.view(svph->eos, viewer));
   if (svph->visc && svph->visc->ops.view) PetscCall(svph->visc->ops.view(svph->visc, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "Time step: cfl %g, growth %g, initial cap %g; compatible energy %s\n", (double)svph->cfl, (double)svph->dt_growth, (double)svph->dt_initial, PetscBools[svph->compatible]));
-  if (svph->vtu_prefix[0]) PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.vtu and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+  if (svph->vtu_prefix[0]) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+    if (size == 1) PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.vtu and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+    else PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.pvtu (pieces %s_NNNNNN_pRRRR.vtu, one per rank) and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+  }
   if (svph->ts) {
     TSType tstype;
     PetscCall(TSGetType(svph->ts, &tstype));
