@@ -13,9 +13,75 @@ static void ColumnName(const SVPHFieldInfo *f, PetscInt c, char name[], size_t l
   else (void)PetscSNPrintf(name, len, "%s%s", f->name, axis[c]);
 }
 
+/* The output columns (SVPHFieldTable with SVPH_OUTPUT_PARTICLES, the vectors by component): their number */
+static PetscInt NumColumns(SVPHParticles p, PetscInt dim)
+{
+  PetscInt ncol = 0;
+  for (PetscInt k = 0; k < SVPHNumFields; k++)
+    if ((SVPHFieldTable[k].output & SVPH_OUTPUT_PARTICLES) && p->registered[k]) ncol += SVPHFieldBlockSize(&SVPHFieldTable[k], dim);
+  return ncol;
+}
+
+/* Collective: every rank's rows (one per local particle, the output columns as reals, the id first) to
+   rank 0, sorted by id: the same table on any number of ranks. On rank 0 *ntot rows of ncol (free *rows
+   with PetscFree()); on the other ranks *ntot = 0 and *rows = NULL. */
+static PetscErrorCode GatherRowsById(SVPH svph, PetscInt ncol, PetscInt *ntot, PetscReal **rows)
+{
+  MPI_Comm       comm = PetscObjectComm((PetscObject)svph);
+  SVPHParticles  p    = svph->p;
+  const PetscInt dim = svph->dim, nl = p->nlocal;
+  PetscReal     *row, *all = NULL;
+  PetscMPIInt    size, rank, mine, *cnt = NULL, *off = NULL;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  *ntot = 0;
+  *rows = NULL;
+  PetscCall(PetscMalloc1(nl * ncol + 1, &row));
+  for (PetscInt i = 0; i < nl; i++) {
+    PetscInt c0 = 0;
+    for (PetscInt k = 0; k < SVPHNumFields; k++) {
+      const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+      const void          *a  = SVPHParticlesFieldArray(p, k);
+      const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+      if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
+      for (PetscInt c = 0; c < bs; c++) row[i * ncol + c0++] = f->type == PETSC_INT ? (PetscReal)((const PetscInt *)a)[i * bs + c] : ((const PetscReal *)a)[i * bs + c];
+    }
+  }
+  PetscCall(PetscMPIIntCast(nl * ncol, &mine));
+  if (rank == 0) PetscCall(PetscMalloc2(size, &cnt, size + 1, &off));
+  PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, cnt, 1, MPI_INT, 0, comm));
+  if (rank == 0) {
+    off[0] = 0;
+    for (PetscMPIInt r = 0; r < size; r++) off[r + 1] = off[r] + cnt[r];
+    PetscCall(PetscMalloc1(off[size] + 1, &all));
+  }
+  PetscCallMPI(MPI_Gatherv(row, mine, MPIU_REAL, all, cnt, off, MPIU_REAL, 0, comm));
+  PetscCall(PetscFree(row));
+  if (rank == 0) {
+    const PetscInt n = off[size] / ncol;
+    PetscInt      *perm;
+    PetscReal     *key;
+    PetscCall(PetscMalloc2(n, &perm, n, &key));
+    for (PetscInt i = 0; i < n; i++) {
+      perm[i] = i;
+      key[i]  = all[i * ncol]; /* the id, the first column */
+    }
+    PetscCall(PetscSortRealWithPermutation(n, key, perm));
+    PetscCall(PetscMalloc1(n * ncol + 1, rows));
+    for (PetscInt i = 0; i < n; i++) PetscCall(PetscArraycpy(&(*rows)[i * ncol], &all[perm[i] * ncol], ncol));
+    *ntot = n;
+    PetscCall(PetscFree2(perm, key));
+    PetscCall(PetscFree(all));
+    PetscCall(PetscFree2(cnt, off));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
-   SVPHParticlesView - writes the output fields of SVPHFieldTable of the local particles, in table
-   order: id, x[, y, z], vx[, vy, vz], rho, P, eps, m, vol, h
+   SVPHParticlesView - writes the output fields of SVPHFieldTable of all particles, in table order (id,
+   x[, y, z], vx[, vy, vz], rho, P, eps, m, vol, h), one row per particle in id order
 
    Collective
 
@@ -25,7 +91,8 @@ static void ColumnName(const SVPHFieldInfo *f, PetscInt c, char name[], size_t l
 
    Notes:
    The CSV has a header row and one row per particle; HDF5 has one dataset per column under /particles
-   (the id as reals) with the attributes time, problem and method.
+   (the id as reals) with the attributes time, problem and method. On N ranks the rows of every rank are
+   gathered to rank 0 and sorted by id, so both files are the one-rank ones.
 
    Level: beginner
 @*/
@@ -33,21 +100,21 @@ PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim;
-  PetscInt       nl;
+  PetscInt       ncol, ntot;
+  PetscReal     *rows;
   PetscBool      isascii, ishdf5;
   char           col[32];
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Output, 0, 0, 0, 0));
   PetscCall(SVPHParticlesOpen(p));
-  nl = p->nlocal;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERHDF5, &ishdf5));
+  PetscCheck(isascii || ishdf5, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "-svph_particles_view supports ascii (with :ascii_csv) and hdf5 viewers, not %s", ((PetscObject)viewer)->type_name);
+  ncol = NumColumns(p, dim);
+  PetscCall(GatherRowsById(svph, ncol, &ntot, &rows));
   if (isascii) {
-    PetscBool   first = PETSC_TRUE;
-    PetscMPIInt size, rank;
-    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-    PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)svph), &rank));
+    PetscBool first = PETSC_TRUE;
     for (PetscInt k = 0; k < SVPHNumFields; k++) {
       const SVPHFieldInfo *f = &SVPHFieldTable[k];
       if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
@@ -58,79 +125,36 @@ PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
       }
     }
     PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
-    {
-      /* every rank's rows to rank 0, written in id order: the same file on any number of ranks */
-      PetscInt     ncol = 0, ntot = 0;
-      PetscReal   *row, *all = NULL;
-      PetscMPIInt  mine, *cnt = NULL, *off = NULL;
-      for (PetscInt k = 0; k < SVPHNumFields; k++)
-        if ((SVPHFieldTable[k].output & SVPH_OUTPUT_PARTICLES) && p->registered[k]) ncol += SVPHFieldBlockSize(&SVPHFieldTable[k], dim);
-      PetscCall(PetscMalloc1(nl * ncol + 1, &row));
-      for (PetscInt i = 0; i < nl; i++) {
-        PetscInt c0 = 0;
-        for (PetscInt k = 0; k < SVPHNumFields; k++) {
-          const SVPHFieldInfo *f  = &SVPHFieldTable[k];
-          const void          *a  = SVPHParticlesFieldArray(p, k);
-          const PetscInt       bs = SVPHFieldBlockSize(f, dim);
-          if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
-          for (PetscInt c = 0; c < bs; c++) row[i * ncol + c0++] = f->type == PETSC_INT ? (PetscReal)((const PetscInt *)a)[i * bs + c] : ((const PetscReal *)a)[i * bs + c];
+    for (PetscInt i = 0; i < ntot; i++) { /* rank 0 holds every row, the other ranks none */
+      const PetscReal *r  = &rows[i * ncol];
+      PetscInt         c0 = 0;
+      first               = PETSC_TRUE;
+      for (PetscInt k = 0; k < SVPHNumFields; k++) {
+        const SVPHFieldInfo *f  = &SVPHFieldTable[k];
+        const PetscInt       bs = SVPHFieldBlockSize(f, dim);
+        if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
+        for (PetscInt c = 0; c < bs; c++, c0++) {
+          if (f->type == PETSC_INT) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%" PetscInt_FMT, first ? "" : ",", (PetscInt)r[c0]));
+          else PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.17g", first ? "" : ",", (double)r[c0]));
+          first = PETSC_FALSE;
         }
       }
-      mine = (PetscMPIInt)(nl * ncol);
-      if (rank == 0) PetscCall(PetscMalloc2(size, &cnt, size + 1, &off));
-      PetscCallMPI(MPI_Gather(&mine, 1, MPI_INT, cnt, 1, MPI_INT, 0, PetscObjectComm((PetscObject)svph)));
-      if (rank == 0) {
-        off[0] = 0;
-        for (PetscMPIInt r = 0; r < size; r++) off[r + 1] = off[r] + cnt[r];
-        ntot = off[size] / ncol;
-        PetscCall(PetscMalloc1(off[size] + 1, &all));
-      }
-      PetscCallMPI(MPI_Gatherv(row, mine, MPIU_REAL, all, cnt, off, MPIU_REAL, 0, PetscObjectComm((PetscObject)svph)));
-      if (rank == 0) {
-        PetscInt  *perm;
-        PetscReal *key;
-        PetscCall(PetscMalloc2(ntot, &perm, ntot, &key));
-        for (PetscInt i = 0; i < ntot; i++) {
-          perm[i] = i;
-          key[i]  = all[i * ncol]; /* the id, the first column */
-        }
-        if (size > 1) PetscCall(PetscSortRealWithPermutation(ntot, key, perm));
-        for (PetscInt ii = 0; ii < ntot; ii++) {
-          const PetscReal *r  = &all[perm[ii] * ncol];
-          PetscInt         c0 = 0;
-          first               = PETSC_TRUE;
-          for (PetscInt k = 0; k < SVPHNumFields; k++) {
-            const SVPHFieldInfo *f  = &SVPHFieldTable[k];
-            const PetscInt       bs = SVPHFieldBlockSize(f, dim);
-            if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
-            for (PetscInt c = 0; c < bs; c++, c0++) {
-              if (f->type == PETSC_INT) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%" PetscInt_FMT, first ? "" : ",", (PetscInt)r[c0]));
-              else PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.17g", first ? "" : ",", (double)r[c0]));
-              first = PETSC_FALSE;
-            }
-          }
-          PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
-        }
-        PetscCall(PetscFree2(perm, key));
-        PetscCall(PetscFree(all));
-        PetscCall(PetscFree2(cnt, off));
-      }
-      PetscCall(PetscFree(row));
-      PetscCall(PetscViewerFlush(viewer));
+      PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
     }
-  } else if (ishdf5) {
+    PetscCall(PetscViewerFlush(viewer));
+  } else {
+    /* one Vec whose entries all live on rank 0, in id order: PETSc's HDF5 viewer writes it collectively */
     Vec          v;
     PetscScalar *w;
-    PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl, PETSC_DETERMINE, &v));
+    PetscInt     c0 = 0;
+    PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), ntot, PETSC_DETERMINE, &v));
     PetscCall(PetscViewerHDF5PushGroup(viewer, "/particles"));
     for (PetscInt k = 0; k < SVPHNumFields; k++) {
-      const SVPHFieldInfo *f  = &SVPHFieldTable[k];
-      const void          *a  = SVPHParticlesFieldArray(p, k);
-      const PetscInt       bs = SVPHFieldBlockSize(f, dim);
-      if (!(f->output & SVPH_OUTPUT_PARTICLES) || !a) continue;
-      for (PetscInt c = 0; c < bs; c++) {
+      const SVPHFieldInfo *f = &SVPHFieldTable[k];
+      if (!(f->output & SVPH_OUTPUT_PARTICLES) || !p->registered[k]) continue;
+      for (PetscInt c = 0; c < SVPHFieldBlockSize(f, dim); c++, c0++) {
         PetscCall(VecGetArrayWrite(v, &w));
-        for (PetscInt i = 0; i < nl; i++) w[i] = f->type == PETSC_INT ? (PetscScalar)((const PetscInt *)a)[i * bs + c] : ((const PetscReal *)a)[i * bs + c];
+        for (PetscInt i = 0; i < ntot; i++) w[i] = rows[i * ncol + c0];
         PetscCall(VecRestoreArrayWrite(v, &w));
         ColumnName(f, c, col, sizeof(col));
         PetscCall(PetscObjectSetName((PetscObject)v, col));
@@ -146,7 +170,8 @@ PetscErrorCode SVPHParticlesView(SVPH svph, PetscViewer viewer)
       PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/particles", "method", PETSC_STRING, svph->method->type));
     }
     PetscCall(VecDestroy(&v));
-  } else SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "-svph_particles_view supports ascii (with :ascii_csv) and hdf5 viewers, not %s", ((PetscObject)viewer)->type_name);
+  }
+  PetscCall(PetscFree(rows));
   PetscCall(PetscLogEventEnd(SVPH_Output, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
