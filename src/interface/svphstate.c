@@ -223,6 +223,7 @@ static PetscErrorCode NeighborsUpdate(SVPH svph)
 
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < n; i++) hmax = PetscMax(hmax, p->h[i]);
+  if (n == 0) hmax = 1.0; /* a rank without particles or ghosts (N ranks): empty bins of any size */
   PetscCall(SVPHCellListBuild(&svph->cl, svph->dim, n, p->x, svph->kernel->kappa * hmax));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -149,7 +149,11 @@ static int VoidCandidateCompare(const void *a, const void *b)
 {
   const VoidCandidate *u = (const VoidCandidate *)a, *v = (const VoidCandidate *)b;
   if (u->ida != v->ida) return u->ida < v->ida ? -1 : 1;
-  return u->idb < v->idb ? -1 : (u->idb > v->idb ? 1 : 0);
+  if (u->idb != v->idb) return u->idb < v->idb ? -1 : 1;
+  /* one cell's two faces on the same clip side share the key: their positions order them, so the
+     order does not depend on where the candidates came from (one rank or N, any particle order) */
+  if (u->x[0] != v->x[0]) return u->x[0] < v->x[0] ? -1 : 1;
+  return u->x[1] < v->x[1] ? -1 : (u->x[1] > v->x[1] ? 1 : 0);
 }
 
 /* Void generators (method.md 3.2) from the first-pass cells vc of the n generators: for every face of a
@@ -319,7 +323,6 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   SVPHVoronoi2DCells    vc;
 
   PetscFunctionBeginUser;
-  PetscCheck(nl >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Nothing to tessellate: no local particles");
   PetscCall(SVPHDomainGetClipSides(svph->domain, &nclip, NULL, &side));
   PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
   for (PetscInt i = 0; i < nl; i++) { /* locals inside the clip polygon */
@@ -332,11 +335,16 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   }
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
-  PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, svph->domain, tol, &vc));
+  if (nl) PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, svph->domain, tol, &vc));
+  else { /* a rank without particles (N ranks): no cells, but it takes part in the gathering of the voids */
+    static const PetscInt zero = 0;
+    PetscCall(PetscMemzero(&vc, sizeof(vc)));
+    vc.cstart = &zero;
+  }
   t->nvoid = 0;
   if (svph->voids) {
     PetscCall(VoidGenerators(svph, &vc, nclip, side, tol));
-    if (t->nvoid) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, svph->domain, tol, &vc)); /* insert the voids only */
+    if (t->nvoid && nl) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, svph->domain, tol, &vc)); /* insert the voids only */
   }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");

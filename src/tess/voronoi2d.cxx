@@ -17,8 +17,9 @@
    4. A cell is the cycle of its (merged) Voronoi vertices around its generator, counter-clockwise,
       clipped side by side by the convex polygon (Sutherland-Hodgman with an on-the-line band of
       width tol, so that mirror faces lying on a wall up to round-off are not cut into slivers).
-      A clip point is keyed by (generator pair, side) and computed from the edge's end points in
-      lexicographic order, so both cells of a face get bit-identical vertices.
+      A clip point is keyed by (generator pair, side) and computed as the crossing of the pair's
+      bisector with the side, from the two generators in lexicographic order, so both cells of a
+      face get bit-identical vertices whatever the rest of the triangulation (one rank or N).
    5. Vertices and edges are numbered once: an edge shared by two local cells is created by the
       cell built first and found again by the other. Cells are built in the triangulation's
       storage order (spatially coherent), and each starts at its lexicographically smallest vertex. */
@@ -28,6 +29,7 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <exception>
 #include <unordered_map>
@@ -117,6 +119,22 @@ Pt ClipPoint(const SVPHDomainSide *side, PetscInt s, Pt p, Pt q)
   return Pt{p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
 }
 
+/* The point where the bisector of the generators p and q (lexicographically ordered) crosses the line of
+   side s: from the two generators and the side alone, so that it has the same bits whatever else the
+   triangulation holds (on N ranks the far end of an edge leaving the clip polygon can be another
+   vertex than on one rank: the generators that end it there lie beyond the halo). Falls back to the
+   edge's end points when the bisector runs (nearly) along the side. */
+Pt BisectorClipPoint(const SVPHDomainSide *side, PetscInt s, Pt p, Pt q, Pt a, Pt b)
+{
+  if (LexLess(q, p)) std::swap(p, q);
+  const SVPHDomainSide &d  = side[s];
+  const double          mx = 0.5 * (p.x + q.x), my = 0.5 * (p.y + q.y), tx = p.y - q.y, ty = q.x - p.x;
+  const double          f = d.e[0] * (my - d.a[1]) - d.e[1] * (mx - d.a[0]), g = d.e[0] * ty - d.e[1] * tx;
+  if (!(std::fabs(g) > 1e-6 * d.len * std::hypot(tx, ty))) return ClipPoint(side, s, a, b);
+  const double t = -f / g;
+  return Pt{mx + t * tx, my + t * ty};
+}
+
 /* (e x (p - a)) / |e| with a multiply by the domain's 1/|e| instead of the division: the fast test */
 inline double FastDistance(const SVPHDomainSide &d, double x, double y)
 {
@@ -135,8 +153,13 @@ inline bool Beyond(const SVPHDomainSide *side, PetscInt s, const Pt &p, double t
 }
 
 /* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
-void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide *side, PetscInt nclip, double tol, const PetscReal *xi)
+void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide *side, PetscInt nclip, double tol, const PetscReal *x)
 {
+  const PetscReal *xi = &x[2 * i];
+  /* the crossing of side s by the edge A -> B, which separates i from generator j >= 0 */
+  auto cross = [&](PetscInt s, const PV &A, const PV &B, PetscInt j) {
+    return j >= 0 ? BisectorClipPoint(side, s, Pt{xi[0], xi[1]}, Pt{x[2 * j], x[2 * j + 1]}, A.p, B.p) : ClipPoint(side, s, A.p, B.p);
+  };
   const double band = 0.5 * tol; /* tol = 64 eps diam: far wider than the two roundings can differ near a side */
   double       R    = 0.0;     /* the cell lies in the disk of radius R about its generator */
   for (const PV &v : V.poly) R = std::max(R, std::hypot(v.p.x - xi[0], v.p.y - xi[1]));
@@ -160,7 +183,7 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide 
           if (Aon) out.label = -1 - s;
           else {
             V.tmp.push_back(out);
-            out = PV{ClipPoint(side, s, A.p, B.p), 1, 0, 0, s, -1 - s};
+            out = PV{cross(s, A, B, A.label), 1, 0, 0, s, -1 - s};
             if (A.label >= 0) {
               out.a = PetscMin(i, A.label);
               out.b = PetscMax(i, A.label);
@@ -174,7 +197,7 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide 
         }
         V.tmp.push_back(out);
       } else if (!Bout && !Bon) {
-        PV in{ClipPoint(side, s, A.p, B.p), 1, 0, 0, s, A.label};
+        PV in{cross(s, A, B, A.label), 1, 0, 0, s, A.label};
         if (A.label >= 0) {
           in.a = PetscMin(i, A.label);
           in.b = PetscMax(i, A.label);
@@ -354,7 +377,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     } while (++fc != done);
     while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
-    ClipCell(V, i, clip, side, nclip, tol, &x[2 * i]);
+    ClipCell(V, i, clip, side, nclip, tol, x);
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g): its Voronoi cell is empty after clipping to the domain (outside it?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
     /* start at the lexicographically smallest vertex */
     size_t s0 = 0;

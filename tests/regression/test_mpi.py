@@ -136,11 +136,13 @@ def test_heavy_migration(runs, scene, direction):
 @pytest.mark.mpi
 def test_rebalance_threshold(runs):
     """A tight threshold repartitions more often and a huge one never, with the same answer: where a particle
-    lives changes only the order of sums."""
+    lives changes only the order of sums, and a rank without particles takes part in every collective."""
     tight, never = runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 0.01), runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 1e9)
     default = runs("noh-lattice-tensor", 2)
     assert tight.report["parallel"]["rebalances"] > default.report["parallel"]["rebalances"] > 0, (tight.report["parallel"], default.report["parallel"])
     assert never.report["parallel"]["rebalances"] == 0
+    # without repartitions the inflow empties a rank (every particle ends on the other): still the answer
+    assert never.report["parallel"]["particles_per_rank"]["min"] == 0 and never.report["parallel"]["imbalance"] == 1.0
     assert tight.report["parallel"]["imbalance_max"] <= 0.01 + 2.0 / 158  # one particle of a ~158-particle rank
     one = runs("noh-lattice-tensor", 1)
     assert max_rel_diff(one, tight) <= 1e-10 and max_rel_diff(one, never) <= 1e-10
@@ -166,4 +168,4 @@ def test_halo_is_a_layer(tmp_path):
 @pytest.mark.mpi
 def test_bad_rebalance_threshold(tmp_path):
     r = runner.run("-svph_rebalance_threshold", -0.5, options_file="sod-1d.opts", np=2, cwd=tmp_path, check=False, timeout=120)
-    assert r.returncode != 0 and "-svph_rebalance_threshold" in r.error_message, r.error_message
+    assert r.returncode != 0 and "-svph_rebalance_threshold -0.5 must be >= 0" in r.stderr, r.stderr[-2000:]
