@@ -542,6 +542,13 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(VecSetBlockSize(svph->X, bs));
   PetscCall(PetscObjectSetName((PetscObject)svph->X, "state"));
   PetscCall(SVPHStatePack(svph, svph->X));
+  if (svph->voids && svph->method->needs_tess && svph->dim == 2) {
+    /* the void rule reads the smoothing tensors: the first ones come from the cells without voids (on
+       any number of ranks: SVPHStateUpdate() restores them if it tessellates twice) */
+    svph->voids = PETSC_FALSE;
+    PetscCall(SVPHStateUpdate(svph, svph->X));
+    svph->voids = PETSC_TRUE;
+  }
   PetscCall(SVPHStateUpdate(svph, svph->X));
   if (svph->mass_from_volume) { /* m_i = rho_i V_i, then the state again with these masses */
     for (PetscInt i = 0; i < nl; i++) svph->p->m[i] = svph->p->rho[i] * svph->p->vol[i];

@@ -25,6 +25,17 @@ SCENES = {
     "noh-paved-asph": ("noh-cyl-2d-paved.opts", "-svph_noh_nr", 20, "-svph_method_type", "asph"),
     "sedov": ("sedov-cyl-2d.opts", "-svph_sedov_nx", 20),
     "triple": ("triple-point-2d.opts", "-svph_triplepoint_refine", 0.5, "-ts_max_time", 1),
+    # the other methods on the same scenes (the tensor viscosity is SVPH's: the lattice runs mg for them)
+    "noh1d-sph": ("noh-planar-1d.opts", "-svph_method_type", "sph"),
+    "noh1d-asph": ("noh-planar-1d.opts", "-svph_method_type", "asph"),
+    "sod2d-asph": ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "asph"),
+    "noh-paved-sph": ("noh-cyl-2d-paved.opts", "-svph_noh_nr", 20, "-svph_method_type", "sph"),
+    "noh-lattice-sph": ("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 20, "-svph_method_type", "sph"),
+    "noh-lattice-asph": ("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 20, "-svph_method_type", "asph"),
+    "sedov-sph": ("sedov-cyl-2d.opts", "-svph_sedov_nx", 20, "-svph_method_type", "sph"),
+    "sedov-asph": ("sedov-cyl-2d.opts", "-svph_sedov_nx", 20, "-svph_method_type", "asph"),
+    "triple-sph": ("triple-point-2d.opts", "-svph_triplepoint_refine", 0.5, "-ts_max_time", 1, "-svph_method_type", "sph"),
+    "triple-asph": ("triple-point-2d.opts", "-svph_triplepoint_refine", 0.5, "-ts_max_time", 1, "-svph_method_type", "asph"),
 }
 GROUPS = (("x", "y"), ("vx", "vy"), ("rho",), ("P",), ("eps",))  # a vector's components share its scale
 
