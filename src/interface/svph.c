@@ -574,6 +574,7 @@ PetscErrorCode SVPHSolve(SVPH svph)
   PetscCall(PetscTime(&t1));
   PetscCall(PetscLogStagePop());
   svph->wall   = t1 - t0;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &svph->wall, 1, MPI_DOUBLE, MPI_MAX, PetscObjectComm((PetscObject)svph))); /* the slowest rank's: one report on every rank */
   svph->solved = PETSC_TRUE;
   PetscCall(TSGetConvergedReason(svph->ts, &reason));
   PetscCall(PetscLogStagePush(SVPH_StageOutput));

@@ -187,6 +187,9 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscReal    sec[sizeof(evs) / sizeof(evs[0])];
     PetscInt     cnt[sizeof(evs) / sizeof(evs[0])];
     for (size_t k = 0; k < nev; k++) PetscCall(EventSeconds(evs[k], &sec[k], &cnt[k]));
+    /* the slowest rank's seconds and the largest count (as -log_view's Max): the same report on every rank */
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, sec, (PetscMPIInt)nev, MPIU_REAL, MPIU_MAX, comm));
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, cnt, (PetscMPIInt)nev, MPIU_INT, MPI_MAX, comm));
     PetscCall(Append(&buf, &len, &cap, ", \"timings\": {"));
     for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %.6g", k ? ", " : "", evn[k], (double)sec[k]));
     PetscCall(Append(&buf, &len, &cap, "}, \"event_counts\": {"));
