@@ -24,6 +24,28 @@ or, from an options file as used by the ``svph`` executable::
 
     report = svph.run("options/sod-1d.opts", svph_method_type="sph")
 
+N ranks
+-------
+Under ``mpiexec -n N /usr/bin/python3 script.py`` every rank runs the script; a :class:`Solver` (on
+``PETSC_COMM_WORLD`` by default, or ``comm=MPI.COMM_WORLD``, a sub-communicator, a petsc4py
+``Comm``) spans the ranks of its communicator and each rank owns a part of the particles::
+
+    from mpi4py import MPI
+    with svph.Solver(options, comm=MPI.COMM_WORLD) as s:
+        s.solve()
+        rho_local = s.field("rho")               # this rank's particles
+        rho = s.field("rho", gather=True)        # every particle, ordered by id, on every rank
+        report = s.report()                      # the same dict on every rank
+
+Methods marked *collective* must be called by every rank of the solver's communicator, in the same
+order. An error in a collective method on some ranks is raised on every rank: the failing ranks
+raise their own exception, the others an :class:`Error` with the message of the lowest failing
+rank (:attr:`Error.rank`, :attr:`Error.ranks`). If the other ranks cannot reach that agreement
+(a rank failed inside the C code while the others wait in a collective call that needs it, e.g. a
+particle leaving the domain during :meth:`Solver.solve`), the failing rank prints its error and
+calls ``MPI_Abort`` after :data:`MPI_ERROR_TIMEOUT` seconds (``$SVPH_MPI_ERROR_TIMEOUT``, default
+30): the job ends as the ``svph`` executable's does, never hangs. See docs/parallel.md.
+
 Errors
 ------
 Every C function returns a ``PetscErrorCode``; a nonzero code raises :class:`Error`, carrying the
@@ -39,6 +61,7 @@ import numbers
 import os
 import shlex
 import sys
+import time
 
 import numpy as np
 import petsc4py
@@ -50,7 +73,11 @@ from petsc4py import PETSc  # noqa: E402
 PETSc.Log.begin()
 
 __all__ = ["Error", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file", "field_names",
-           "flatten_options", "lib", "PETSc"]
+           "flatten_options", "lib", "PETSc", "MPI_ERROR_TIMEOUT"]
+
+MPI_ERROR_TIMEOUT = float(os.environ.get("SVPH_MPI_ERROR_TIMEOUT", "30"))
+"""Seconds a rank whose collective call failed waits for the other ranks to reach the error
+agreement before it calls ``MPI_Abort`` (``$SVPH_MPI_ERROR_TIMEOUT``, default 30)."""
 
 
 # --------------------------------------------------------------------------- the shared library
@@ -177,17 +204,25 @@ class Error(RuntimeError):
 
     The attributes :attr:`code`, :attr:`message` and :attr:`function` hold the arguments;
     :attr:`text` is PETSc's generic description of the code (e.g. "Argument out of range").
+
+    On N ranks, an error of a collective method is raised on every rank of the solver's
+    communicator: :attr:`ranks` lists the ranks that failed and :attr:`rank` is the rank whose
+    error this is (a rank that did not fail raises the lowest failing rank's). Both are ``None``
+    for an error of one rank only (a one-rank solver, a local method).
     """
 
-    def __init__(self, code, message, function=None, text=None):
+    def __init__(self, code, message, function=None, text=None, rank=None, ranks=None):
         self.code = int(code)
         self.message = message
         self.function = function
         self.text = text
+        self.rank = rank
+        self.ranks = ranks
         super().__init__(self.code, message)
 
     def __str__(self):
-        where = f"{self.function}: " if self.function else ""
+        where = f"rank {self.rank}: " if self.rank is not None else ""
+        where += f"{self.function}: " if self.function else ""
         what = f" [PETSc error {self.code}: {self.text}]" if self.text else f" [PETSc error {self.code}]"
         return f"{where}{self.message}{what}"
 
@@ -236,12 +271,94 @@ _PyPetscVec_New = _capi("PyPetscVec_New", ctypes.py_object, ctypes.c_void_p)
 _PyPetscComm_Get = _capi("PyPetscComm_Get", MPI_Comm, ctypes.py_object)
 
 
+def _petsc_comm(comm=None):
+    """The :class:`petsc4py.PETSc.Comm` of ``comm``: ``None`` is ``PETSc.COMM_WORLD``; a petsc4py Comm
+    is taken as is; an mpi4py communicator (``MPI.COMM_WORLD``, one from ``Split``/``Dup``) is wrapped
+    without duplication (the caller keeps the mpi4py object alive)."""
+    if comm is None:
+        return PETSc.COMM_WORLD
+    if isinstance(comm, PETSc.Comm):
+        c = comm
+    else:
+        try:
+            c = PETSc.Comm(comm)  # an mpi4py communicator: its MPI_Comm handle
+        except TypeError:
+            raise TypeError(f"comm: an mpi4py or petsc4py communicator, not {type(comm).__name__}") from None
+    if c == PETSc.COMM_NULL:
+        raise ValueError("comm is MPI_COMM_NULL (a rank outside the communicator has no solver)")
+    return c
+
+
 def _comm_handle(comm=None):
-    """The C ``MPI_Comm`` of a petsc4py (or mpi4py) communicator, default ``PETSc.COMM_WORLD``."""
-    comm = PETSc.COMM_WORLD if comm is None else comm
-    if not isinstance(comm, PETSc.Comm):
-        comm = PETSc.Comm(comm)  # an mpi4py communicator
-    return _PyPetscComm_Get(comm)
+    """The C ``MPI_Comm`` of a petsc4py or mpi4py communicator (default ``PETSc.COMM_WORLD``)."""
+    return _PyPetscComm_Get(_petsc_comm(comm))
+
+
+def _error_info(exc):
+    """(code, message, function, text) of an exception, for the other ranks."""
+    if isinstance(exc, Error):
+        return exc.code, exc.message, exc.function, exc.text
+    return -1, f"{type(exc).__name__}: {exc}", None, None
+
+
+class _Agreement:
+    """Error agreement over the ranks of a solver's communicator, on a private duplicate of it (its
+    messages never meet PETSc's or the caller's). :meth:`run` calls a function on every rank and
+    raises on every rank if it failed on any; one rank: just the call."""
+
+    def __init__(self, pcomm):
+        self.size, self.rank = pcomm.getSize(), pcomm.getRank()
+        self.comm = pcomm.tompi4py().Dup() if self.size > 1 else None  # collective
+
+    def free(self):
+        if self.comm is not None:
+            from mpi4py import MPI
+            if not MPI.Is_finalized():
+                self.comm.Free()
+            self.comm = None
+
+    def run(self, fn, *args):
+        """``fn(*args)`` on every rank; its value, or the exception raised on every rank."""
+        try:
+            out, err = fn(*args), None
+        except Exception as e:
+            out, err = None, e
+        self.check(err)
+        return out
+
+    def check(self, err):
+        """Raise ``err`` (an exception or None) and every other rank's, on every rank (collective)."""
+        if self.comm is None:
+            if err is not None:
+                raise err
+            return
+        flag = np.array([0 if err is None else 1], dtype=np.int32)
+        flags = np.zeros(self.size, dtype=np.int32)
+        req = self.comm.Iallgather(flag, flags)
+        if err is None:
+            req.Wait()
+        else:  # the others may be blocked in a C collective this rank left: do not wait forever
+            deadline = time.monotonic() + MPI_ERROR_TIMEOUT
+            while not req.Test():
+                if time.monotonic() > deadline:
+                    sys.stdout.flush()
+                    sys.stderr.write(f"[{self.rank}] svph: {err}\n[{self.rank}] svph: the other ranks did not reach the "
+                                     f"error check within {MPI_ERROR_TIMEOUT:g} s (they wait in a collective call this "
+                                     f"rank left): MPI_Abort\n")
+                    sys.stderr.flush()
+                    code = getattr(err, "code", 1)
+                    self.comm.Abort(code if isinstance(code, int) and 0 < code < 256 else 1)
+                time.sleep(1e-3)
+        failed = [int(r) for r in np.flatnonzero(flags)]
+        if not failed:
+            return
+        info = self.comm.bcast(_error_info(err) if self.rank == failed[0] else None, root=failed[0])
+        if err is not None:
+            if isinstance(err, Error):
+                err.rank, err.ranks = self.rank, failed
+            raise err
+        code, message, function, text = info
+        raise Error(code, message, function=function, text=text, rank=failed[0], ranks=failed)
 
 
 def _flush_c_stdout():
@@ -445,14 +562,27 @@ class Solver(_Handle):
     :kwarg prefix: an options prefix for this solver: the options of ``options`` are inserted as
         ``-<prefix><name>`` and the solver (and its TS) read their options with that prefix, so
         that command-line options for another solver do not apply.
-    :kwarg comm: the communicator (petsc4py or mpi4py), default ``PETSc.COMM_WORLD``. svph runs on
-        one rank in this version.
-    :raises Error: if the options are invalid or the set-up fails.
+    :kwarg comm: the communicator: an mpi4py one (``MPI.COMM_WORLD``, a ``Split`` of it, ...) or a
+        petsc4py ``Comm``; default ``PETSc.COMM_WORLD``. The solver's particles are partitioned over
+        its ranks; a one-rank communicator (``MPI.COMM_SELF``, a singleton ``Split``) is an
+        independent one-rank solver.
+    :raises Error: if the options are invalid or the set-up fails (on every rank, see below).
 
-    The constructor calls ``SVPHCreate``, ``SVPHSetFromOptions`` and ``SVPHSetUp`` (which builds
-    the particles and the first tessellation), then removes the options it inserted from the
-    database again (everything is read by then), so a second :class:`Solver` with other options
-    is not polluted.
+    The constructor (collective) calls ``SVPHCreate``, ``SVPHSetFromOptions`` and ``SVPHSetUp``
+    (which builds and partitions the particles and the first tessellation), then removes the options
+    it inserted from the database again (everything is read by then), so a second :class:`Solver`
+    with other options is not polluted.
+
+    On N ranks (``mpiexec -n N /usr/bin/python3 script.py``): the constructor, :meth:`solve`,
+    :meth:`view`, :meth:`report_view`, :meth:`interpolate` and the ``gather`` /
+    ``total`` forms of :meth:`field`, :meth:`cell_geometry` and :meth:`tessellation_stats` are
+    *collective*: every rank of ``comm`` calls them, in the same order. An error in one of them on
+    any rank is raised on every rank (:class:`Error` with :attr:`Error.ranks`), unless a rank failed
+    inside the C code while the others wait for it in a collective call (then that rank aborts the
+    job after :data:`MPI_ERROR_TIMEOUT` s). The other methods are local: :meth:`field`,
+    :meth:`faces`, :meth:`cell_geometry`, :meth:`cell_polygons`, :meth:`geometry`,
+    :attr:`tessellation` and :meth:`tessellation_stats` give this rank's particles and cells;
+    :attr:`n_global` and :meth:`report` are the same on every rank.
 
     The solver owns C memory: use it as a context manager or call :meth:`destroy`. The PETSc
     objects returned by :attr:`ts`, :attr:`swarm` and :attr:`tessellation` hold their own PETSc
@@ -463,7 +593,26 @@ class Solver(_Handle):
     def __init__(self, options=None, prefix=None, comm=None):
         self._h = _vp()
         self._inserted = []
+        self._agree = None
+        self._solved = False
         self.prefix = prefix or ""
+        self._comm_ref = comm  # an mpi4py communicator must outlive the solver: keep it
+        self._pcomm = _petsc_comm(comm)
+        try:
+            self._agree = _Agreement(self._pcomm)  # collective (a duplicate of comm) on N ranks
+            # each phase is agreed: a rank must not enter a C collective that another rank left
+            self._agree.run(self._insert_options, options)
+            self._agree.run(self._create)
+            self._agree.run(_call, "SVPHSetUp", self._h)
+            n = self.n_local  # the partition is made at set-up; no particle is added or removed later
+            self._n_global = n if self._agree.comm is None else int(self._agree.comm.allreduce(n))
+        except BaseException:
+            self.destroy()
+            raise
+        finally:
+            self._remove_options()
+
+    def _insert_options(self, options):
         db = PETSc.Options()
         for key, value in flatten_options(options).items():
             name = self.prefix + key  # PETSc semantics: the prefix is prepended as is
@@ -471,23 +620,17 @@ class Solver(_Handle):
                 continue  # the command line (or an enclosing setting) wins
             db.setValue(name, value)
             self._inserted.append(name)
-        try:
-            _call("SVPHCreate", _comm_handle(comm), ctypes.byref(self._h))
-            if self.prefix:
-                _call("PetscObjectSetOptionsPrefix", self._h, self.prefix.encode())
-            _call("SVPHSetFromOptions", self._h)
-            if self.prefix:  # the TS is created (unprefixed) by SVPHSetFromOptions
-                ts = _vp()
-                _call("SVPHGetTS", self._h, ctypes.byref(ts))
-                _call("TSSetOptionsPrefix", ts, self.prefix.encode())
-                _call("TSSetFromOptions", ts)
-            _call("SVPHSetUp", self._h)
-        except BaseException:
-            self.destroy()
-            raise
-        finally:
-            self._remove_options()
-        self._solved = False
+
+    def _create(self):
+        _call("SVPHCreate", _PyPetscComm_Get(self._pcomm), ctypes.byref(self._h))
+        if self.prefix:
+            _call("PetscObjectSetOptionsPrefix", self._h, self.prefix.encode())
+        _call("SVPHSetFromOptions", self._h)
+        if self.prefix:  # the TS is created (unprefixed) by SVPHSetFromOptions
+            ts = _vp()
+            _call("SVPHGetTS", self._h, ctypes.byref(ts))
+            _call("TSSetOptionsPrefix", ts, self.prefix.encode())
+            _call("TSSetFromOptions", ts)
 
     def _remove_options(self):
         """Remove the options this solver inserted into the PETSc database."""
@@ -509,23 +652,50 @@ class Solver(_Handle):
             raise ValueError("the solver has been destroyed")
         return self._h
 
+    @property
+    def comm(self):
+        """The solver's communicator as a :class:`petsc4py.PETSc.Comm` (``.tompi4py()`` gives mpi4py's)."""
+        return self._pcomm
+
+    @property
+    def rank(self):
+        """This process's rank in :attr:`comm`."""
+        return self._pcomm.getRank()
+
+    @property
+    def size(self):
+        """The number of ranks of :attr:`comm`."""
+        return self._pcomm.getSize()
+
+    def _collective(self, fn, *args):
+        """``fn(*args)`` on every rank, its error raised on every rank (see the class notes)."""
+        if self._agree is None:
+            raise ValueError("the solver has been destroyed")
+        return self._agree.run(fn, *args)
+
     def solve(self):
         """Integrate to the final time (``SVPHSolve``); builds the report and writes the outputs.
+        Collective.
 
         :returns: ``self``.
         :raises Error: if the run fails, e.g. the TS stops (the report up to that point is built).
         """
-        h = self._check()
-        try:
-            _call("SVPHSolve", h)
-        finally:
-            self._remove_options()
+        def _solve():
+            try:
+                _call("SVPHSolve", self._check())
+            finally:
+                self._remove_options()
+        self._collective(_solve)
         self._solved = True
         return self
 
     def report(self):
         """The run report of the last :meth:`solve` (errors against the exact solution,
         conservation, timings, problem diagnostics) parsed from ``SVPHReportGetJSON``.
+
+        On N ranks the report is global and the same dict on every rank (sums, maxima or minima over
+        the ranks, built collectively by :meth:`solve`; ``wall_s`` and the timings are the slowest
+        rank's; ``n_ranks`` is the rank count). Not collective.
 
         :returns: a dict (JSON ``null``, e.g. for a non-finite number, is ``None``).
         :raises Error: before :meth:`solve`.
@@ -535,32 +705,39 @@ class Solver(_Handle):
         return json.loads(s.value.decode())
 
     def report_view(self):
-        """Print the short human-readable report (``SVPHReportView``) on stdout."""
+        """Print the short human-readable report (``SVPHReportView``) on stdout (rank 0 prints).
+        Collective."""
         sys.stdout.flush()
-        _call("SVPHReportView", self._check(), None)
+        self._collective(_call, "SVPHReportView", self._check(), None)
         _flush_c_stdout()
 
     def view(self, viewer=None):
-        """Print the chosen types and parameters (``SVPHView``).
+        """Print the chosen types and parameters (``SVPHView``; rank 0 prints). Collective.
 
-        :kwarg viewer: a :class:`petsc4py.PETSc.Viewer`; default PETSc's stdout.
+        :kwarg viewer: a :class:`petsc4py.PETSc.Viewer` on the solver's communicator; default
+            PETSc's stdout.
         """
         sys.stdout.flush()
-        _call("SVPHView", self._check(), None if viewer is None else viewer.handle)
+        self._collective(_call, "SVPHView", self._check(), None if viewer is None else viewer.handle)
         _flush_c_stdout()
 
     def destroy(self):
-        """Destroy the C solver (``SVPHDestroy``); idempotent."""
+        """Destroy the C solver (``SVPHDestroy``); idempotent. Call it on every rank (it sends no
+        message, so garbage collection at different times on different ranks is harmless)."""
         if getattr(self, "_h", None) and not PETSc.Sys.isFinalized():
             _call("SVPHDestroy", ctypes.byref(self._h))
         self._h = _vp()
+        if getattr(self, "_agree", None) is not None:
+            self._agree.free()
+            self._agree = None
         if getattr(self, "_inserted", None):
             self._remove_options()
 
     def __repr__(self):
         if not self._h:
             return "<svph.Solver (destroyed)>"
-        return f"<svph.Solver dim={self.dim} n_local={self.n_local}{' solved' if self._solved else ''}>"
+        ranks = f" rank {self.rank} of {self.size}" if self.size > 1 else ""
+        return f"<svph.Solver dim={self.dim} n_local={self.n_local}{ranks}{' solved' if self._solved else ''}>"
 
     # ---------------------------------------------------------------- PETSc objects
     def _petsc_object(self, getter, new):
@@ -575,7 +752,8 @@ class Solver(_Handle):
 
     @property
     def swarm(self):
-        """The particle :class:`petsc4py.PETSc.DMSwarm` (a new reference).
+        """The particle :class:`petsc4py.PETSc.DMSwarm` (a new reference), on the solver's
+        communicator, holding this rank's particles.
 
         The swarm owns the particle fields (named as :func:`field_names`: ``x``, ``v``, ``rho``, ``P``,
         ``eps``, ``m``, ``vol``, ``h``, ``H``, ``cs``, ``id``, ``mat``). The solver gives them back before
@@ -588,7 +766,8 @@ class Solver(_Handle):
     @property
     def tessellation(self):
         """The :class:`petsc4py.PETSc.DMPlex` of the current Voronoi dual (a new reference), or
-        ``None`` if there is none yet.
+        ``None`` if there is none yet. On N ranks each rank has its own plex (on ``PETSC_COMM_SELF``)
+        of its own cells.
 
         The plex is replaced when the topology of the tessellation changes: fetch it again after
         :meth:`solve` rather than keeping an old one.
@@ -598,10 +777,61 @@ class Solver(_Handle):
     # ---------------------------------------------------------------- sizes and data
     @property
     def n_local(self):
-        """The number of local particles (``SVPHGetLocalSize``)."""
+        """The number of this rank's particles (``SVPHGetLocalSize``)."""
         n = PetscInt()
         _call("SVPHGetLocalSize", self._check(), ctypes.byref(n))
         return int(n.value)
+
+    @property
+    def n_global(self):
+        """The number of particles over all ranks (the sum of :attr:`n_local`; counted at set-up,
+        particles are neither added nor removed during a run). Not collective."""
+        self._check()
+        return self._n_global
+
+    def gather(self, values, root=None):
+        """Gather a per-particle array of every rank into one array in particle-id order. Collective.
+
+        :arg values: this rank's values, one row per local particle in the order of :meth:`field`
+            (e.g. the result of :meth:`interpolate`, or anything computed from the fields); shape
+            ``(n_local,)`` or ``(n_local, ...)``, any numeric dtype.
+        :kwarg root: ``None`` (default): the result on every rank; a rank number: on that rank,
+            ``None`` on the others.
+        :returns: shape ``(n_global, ...)``, row ``k`` for the particle of the ``k``-th smallest id
+            (on one rank too: the local order is not the id order).
+        :raises ValueError: (on every rank) if a rank's ``values`` do not have ``n_local`` rows or
+            ``root`` is not a rank.
+        """
+        def prepare():
+            rows = np.ascontiguousarray(values)
+            if rows.ndim == 0 or rows.shape[0] != self.n_local:
+                raise ValueError(f"gather: {rows.shape[0] if rows.ndim else 'a scalar'} rows for {self.n_local} local particles")
+            if root is not None and not 0 <= int(root) < self.size:
+                raise ValueError(f"gather: root {root} is not a rank of the solver's communicator ({self.size} ranks)")
+            return rows, self.field("id")
+        rows, ids = self._collective(prepare)
+        comm = self._agree.comm
+        if comm is None:
+            return rows[np.argsort(ids, kind="stable")]
+        width = int(np.prod(rows.shape[1:], dtype=np.int64))
+        meta = comm.allgather((rows.shape[0], rows.shape[1:], rows.dtype.str))
+        if any(m[1:] != meta[0][1:] for m in meta):  # every rank sees the same list: raised on all
+            raise ValueError(f"gather: the ranks' values differ in row shape or dtype: {[m[1:] for m in meta]}")
+        counts = np.array([m[0] for m in meta], dtype=np.int64)
+        displs = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        here = root is None or comm.rank == int(root)
+        n = int(counts.sum())
+        gids = np.empty(n, dtype=ids.dtype) if here else None
+        vals = np.empty((n,) + rows.shape[1:], dtype=rows.dtype) if here else None
+        ids = np.ascontiguousarray(ids)
+        if root is None:
+            comm.Allgatherv(ids, [gids, (counts, displs)])
+            comm.Allgatherv(rows.reshape(-1), [vals.reshape(-1), (counts * width, displs * width)])
+        else:
+            comm.Gatherv(ids, [gids, (counts, displs)] if here else None, root=int(root))
+            comm.Gatherv(rows.reshape(-1), [vals.reshape(-1), (counts * width, displs * width)] if here else None,
+                         root=int(root))
+        return vals[np.argsort(gids, kind="stable")] if here else None
 
     @property
     def dim(self):
@@ -625,15 +855,23 @@ class Solver(_Handle):
             raise Error(-1, "svph returned a NULL array")
         return np.ctypeslib.as_array(ptr, shape=(count,)).astype(dtype, copy=True)
 
-    def field(self, name):
+    def field(self, name, gather=False, root=None):
         """A copy of a field of the local particles, by its one name (:func:`field_names`: ``id``, ``x``,
         ``v``, ``rho``, ``P``, ``eps``, ``m``, ``vol``, ``h``, ``H``, ``cs``, ``mat``, ...; the same names as
         the CSV/HDF5 columns and the VTU cell data).
 
-        :returns: a numpy array of shape ``(n_local,)`` for a field with one component per particle
-            (including ``x`` and ``v`` in 1D), else ``(n_local, bs)``; integers for ``id`` and ``mat``.
+        :kwarg gather: ``False`` (default): this rank's particles, in the solver's local order (with
+            ``field("id")`` giving their ids); not collective. ``True``: every particle of every rank,
+            ordered by id (``field("id", gather=True)`` is the sorted ids); collective.
+        :kwarg root: with ``gather``: ``None`` (default) gives the array on every rank; a rank
+            number gives it on that rank and ``None`` on the others.
+        :returns: a numpy array of shape ``(n,)`` for a field with one component per particle
+            (including ``x`` and ``v`` in 1D), else ``(n, bs)``; integers for ``id`` and ``mat``;
+            ``n`` is :attr:`n_local`, or :attr:`n_global` when gathered.
         :raises Error: for an unknown name, or a field this run does not use.
         """
+        if gather:
+            return self.gather(self._collective(self.field, name), root)
         n = self.n_local
         if field_names().get(name, (0, False))[1]:
             ptr = _pInt()
@@ -646,7 +884,14 @@ class Solver(_Handle):
         return a if bs == 1 else a.reshape(n, bs)
 
     def faces(self):
-        """A copy of the face list of the current tessellation (``SVPHGetFaces``).
+        """A copy of the face list of the current tessellation (``SVPHGetFaces``): this rank's faces.
+        Not collective.
+
+        On N ranks the ghosts (``b >= n_local``) include the halo: copies of other ranks' particles
+        near this rank. A face between cells of two ranks is listed once, by the rank whose cell has
+        the smaller particle id (``b`` is then the halo copy of the other cell), as a periodic face
+        is listed once; so the face lists of the ranks together are the one-rank face list and their
+        lengths add up to the report's ``n_faces``.
 
         :returns: a dict of numpy arrays over the ``nf`` faces:
 
@@ -678,7 +923,8 @@ class Solver(_Handle):
         return self._copy(tag, nf, _IntDtype)
 
     def cell_polygons(self):
-        """A copy of the 2D Voronoi cells of the local particles (``SVPHGetCellPolygons``).
+        """A copy of the 2D Voronoi cells of the local particles (``SVPHGetCellPolygons``); on N
+        ranks this rank's cells, numbered in its own vertex list. Not collective.
 
         :returns: ``(vertices, cells)``: the (m, 2) vertex coordinates (the DMPlex vertices of
             :attr:`tessellation`, in order) and a list with, per local particle, the array of its
@@ -695,7 +941,8 @@ class Solver(_Handle):
     def geometry(self):
         """The geometry of the current Voronoi dual as petsc4py Vecs on the DMPlex
         (``SVPHGetGeometry``): ``(cellgeom, facegeom)``, with ``1 + dim`` values per cell (volume,
-        centroid) and ``2 dim`` per plex face (area vector, face point). ``vec.getDM()`` is a clone
+        centroid) and ``2 dim`` per plex face (area vector, face point); on N ranks this rank's
+        (sequential Vecs on its own plex; not collective). ``vec.getDM()`` is a clone
         of :attr:`tessellation` whose local section gives the point-to-offset map. The Vecs point
         into the solver's current tessellation: use them before the next step. (petsc4py 3.18
         can crash at exit when the DM or a Section taken from such a Vec outlives it: ``destroy()``
@@ -704,24 +951,53 @@ class Solver(_Handle):
         _call("SVPHGetGeometry", self._check(), ctypes.byref(cg), ctypes.byref(fg))
         return _PyPetscVec_New(cg), _PyPetscVec_New(fg)
 
-    def tessellation_stats(self):
+    def tessellation_stats(self, total=False):
         """Counts of the current tessellation (``SVPHGetTessellationStats``): a dict with
-        ``n_faces``, ``n_open_faces``, ``n_merged_edges`` and ``volume`` (sum of the cell volumes)."""
-        nf, no, nm, vol = PetscInt(), PetscInt(), PetscInt(), PetscReal()
-        _call("SVPHGetTessellationStats", self._check(), ctypes.byref(nf), ctypes.byref(no), ctypes.byref(nm), ctypes.byref(vol))
-        return {"n_faces": int(nf.value), "n_open_faces": int(no.value), "n_merged_edges": int(nm.value),
-                "volume": float(vol.value)}
+        ``n_faces``, ``n_open_faces``, ``n_merged_edges`` and ``volume`` (sum of the cell volumes).
 
-    def cell_geometry(self):
+        :kwarg total: ``False`` (default): this rank's cells and faces (see :meth:`faces`); not
+            collective. ``True``: the sums over the ranks (collective), as the report's
+            ``tessellation`` counts them: ``n_faces``, ``n_open_faces`` and ``volume`` are then the
+            one-rank ones (up to round-off and faces of zero length), while ``n_merged_edges``
+            counts an edge merged by two ranks twice.
+        """
+        def local():
+            nf, no, nm, vol = PetscInt(), PetscInt(), PetscInt(), PetscReal()
+            _call("SVPHGetTessellationStats", self._check(), ctypes.byref(nf), ctypes.byref(no), ctypes.byref(nm),
+                  ctypes.byref(vol))
+            return {"n_faces": int(nf.value), "n_open_faces": int(no.value), "n_merged_edges": int(nm.value),
+                    "volume": float(vol.value)}
+        if not total:
+            return local()
+        st = self._collective(local)
+        if self._agree.comm is None:
+            return st
+        from mpi4py import MPI
+        ints = self._agree.comm.allreduce(np.array([st["n_faces"], st["n_open_faces"], st["n_merged_edges"]]), op=MPI.SUM)
+        vol = self._agree.comm.allreduce(st["volume"], op=MPI.SUM)
+        return {"n_faces": int(ints[0]), "n_open_faces": int(ints[1]), "n_merged_edges": int(ints[2]), "volume": float(vol)}
+
+    def cell_geometry(self, gather=False, root=None):
         """Copies of the Voronoi cell volumes and centroids of the local particles
         (``SVPHGetCellGeometry``).
 
-        :returns: ``(vol, centroid)``, of shapes ``(n_local,)`` and ``(n_local, dim)``.
+        :kwarg gather: ``False`` (default): this rank's cells, in the order of :meth:`field`; not
+            collective. ``True``: every rank's, ordered by particle id (collective).
+        :kwarg root: with ``gather``, as for :meth:`field`: every rank (``None``) or only ``root``
+            (the others get ``None``).
+        :returns: ``(vol, centroid)``, of shapes ``(n,)`` and ``(n, dim)``, ``n`` = :attr:`n_local`
+            (or :attr:`n_global` gathered).
         """
-        vol, cen = _pReal(), _pReal()
-        _call("SVPHGetCellGeometry", self._check(), ctypes.byref(vol), ctypes.byref(cen))
-        n, dim = self.n_local, self.dim
-        return self._copy(vol, n, _RealDtype), self._copy(cen, n * dim, _RealDtype).reshape(n, dim)
+        def local():
+            vol, cen = _pReal(), _pReal()
+            _call("SVPHGetCellGeometry", self._check(), ctypes.byref(vol), ctypes.byref(cen))
+            n, dim = self.n_local, self.dim
+            return self._copy(vol, n, _RealDtype), self._copy(cen, n * dim, _RealDtype).reshape(n, dim)
+        if not gather:
+            return local()
+        vol, cen = self._collective(local)
+        rows = self.gather(np.column_stack([vol, cen]), root)
+        return None if rows is None else (np.ascontiguousarray(rows[:, 0]), np.ascontiguousarray(rows[:, 1:]))
 
     def write_vtu(self, filename):
         """Write the current Voronoi dual as a VTU file of polygons (2D) or lines (1D), one cell per
@@ -737,25 +1013,32 @@ class Solver(_Handle):
 
     def interpolate(self, values, rk=False):
         """The SVPH point interpolant and its gradient at the local particles
-        (``SVPHInterpolateAtParticles``).
+        (``SVPHInterpolateAtParticles``). Collective: on N ranks every rank passes its own
+        particles' values (in the order of :meth:`field`) and gets its own particles' results; the
+        neighbours on other ranks take their values through the halo, so the results are the
+        one-rank ones.
 
         :arg values: the field at the local particles, an array of ``n_local`` numbers, or a
             callable evaluated at the particle positions (``values(solver.field("x"))``).
         :kwarg rk: apply the linear reproducing-kernel correction (reproduces linear fields).
         :returns: ``(f_hat, grad)``: the interpolant, shape ``(n_local,)``, and its gradient, shape
             ``(n_local,)`` in 1D else ``(n_local, dim)`` (as :meth:`field` shapes ``x``).
+        :raises ValueError: (on every rank) if a rank's values do not match its particles.
         """
-        h = self._check()
-        n, dim = self.n_local, self.dim
-        if callable(values):
-            values = values(self.field("x"))
-        f = np.ascontiguousarray(values, dtype=_RealDtype).reshape(-1)
-        if f.size != n:
-            raise ValueError(f"interpolate: {f.size} values for {n} local particles")
+        def prepare(values):
+            n = self.n_local
+            if callable(values):
+                values = values(self.field("x"))
+            f = np.ascontiguousarray(values, dtype=_RealDtype).reshape(-1)
+            if f.size != n:
+                raise ValueError(f"interpolate: {f.size} values for {n} local particles")
+            return f
+        f = self._collective(prepare, values)  # no rank enters the C call if one rank's values are wrong
+        h, n, dim = self._check(), f.size, self.dim
         out = np.empty(n, dtype=_RealDtype)
         grad = np.empty(n * dim, dtype=_RealDtype)
-        _call("SVPHInterpolateAtParticles", h, 1 if rk else 0, f.ctypes.data_as(_pReal),
-              out.ctypes.data_as(_pReal), grad.ctypes.data_as(_pReal))
+        self._collective(_call, "SVPHInterpolateAtParticles", h, 1 if rk else 0, f.ctypes.data_as(_pReal),
+                         out.ctypes.data_as(_pReal), grad.ctypes.data_as(_pReal))
         return out, (grad if dim == 1 else grad.reshape(n, dim))
 
 
@@ -779,18 +1062,20 @@ def field_names():
     return dict(_field_names)
 
 
-def run(options_file=None, **options):
-    """Set up, solve and report one run, like the ``svph`` executable.
+def run(options_file=None, comm=None, **options):
+    """Set up, solve and report one run, like the ``svph`` executable. Collective: under
+    ``mpiexec -n N`` every rank calls it and gets the same report.
 
     :kwarg options_file: a PETSc options file (e.g. ``"options/sod-1d.opts"``), read with
         :func:`parse_options_file` (PETSc itself reads ``-options_file`` only at initialisation).
+    :kwarg comm: the communicator, as for :class:`Solver` (default ``PETSc.COMM_WORLD``).
     :kwarg options: further options (names without the dash), overriding the file; as for
         :class:`Solver`, the command line wins over both.
     :returns: the report dict (:meth:`Solver.report`).
     """
     opts = parse_options_file(options_file) if options_file else {}
     opts.update(flatten_options(options))
-    with Solver(opts) as solver:
+    with Solver(opts, comm=comm) as solver:
         solver.solve()
         return solver.report()
 
