@@ -5,8 +5,9 @@ id, the local parts partition the particles, the report is the same on every ran
 gives independent one-rank solvers, and an error on one rank is raised on every rank (or ends the job)
 instead of hanging.
 
-Measured (max relative difference of x, v, rho, P, eps, 1 vs 2 ranks, by id): noh-paved 3e-16,
-sod2d 1e-14."""
+Measured (max relative difference, 1 vs 2 ranks, by id, each field against its own scale): x, v, rho,
+P, eps 2.8e-16 (noh-paved) and 3.8e-15 (sod2d); cell volumes and centroids, interpolant and its gradient
+<= 2.7e-15."""
 import json
 import os
 import signal
