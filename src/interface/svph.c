@@ -27,6 +27,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   PetscCall(PetscHeaderCreate(s, SVPH_CLASSID, "SVPH", "Smoothed Voronoi Particle Hydrodynamics", "SVPH", comm, SVPHDestroy, SVPHView));
   s->dim            = 1;
   s->n_global       = 400;
+  s->rebalance_threshold = 0.1;
   s->nperh          = 2.01;
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
@@ -71,7 +72,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
 .  -svph_report_json <file> - write the JSON report
 .  -svph_particles_view <viewer> - write the final particles (ascii:f.csv:ascii_csv or hdf5:f.h5)
-.  -svph_voronoi_vtu PREFIX - write the Voronoi dual as PREFIX_NNNNNN.vtu (first, final, every K steps) and PREFIX.pvd
+.  -svph_voronoi_vtu PREFIX - write the Voronoi dual as PREFIX_NNNNNN.vtu (first, final, every K steps; on N ranks PREFIX_NNNNNN.pvtu and its pieces) and PREFIX.pvd
 .  -svph_voronoi_vtu_interval <0> - K, steps between Voronoi files (0: the first and the final state only)
 -  -svph_view - print every chosen type and parameter at the end of SVPHSetUp()
 
@@ -162,13 +163,15 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsReal("-svph_jitter", "Displace every particle at set-up by this fraction of its spacing times U(-1,1) (in [0, 0.5))", "SVPHSetFromOptions", svph->jitter, &svph->jitter, NULL));
   PetscCheck(svph->jitter >= 0.0 && svph->jitter < 0.5, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_jitter %g must be in [0, 0.5)", (double)svph->jitter);
   PetscCall(PetscOptionsInt("-svph_jitter_seed", "Seed of the set-up jitter", "SVPHSetFromOptions", svph->jitter_seed, &svph->jitter_seed, NULL));
+  PetscCall(PetscOptionsReal("-svph_rebalance_threshold", "N ranks: repartition when the largest rank's particle count exceeds the mean by more than this fraction", "SVPHMigrateStep", svph->rebalance_threshold, &svph->rebalance_threshold, NULL));
+  PetscCheck(svph->rebalance_threshold >= 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_rebalance_threshold %g must be >= 0", (double)svph->rebalance_threshold);
   PetscCall(PetscOptionsEnum("-svph_partition", "How N ranks share the particles: morton (contiguous ranges of the space-filling curve) or random (a test of every halo path: particles scattered over the ranks)", "SVPHPartitionInitial", SVPHPartitionTypes, (PetscEnum)svph->partition, (PetscEnum *)&svph->partition, NULL));
   PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsBool("-svph_compatible_energy", "Compatible (conservative) energy update in the svph TS type", "SVPHSetFromOptions", svph->compatible, &svph->compatible, NULL));
   PetscCall(PetscOptionsString("-svph_report_json", "Write the run report as JSON to this file", "SVPHSetFromOptions", svph->report_json, svph->report_json, sizeof(svph->report_json), NULL));
   PetscCall(PetscViewerDestroy(&svph->particles_viewer));
   PetscCall(PetscOptionsViewer("-svph_particles_view", "Write the final particles: ascii:FILE.csv:ascii_csv or hdf5:FILE.h5", "SVPHParticlesView", &svph->particles_viewer, &svph->particles_format, NULL));
-  PetscCall(PetscOptionsString("-svph_voronoi_vtu", "Write the Voronoi dual as VTU polygons PREFIX_NNNNNN.vtu (step NNNNNN: the first, every -svph_voronoi_vtu_interval steps, the final) and the ParaView collection PREFIX.pvd", "SVPHVoronoiViewVTU", svph->vtu_prefix, svph->vtu_prefix, sizeof(svph->vtu_prefix), &set));
+  PetscCall(PetscOptionsString("-svph_voronoi_vtu", "Write the Voronoi dual as VTU polygons PREFIX_NNNNNN.vtu (step NNNNNN: the first, every -svph_voronoi_vtu_interval steps, the final; on N ranks PREFIX_NNNNNN.pvtu and one piece PREFIX_NNNNNN_pRRRR.vtu per rank) and the ParaView collection PREFIX.pvd", "SVPHVoronoiViewVTU", svph->vtu_prefix, svph->vtu_prefix, sizeof(svph->vtu_prefix), &set));
   PetscCheck(!set || svph->vtu_prefix[0], PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONG, "-svph_voronoi_vtu needs a file PREFIX");
   PetscCall(PetscOptionsInt("-svph_voronoi_vtu_interval", "Steps between Voronoi VTU files (0: only the first and the final state)", "SVPHVoronoiViewVTU", svph->vtu_interval, &svph->vtu_interval, NULL));
   PetscCheck(svph->vtu_interval >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_voronoi_vtu_interval %" PetscInt_FMT " must be >= 0", svph->vtu_interval);
@@ -317,7 +320,8 @@ static PetscErrorCode SVPHPostStep(TS ts)
   PetscCall(SVPHWrapPeriodic(svph, X));
   PetscCall(SVPHReflectWalls(svph, X));
   if (svph->method->ops.poststep) PetscCall(svph->method->ops.poststep(svph));
-  PetscCall(SVPHStateFinish(svph, X));
+  PetscCall(SVPHMigrateStep(svph, X)); /* N ranks: particles go to their owners; X may be replaced */
+  PetscCall(SVPHStateFinish(svph, svph->X));
   svph->steps++;
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_FALSE));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -420,7 +424,8 @@ static PetscErrorCode SVPHSwarmCreate(SVPH svph)
   PetscCall(DMSetDimension(svph->swarm, svph->dim));
   PetscCall(DMSwarmSetType(svph->swarm, DMSWARM_BASIC));
   FieldNeeds(svph, need);
-  PetscCall(SVPHParticlesRegister(svph->swarm, svph->dim, need));
+  PetscCall(SVPHHistorySize(svph, &svph->nhistory));
+  PetscCall(SVPHParticlesRegister(svph->swarm, svph->dim, need, svph->nhistory));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -437,7 +442,12 @@ PetscErrorCode SVPHSwarmSync(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode PackState(SVPH svph)
+/*@C
+   SVPHStatePack - writes x, v, eps, rho of the local particles into the packed state X (bs 2 dim + 2)
+
+   Level: developer
+@*/
+PetscErrorCode SVPHStatePack(SVPH svph, Vec X)
 {
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim, bs = 2 * dim + 2;
@@ -445,7 +455,7 @@ static PetscErrorCode PackState(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCall(SVPHParticlesOpen(p));
-  PetscCall(VecGetArrayWrite(svph->X, &x));
+  PetscCall(VecGetArrayWrite(X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
     for (PetscInt d = 0; d < dim; d++) {
       x[i * bs + d]       = p->x[i * dim + d];
@@ -454,7 +464,7 @@ static PetscErrorCode PackState(SVPH svph)
     x[i * bs + 2 * dim]     = p->eps[i];
     x[i * bs + 2 * dim + 1] = p->rho[i];
   }
-  PetscCall(VecRestoreArrayWrite(svph->X, &x));
+  PetscCall(VecRestoreArrayWrite(X, &x));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -498,6 +508,13 @@ PetscErrorCode SVPHSetUp(SVPH svph)
     }
     if (a && !filled) PetscCall(PetscMemzero(a, (size_t)(nl * SVPHFieldBlockSize(&SVPHFieldTable[k], svph->dim)) * (SVPHFieldTable[k].type == PETSC_INT ? sizeof(PetscInt) : sizeof(PetscReal))));
   }
+  for (PetscInt i = 0; i < nl; i++) { /* the starting smoothing scale n_h dx, dx = (m/rho)^{1/nu}: the first void rule reads it */
+    const PetscInt  dim = svph->dim;
+    const PetscReal dx  = PetscPowReal(svph->p->m[i] / svph->p->rho[i], 1.0 / dim), h = PetscMin(PetscMax(svph->nperh * dx, svph->hmin), svph->hmax);
+    svph->p->h[i] = h;
+    for (PetscInt d = 0; d < dim * dim; d++) svph->p->H[i * dim * dim + d] = 0.0;
+    for (PetscInt d = 0; d < dim; d++) svph->p->H[i * dim * dim + d * dim + d] = 1.0 / h;
+  }
   if (svph->jitter > 0.0) { /* random displacement by a fraction of the local spacing (m/rho)^(1/dim) */
     PetscRandom rnd;
     PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
@@ -524,7 +541,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));
   PetscCall(VecSetBlockSize(svph->X, bs));
   PetscCall(PetscObjectSetName((PetscObject)svph->X, "state"));
-  PetscCall(PackState(svph));
+  PetscCall(SVPHStatePack(svph, svph->X));
   PetscCall(SVPHStateUpdate(svph, svph->X));
   if (svph->mass_from_volume) { /* m_i = rho_i V_i, then the state again with these masses */
     for (PetscInt i = 0; i < nl; i++) svph->p->m[i] = svph->p->rho[i] * svph->p->vol[i];
@@ -570,7 +587,9 @@ PetscErrorCode SVPHSolve(SVPH svph)
   PetscCall(PetscLogStagePop());
   PetscCall(PetscLogStagePush(SVPH_StageSolve));
   PetscCall(PetscTime(&t0));
-  PetscCall(TSSolve(svph->ts, svph->X));
+  /* the TS's own solution (TSSetSolution() in SVPHSetUp()): a migration replaces it by a vector of the
+     new layout (svph->X), which TSSolve(ts, X) would try to copy back into the old X */
+  PetscCall(TSSolve(svph->ts, NULL));
   PetscCall(PetscTime(&t1));
   PetscCall(PetscLogStagePop());
   svph->wall   = t1 - t0;
@@ -626,7 +645,12 @@ PetscErrorCode SVPHView(SVPH svph, PetscViewer viewer)
   if (svph->eos && svph->eos->ops.view) PetscCall(svph->eos->ops.view(svph->eos, viewer));
   if (svph->visc && svph->visc->ops.view) PetscCall(svph->visc->ops.view(svph->visc, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "Time step: cfl %g, growth %g, initial cap %g; compatible energy %s\n", (double)svph->cfl, (double)svph->dt_growth, (double)svph->dt_initial, PetscBools[svph->compatible]));
-  if (svph->vtu_prefix[0]) PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.vtu and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+  if (svph->vtu_prefix[0]) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+    if (size == 1) PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.vtu and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+    else PetscCall(PetscViewerASCIIPrintf(viewer, "Voronoi VTU: %s_NNNNNN.pvtu (pieces %s_NNNNNN_pRRRR.vtu, one per rank) and %s.pvd, the first and the final state, every %" PetscInt_FMT " steps (0: none between)\n", svph->vtu_prefix, svph->vtu_prefix, svph->vtu_prefix, svph->vtu_interval));
+  }
   if (svph->ts) {
     TSType tstype;
     PetscCall(TSGetType(svph->ts, &tstype));
@@ -662,6 +686,9 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(TSDestroy(&s->ts));
   PetscCall(DMDestroy(&s->swarm));
   PetscCall(VecDestroy(&s->X));
+  PetscCall(PetscFree(s->split));
+  PetscCall(PetscFree(s->preach));
+  PetscCall(PetscFree(s->hsave));
   PetscCall(SVPHParticlesDestroy(&s->p));
   PetscCall(SVPHTessDestroy(&s->tess));
   PetscCall(SVPHCellListDestroy(&s->cl));

@@ -12,7 +12,7 @@
 
 PETSC_EXTERN PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL;
 PETSC_EXTERN PetscLogEvent SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force;
-PETSC_EXTERN PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output;
+PETSC_EXTERN PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output, SVPH_HaloExchange, SVPH_Migrate;
 PETSC_EXTERN PetscLogStage SVPH_StageSetup, SVPH_StageSolve, SVPH_StageOutput;
 PETSC_EXTERN PetscFunctionList SVPHKernelList, SVPHEOSList, SVPHViscosityList, SVPHMethodList, SVPHProblemList;
 
@@ -195,6 +195,8 @@ typedef struct {
   PetscInt   nvoid, gen_alloc;
   PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
   PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
+  PetscReal *r1;                   /* [nlocal] N ranks, 2D voids: the largest vertex distance of each first-pass cell */
+  PetscInt   r1_alloc;
 } SVPHTess;
 
 /* ------------------------------------------------------------------ the domain (src/interface/domain.c)
@@ -279,6 +281,10 @@ typedef struct {
   PetscErrorCode (*timestep)(SVPH, PetscReal *); /* CFL vote, before the cfl factor */
   PetscErrorCode (*prestep)(SVPH);             /* optional: before a time step (t^n, after the time step is chosen) */
   PetscErrorCode (*poststep)(SVPH);            /* optional: the step is accepted, before the end-of-step update on x^{n+1} */
+  /* optional: per-particle state the method keeps outside the swarm fields from one step to the next
+     (the committed ideal H): with buf NULL, *nper = reals per particle; else pack (PETSC_TRUE) the
+     nlocal particles' state into, or unpack it from, buf[i stride + 0 .. nper-1] (SVPHMigrate()) */
+  PetscErrorCode (*history)(SVPH, PetscBool pack, PetscInt stride, PetscReal buf[], PetscInt *nper);
 } SVPHMethodOps;
 struct _n_SVPHMethod {
   char          type[32];
@@ -343,6 +349,11 @@ struct _p_SVPH {
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   SVPHPhase         phase;
   SVPHPartitionType partition;
+  PetscReal         rebalance_threshold; /* -svph_rebalance_threshold: repartition when max/mean - 1 of the rank counts exceeds it */
+  uint64_t         *split;               /* [size + 1] the key splitters: rank r owns the keys in [split[r], split[r + 1]) */
+  PetscInt          nhistory;            /* reals per particle of the "history" swarm field (0: not registered, one rank) */
+  PetscInt          migrations, migrated, rebalances; /* migration events, particles sent, repartitions (summed over ranks for migrated) */
+  PetscReal         imbalance_max;       /* largest max/mean - 1 of the rank counts seen after a step */
 
   SVPHDomain domain; /* box, boundary kinds, tessellation box, 2D polygon: set by the problem's setup op (src/interface/domain.c) */
 
@@ -364,6 +375,10 @@ struct _p_SVPH {
   PetscInt         nbr_alloc;
   PetscBool        rates_valid;
   PetscReal        ghost_reach;
+  PetscReal       *preach;       /* [nlocal] N ranks: the halo reach each local particle needs (SVPHHaloBuild()) */
+  PetscInt         preach_alloc;
+  PetscReal       *hsave;        /* [nlocal (dim^2 + 1)] H and h at the start of a state update (the void rule) */
+  PetscInt         hsave_alloc;
 
   /* diagnostics */
   PetscReal      M0, E0, P0[SVPH_MAX_DIM], Wb, Ib[SVPH_MAX_DIM];
@@ -404,7 +419,7 @@ PETSC_EXTERN PetscErrorCode SVPHMethodDestroy(SVPHMethod *);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate(const char[], SVPHProblem *);
 PETSC_EXTERN PetscErrorCode SVPHProblemDestroy(SVPHProblem *);
 
-PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[]);
+PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[], PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHParticlesCreate(DM, PetscInt, const PetscBool[], SVPHParticles *);
 PETSC_EXTERN PetscErrorCode SVPHParticlesDestroy(SVPHParticles *);
 PETSC_EXTERN PetscErrorCode SVPHParticlesOpen(SVPHParticles);
@@ -422,6 +437,13 @@ PETSC_EXTERN PetscErrorCode SVPHHaloBuild(SVPH);
 PETSC_INTERN PetscErrorCode SVPHGhostsReserve(SVPHParticles, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHHaloDestroy(SVPHParticles);
 PETSC_EXTERN PetscErrorCode SVPHPartitionInitial(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHMigrateStep(SVPH, Vec);
+PETSC_EXTERN PetscErrorCode SVPHStatePack(SVPH, Vec);
+PETSC_EXTERN PetscErrorCode SVPHStateReserve(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHHistorySize(SVPH, PetscInt *);
+PETSC_EXTERN PetscErrorCode TSSVPHGetPreviousRates(TS, Vec *, PetscBool *);
+PETSC_EXTERN PetscErrorCode TSSVPHSetPreviousRatesValid(TS, PetscBool);
+PETSC_EXTERN PetscErrorCode DMSwarmMigrate_Basic(DM, PetscBool); /* exported by libpetsc 3.18, missing from its header */
 PETSC_EXTERN PetscErrorCode SVPHCellListBuild(SVPHCellList *, PetscInt, PetscInt, const PetscReal[], PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHCellListDestroy(SVPHCellList *);
 PETSC_EXTERN PetscErrorCode SVPHNeighbors(SVPH, const PetscReal[], PetscReal, PetscInt *, PetscInt **);
@@ -482,6 +504,22 @@ static inline void SVPHReactionsZero(const struct _p_SVPHParticles *p, PetscInt 
 }
 
 /* small dense helpers, dimension as data */
+/* Morton key of x in the box [lo, hi]: 2^(62/dim) cells per axis, bits interleaved (keys < 2^62) */
+static inline uint64_t SVPHMortonKey(PetscInt dim, const PetscReal x[], const PetscReal lo[], const PetscReal hi[])
+{
+  const PetscInt bits = 62 / dim;
+  uint64_t       c[SVPH_MAX_DIM], key = 0;
+  for (PetscInt d = 0; d < dim; d++) {
+    const PetscReal L = hi[d] - lo[d];
+    PetscReal       f = L > 0 ? (x[d] - lo[d]) / L : 0.0;
+    f                 = PetscMin(PetscMax(f, 0.0), 1.0 - PETSC_MACHINE_EPSILON);
+    c[d]              = (uint64_t)(f * (PetscReal)((uint64_t)1 << bits));
+  }
+  for (PetscInt b = bits - 1; b >= 0; b--)
+    for (PetscInt d = 0; d < dim; d++) key = (key << 1) | ((c[d] >> b) & 1);
+  return key;
+}
+
 static inline PetscReal SVPHDot(PetscInt dim, const PetscReal a[], const PetscReal b[])
 {
   PetscReal s = 0.0;
