@@ -196,9 +196,11 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscInt     cnt[sizeof(evs) / sizeof(evs[0])];
     PetscReal    smax[sizeof(evs) / sizeof(evs[0])], smean[sizeof(evs) / sizeof(evs[0])];
     for (size_t k = 0; k < nev; k++) PetscCall(EventSeconds(evs[k], &sec[k], &cnt[k]));
-    /* the slowest rank's seconds (what the run waited for) and the mean over the ranks */
+    /* the slowest rank's seconds (what the run waited for; -log_view's Max) and the mean over the ranks;
+       the largest count: the same report on every rank */
     PetscCall(MPIU_Allreduce(sec, smax, (PetscMPIInt)nev, MPIU_REAL, MPIU_MAX, comm));
     PetscCall(MPIU_Allreduce(sec, smean, (PetscMPIInt)nev, MPIU_REAL, MPIU_SUM, comm));
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, cnt, (PetscMPIInt)nev, MPIU_INT, MPI_MAX, comm));
     PetscCall(Append(&buf, &len, &cap, ", \"timings\": {"));
     for (size_t k = 0; k < nev; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %.6g", k ? ", " : "", evn[k], (double)smax[k]));
     PetscCall(Append(&buf, &len, &cap, "}, \"timings_mean\": {"));
