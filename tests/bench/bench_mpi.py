@@ -31,7 +31,8 @@ inclusive of the events nested in them, and the groups below are chosen, from th
             is timed inside the face / pair loops). These events hold their own star-forest reduces
             of the partners' reactions and the energy update's two broadcasts (``SVPHHaloExchange``
             nested in them), and, for sph, the neighbour queries (``SVPHNeighbors``);
-* ``migr``  ``SVPHMigrate`` (particles moved to their new ranks, rebalancing);
+* ``migr``  ``SVPHMigrate`` (after each accepted step, before the end-of-step state update, in no
+            other event: particles moved to their owners, rebalancing; not logged on one rank);
 * ``dt``    ``SVPHTimestep`` (the CFL vote and its global ``MPI_Allreduce``);
 * ``other`` the rest of the solve time: smoothing scales, EOS, neighbour bin builds, the reaction
             reduces of the svph right-hand side (between ``SVPHFacePressure`` and ``SVPHForce``, in no
@@ -264,7 +265,8 @@ def main(argv=None):
     repeats = args.repeats or (1 if args.quick else 3)
     if repeats < 1 or args.steps < 1 or any(p < 1 for p in args.ranks) or len(set(args.ranks)) != len(args.ranks):
         parser.error("--repeats and --steps must be >= 1, --ranks distinct and >= 1")
-    exe = runner.executable(args.build_dir)
+    build = str(pathlib.Path(args.build_dir).resolve()) if args.build_dir else None  # the runs start in a temporary directory
+    exe = runner.executable(build)
     if not exe.exists():
         parser.error(f"{exe} does not exist: run `make build`")
     which = "timings" if args.timings == "max" else "timings_mean"
@@ -277,7 +279,7 @@ def main(argv=None):
                 for m in args.methods:
                     for p in args.ranks:
                         try:
-                            run, _ = run_case(nr, m, p, args.steps, args.extra, work, f"nr{nr}-{m}-np{p}", args.build_dir, args.timeout)
+                            run, _ = run_case(nr, m, p, args.steps, args.extra, work, f"nr{nr}-{m}-np{p}", build, args.timeout)
                         except runner.RunError as e:
                             sys.stderr.write(f"bench_mpi: nr {nr} {m} on {p} ranks failed:\n{e}\n")
                             raise SystemExit(1)
