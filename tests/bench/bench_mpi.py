@@ -22,8 +22,8 @@ inclusive of the events nested in them, and the groups below are chosen, from th
 * ``tess``  the Voronoi tessellation: ``SVPHVorBuild`` (it holds ``SVPHVorCGAL`` and ``SVPHVorPlex``,
             which are not added again; it sits inside ``SVPHStateUpdate``);
 * ``halo``  the ghost layer: ``SVPHGhosts``, which holds the boundary images, the halo build
-            (``SVPHHalo``: the Allgather of the rank boxes, the box tests, the two-sided set-up of
-            the star forest) and the field refreshes (``SVPHGhostsRefresh``: one SF broadcast per
+            (``SVPHHalo``: the gather of the rank and block boxes, the box tests, the two-sided
+            set-up of the star forest) and the field refreshes (``SVPHGhostsRefresh``: one SF broadcast per
             field of the field table, logged as ``SVPHHaloExchange``) -- ``SVPHHalo`` and that part of
             ``SVPHHaloExchange`` are therefore not added again;
 * ``face``  the face (svph) or pair (sph) sums: ``SVPHFacePressure + SVPHViscosity + SVPHForce +
@@ -34,9 +34,10 @@ inclusive of the events nested in them, and the groups below are chosen, from th
 * ``migr``  ``SVPHMigrate`` (after each accepted step, before the end-of-step state update, in no
             other event: particles moved to their owners, rebalancing; not logged on one rank);
 * ``dt``    ``SVPHTimestep`` (the CFL vote and its global ``MPI_Allreduce``);
-* ``other`` the rest of the solve time: smoothing scales, EOS, neighbour bin builds, the reaction
-            reduces of the svph right-hand side (between ``SVPHFacePressure`` and ``SVPHForce``, in no
-            event), the integrator.
+* ``other`` the rest of the solve time: smoothing scales, EOS, neighbour bin builds, svph's
+            completeness test of the cells on N ranks (in ``SVPHStateUpdate``, in no other event),
+            the reaction reduces of the svph right-hand side (between ``SVPHFacePressure`` and
+            ``SVPHForce``, in no event), the integrator.
 
 ``exch`` (after the bar) is all of ``SVPHHaloExchange`` (star-forest broadcasts and reduces,
 wherever they are nested) and ``hbuild`` is ``SVPHHalo``; both overlap the groups above (shown for

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Halo sizes of the Morton partition without running svph: the box test of the halo build against
-the particle-level test it stands for (docs/scaling.md, the weak-scaling model).
+"""Halo sizes of the Morton partition without running svph: the box tests of the halo build against
+the particle-level test they stand for (docs/scaling.md, the weak-scaling model).
 
 Lays out the particles of the lattice scenes (``quarter-disk``: the cell centres of an nr x nr
 lattice of [0, 1]^2 with r < 1, as ``options/noh-cyl-2d-lattice.opts`` seeds them; ``square``: the
@@ -8,16 +8,20 @@ whole lattice), cuts them into P contiguous ranges of equal count along the Mort
 [0, 1]^2 (31 bits per axis, x first: the key of src/particles/partition.c), and counts for every rank
 the ghosts it receives from the other ranks with a ghost reach R = ``--reach`` lattice spacings:
 
-* ``box``: what src/particles/halo.c does -- every other rank's particle, and its mirror images in
+* ``box``: the halo build up to 47787a7 -- every other rank's particle, and its mirror images in
   the walls x = 0 and y = 0 (quarter disk) within R of them, that lies in this rank's bounding box
   widened by R;
+* ``blocks``: the halo build since 958902d (src/particles/halo.c, RankBoxes()) -- the same test
+  against the tight boxes of the rank's particles in each block of a Morton grid of 2^L x 2^L
+  blocks, 4^L >= 64 P (about 64 boxes per rank), each widened by R (here one R for all; the code
+  widens each box by the largest per-particle reach in it);
 * ``particle``: only those within R of one of this rank's particles (what the kernel supports and
   the Voronoi neighbours need), with the number of ranks they come from.
 
-Printed per (nr, P): particles per rank n, mean and max ghosts per rank, the halo fraction (ghosts /
-particles over all ranks), halo / sqrt(n) and c = halo / (sqrt(n) R/dx), for all ranks and for the
-interior ranks (whose widened box stays inside the domain), if any. The particles do not move (the
-lattice at t = 0); measured runs after 20 steps have ~10 % more ghosts (docs/scaling.md).
+Printed per (nr, P): particles per rank n, and for each test the mean and max ghosts per rank and
+the halo fraction (ghosts / particles over all ranks); for the particle test also halo / sqrt(n),
+c = halo / (sqrt(n) R/dx) and the neighbour ranks; for all ranks and for the interior ranks (whose
+widened box stays inside the domain), if any. The particles do not move (the lattice at t = 0).
 
 Usage::
 
@@ -69,15 +73,25 @@ def halos(nr, P, reach, domain):
     walls = domain == "quarter-disk"
     gx, gy = with_images(x, y, R, walls)
     gown = np.concatenate([owner, *(owner[m] for m in ((x < R), (y < R), (x < R) & (y < R)))]) if walls else owner
+    level = 0
+    while 4**level < 64 * P:
+        level += 1
+    block = morton(x, y) >> np.uint64(2 * (31 - level))
     rows = []
     for q, idx in enumerate(ranges):
         px, py = x[idx], y[idx]
         lo, hi = (px.min() - R, py.min() - R), (px.max() + R, py.max() + R)
         inbox = (gx >= lo[0]) & (gx <= hi[0]) & (gy >= lo[1]) & (gy <= hi[1]) & (gown != q)
-        d, _ = cKDTree(np.c_[px, py]).query(np.c_[gx[inbox], gy[inbox]], distance_upper_bound=R)
+        cx, cy = gx[inbox], gy[inbox]
+        inblk = np.zeros(len(cx), dtype=bool)
+        for b in np.unique(block[idx]):
+            sel = idx[block[idx] == b]
+            bx, by = x[sel], y[sel]
+            inblk |= (cx >= bx.min() - R) & (cx <= bx.max() + R) & (cy >= by.min() - R) & (cy <= by.max() + R)
+        d, _ = cKDTree(np.c_[px, py]).query(np.c_[cx, cy], distance_upper_bound=R)
         near = np.isfinite(d)
         inside = lo[0] > 0 and lo[1] > 0 and (hi[0] ** 2 + hi[1] ** 2 < 1 if walls else hi[0] < 1 and hi[1] < 1)
-        rows.append({"n": len(idx), "box": int(inbox.sum()), "particle": int(near.sum()),
+        rows.append({"n": len(idx), "box": int(inbox.sum()), "blocks": int(inblk.sum()), "particle": int(near.sum()),
                      "neighbours": len(set(gown[inbox][near].tolist())), "interior": inside})
     return n, rows
 
@@ -89,10 +103,10 @@ def main(argv=None):
     parser.add_argument("--reach", type=float, default=6.66, help="ghost reach R in lattice spacings (svph 6.6-8.4, sph 3.1-4)")
     parser.add_argument("--domain", choices=["quarter-disk", "square"], default="quarter-disk")
     args = parser.parse_args(argv)
-    print(f"Morton ranges of the {args.domain} lattice, R = {args.reach:g} spacings: ghosts per rank, box test (halo.c) "
-          "vs particle-level test")
-    print(f"{'nr':>5} {'P':>4} {'ranks':>8} {'n/rank':>8} | {'box mean':>8} {'max':>7} {'frac':>6} {'/sqrt n':>7} | "
-          f"{'part mean':>9} {'max':>7} {'frac':>6} {'/sqrt n':>7} {'c':>5} {'nbrs':>5}")
+    print(f"Morton ranges of the {args.domain} lattice, R = {args.reach:g} spacings: ghosts per rank by the rank's bounding "
+          "box (box), per-block boxes (blocks) and the particle-level test (particle): mean, max, fraction")
+    print(f"{'nr':>5} {'P':>4} {'ranks':>12} {'n/rank':>7} | {'box':>7} {'max':>7} {'frac':>6} | {'blocks':>7} {'max':>7} {'frac':>6} | "
+          f"{'particle':>8} {'max':>6} {'frac':>6} {'/sqrt n':>7} {'c':>5} {'nbrs':>5}")
     out = []
     for nr in args.nr:
         for P in args.ranks:
@@ -101,17 +115,17 @@ def main(argv=None):
                 if not sel or (label == "interior" and len(sel) == len(rows)):
                     continue
                 nm = np.mean([r["n"] for r in sel])
-                b, pl = np.array([r["box"] for r in sel]), np.array([r["particle"] for r in sel])
-                nb = np.mean([r["neighbours"] for r in sel])
-                row = {"nr": nr, "P": P, "ranks": label, "n_ranks_counted": len(sel), "n_per_rank": nm,
-                       "box_mean": b.mean(), "box_max": int(b.max()), "box_fraction": b.sum() / sum(r["n"] for r in sel),
-                       "particle_mean": pl.mean(), "particle_max": int(pl.max()),
-                       "particle_fraction": pl.sum() / sum(r["n"] for r in sel),
-                       "c": pl.mean() / np.sqrt(nm) / args.reach, "neighbour_ranks": nb}
+                ntot = sum(r["n"] for r in sel)
+                row = {"nr": nr, "P": P, "ranks": label, "n_ranks_counted": len(sel), "n_per_rank": nm}
+                line = f"{nr:>5} {P:>4} {label + f'({len(sel)})':>12} {nm:>7.0f} |"
+                for k in ("box", "blocks", "particle"):
+                    v = np.array([r[k] for r in sel])
+                    row.update({f"{k}_mean": v.mean(), f"{k}_max": int(v.max()), f"{k}_fraction": v.sum() / ntot})
+                    line += f" {v.mean():>{8 if k == 'particle' else 7}.0f} {v.max():>{6 if k == 'particle' else 7}} {v.sum() / ntot:>6.3f}" + (" |" if k != "particle" else "")
+                row["c"] = row["particle_mean"] / np.sqrt(nm) / args.reach
+                row["neighbour_ranks"] = np.mean([r["neighbours"] for r in sel])
                 out.append(row)
-                print(f"{nr:>5} {P:>4} {label + f'({len(sel)})':>8} {nm:>8.0f} | {b.mean():>8.0f} {b.max():>7} {row['box_fraction']:>6.3f} "
-                      f"{b.mean() / np.sqrt(nm):>7.1f} | {pl.mean():>9.0f} {pl.max():>7} {row['particle_fraction']:>6.3f} "
-                      f"{pl.mean() / np.sqrt(nm):>7.1f} {row['c']:>5.2f} {nb:>5.1f}", flush=True)
+                print(line + f" {row['particle_mean'] / np.sqrt(nm):>7.1f} {row['c']:>5.2f} {row['neighbour_ranks']:>5.1f}", flush=True)
     return out
 
 
