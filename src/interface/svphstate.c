@@ -190,7 +190,7 @@ static PetscErrorCode GhostReachInitial(SVPH svph)
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  if (size == 1 || svph->ghost_reach > 0.0) PetscFunctionReturn(PETSC_SUCCESS);
+  if (size == 1 || svph->ghost_reach > 0.0 || !svph->method->needs_tess) PetscFunctionReturn(PETSC_SUCCESS); /* SPH: the one-rank sequence of reaches (the ideal H recommits when it widens) */
   for (PetscInt i = 0; i < p->nlocal; i++) dx = PetscMax(dx, PetscPowReal(p->m[i] / p->rho[i], 1.0 / svph->dim));
   PetscCall(MPIU_Allreduce(&dx, &g, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
   svph->ghost_reach = 1.25 * (svph->kernel->kappa * svph->nperh + 2.0) * g;

@@ -28,7 +28,6 @@ SCENES = {
     # the other methods on the same scenes (the tensor viscosity is SVPH's: the lattice runs mg for them)
     "noh1d-sph": ("noh-planar-1d.opts", "-svph_method_type", "sph"),
     "noh1d-asph": ("noh-planar-1d.opts", "-svph_method_type", "asph"),
-    "sod2d-asph": ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "asph"),
     "noh-paved-sph": ("noh-cyl-2d-paved.opts", "-svph_noh_nr", 20, "-svph_method_type", "sph"),
     "noh-lattice-sph": ("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 20, "-svph_method_type", "sph"),
     "noh-lattice-asph": ("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 20, "-svph_method_type", "asph"),
@@ -180,3 +179,21 @@ def test_halo_is_a_layer(tmp_path):
 def test_bad_rebalance_threshold(tmp_path):
     r = runner.run("-svph_rebalance_threshold", -0.5, options_file="sod-1d.opts", np=2, cwd=tmp_path, check=False, timeout=120)
     assert r.returncode != 0 and "-svph_rebalance_threshold -0.5 must be >= 0" in r.stderr, r.stderr[-2000:]
+
+
+@pytest.mark.mpi
+def test_asph_sod2d_amplifies_roundoff(runs, tmp_path):
+    """ASPH on the Sod 2D lattice is the known lattice instability (docs/known-limits.md): round-off grows
+    by ~1e13 in 81 steps, so N ranks cannot agree with one rank to 1e-10 there, and neither does one rank
+    with itself. Measured at t = 0.05: a jitter of 1e-15 spacings on one rank moves the particles by
+    1.2e-2 (relative), 2 ranks by 1.5e-2 (the order of the sums). Asserted: the one-rank sensitivity is
+    there (> 1e-3), and 2 ranks differ by no more than it (x 4), with conservation as on one rank."""
+    opts = ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "asph")
+    one = runner.run(*opts[1:], options_file=opts[0], cwd=tmp_path, tag="one", csv=True, timeout=600)
+    jit = runner.run(*opts[1:], "-svph_jitter", 1e-15, options_file=opts[0], cwd=tmp_path, tag="jit", csv=True, timeout=600)
+    two = runner.run(*opts[1:], options_file=opts[0], np=2, cwd=tmp_path, tag="two", csv=True, timeout=600)
+    sens, diff = max_rel_diff(one, jit), max_rel_diff(one, two)
+    assert sens > 1e-3, sens
+    assert diff <= 4 * sens, (diff, sens)
+    c = two.report["conservation"]
+    assert c["mass_rel"] <= 1e-13 and c["momentum_abs"] <= 1e-14 and c["energy_rel"] <= 1e-13, c
