@@ -145,6 +145,106 @@ static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The boxes of the other ranks binned on the grid of the Morton blocks (2^L cells per axis over the
+   tessellation box; a box lies in the block of its particles): a point is tested only against the
+   boxes of the cells within the largest reach of it, not against every box of every rank. */
+typedef struct {
+  PetscInt  dim, G, *start, *idx; /* cell c holds the boxes idx[start[c] .. start[c+1]) */
+  PetscReal lo[SVPH_MAX_DIM], w[SVPH_MAX_DIM], Rmax;
+} BoxGrid;
+
+static PetscInt GridCoord(const BoxGrid *g, PetscInt d, PetscReal x)
+{
+  const PetscReal f = (x - g->lo[d]) / g->w[d];
+  return f < 0 ? 0 : (f >= g->G ? g->G - 1 : (PetscInt)f);
+}
+
+static PetscErrorCode BoxGridCreate(SVPH svph, PetscMPIInt rank, PetscInt nbox, const PetscInt boxoff[], const PetscReal box[], BoxGrid *g)
+{
+  const PetscInt   dim = svph->dim, bw = 2 * dim + 1, bits = 62 / dim;
+  const PetscReal *tlo, *thi;
+  PetscMPIInt      size;
+  PetscInt         L = 0, ncell = 1, *cell;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  while (L < bits && ((PetscInt64)1 << (L * dim)) < 64 * (PetscInt64)size) L++; /* the level of RankBoxes() */
+  PetscCall(SVPHDomainGetTessellationBox(svph->domain, &tlo, &thi));
+  g->dim  = dim;
+  g->G    = (PetscInt)1 << L;
+  g->Rmax = 0.0;
+  for (PetscInt d = 0; d < dim; d++) {
+    g->lo[d] = tlo[d];
+    g->w[d]  = (thi[d] - tlo[d]) / g->G;
+    ncell *= g->G;
+  }
+  PetscCall(PetscCalloc1(ncell + 1, &g->start));
+  PetscCall(PetscMalloc1(nbox + 1, &g->idx));
+  PetscCall(PetscMalloc1(nbox + 1, &cell));
+  for (PetscInt b = 0; b < nbox; b++) {
+    const PetscReal *bb = &box[b * bw];
+    PetscInt         c  = 0;
+    cell[b]             = -1;
+    if (b >= boxoff[rank] && b < boxoff[rank + 1]) continue; /* this rank's own */
+    for (PetscInt d = dim - 1; d >= 0; d--) c = c * g->G + GridCoord(g, d, 0.5 * (bb[d] - bb[dim + d]));
+    cell[b] = c;
+    g->start[c + 1]++;
+    g->Rmax = PetscMax(g->Rmax, bb[2 * dim]);
+  }
+  for (PetscInt c = 0; c < ncell; c++) g->start[c + 1] += g->start[c];
+  {
+    PetscInt *fill;
+    PetscCall(PetscCalloc1(ncell, &fill));
+    for (PetscInt b = 0; b < nbox; b++)
+      if (cell[b] >= 0) g->idx[g->start[cell[b]] + fill[cell[b]]++] = b;
+    PetscCall(PetscFree(fill));
+  }
+  PetscCall(PetscFree(cell));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode BoxGridDestroy(BoxGrid *g)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree(g->start));
+  PetscCall(PetscFree(g->idx));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The ranks (other than this one) one of whose boxes, widened by its reach, contains y: into q[], in
+   increasing order, *nq of them; seen[] (size entries, all < stamp on entry) marks the ranks found */
+static void BoxGridQuery(const BoxGrid *g, const PetscInt boxrank[], const PetscReal box[], const PetscReal y[], PetscInt stamp, PetscInt seen[], PetscMPIInt q[], PetscInt *nq)
+{
+  const PetscInt dim = g->dim, bw = 2 * dim + 1;
+  PetscInt       lo[SVPH_MAX_DIM] = {0, 0, 0}, hi[SVPH_MAX_DIM] = {0, 0, 0}, c[SVPH_MAX_DIM];
+
+  *nq = 0;
+  for (PetscInt d = 0; d < dim; d++) {
+    lo[d] = GridCoord(g, d, y[d] - g->Rmax);
+    hi[d] = GridCoord(g, d, y[d] + g->Rmax);
+    c[d]  = lo[d];
+  }
+  for (;;) { /* an odometer over the cells [lo, hi] */
+    PetscInt cell = 0;
+    for (PetscInt d = dim - 1; d >= 0; d--) cell = cell * g->G + c[d];
+    for (PetscInt k = g->start[cell]; k < g->start[cell + 1]; k++) {
+      const PetscInt b = g->idx[k], r = boxrank[b];
+      if (seen[r] == stamp || !InBox(dim, &box[b * bw], y)) continue;
+      seen[r]  = stamp;
+      q[(*nq)++] = (PetscMPIInt)r;
+    }
+    PetscInt d = 0;
+    for (; d < dim && ++c[d] > hi[d]; d++) c[d] = lo[d];
+    if (d == dim) break;
+  }
+  for (PetscInt a = 1; a < *nq; a++) /* few ranks: insertion sort */
+    for (PetscInt b = a; b > 0 && q[b - 1] > q[b]; b--) {
+      const PetscMPIInt t = q[b];
+      q[b]                = q[b - 1];
+      q[b - 1]            = t;
+    }
+}
+
 /*@C
    SVPHHaloBuild - appends to the ghost list (after the boundary images) the generators of other ranks
    within the ghost reach of this rank's particles, and builds the star forest that refreshes them
@@ -169,6 +269,9 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   const PetscReal R   = svph->ghost_reach;
   PetscMPIInt     size, rank, nto = 0, nfrom = 0, *toranks = NULL, *fromranks = NULL, tag;
   PetscReal      *box, *rbox;
+  BoxGrid         grid;
+  PetscInt       *boxrank, *seen, stamp = 0, nfound;
+  PetscMPIInt    *found;
   PetscInt       *boxoff, nbox, *cnt, *start, *send, nsend = 0, *fromcnt = NULL, *tocnt = NULL, nrecv = 0, *recv;
   PetscSFNode    *iremote;
   MPI_Request    *req;
@@ -182,6 +285,12 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(RankBoxes(svph, &nbox, &boxoff, &box, &rbox));
+  PetscCall(BoxGridCreate(svph, rank, nbox, boxoff, box, &grid));
+  PetscCall(PetscMalloc3(nbox + 1, &boxrank, size, &seen, size, &found));
+  for (PetscMPIInt q = 0; q < size; q++) {
+    seen[q] = -1;
+    for (PetscInt b = boxoff[q]; b < boxoff[q + 1]; b++) boxrank[b] = q;
+  }
   PetscCall(PetscMalloc2(size, &cnt, size + 1, &start));
   /* the sends: (destination, local index, transform code), counted first, then filled per destination */
   for (PetscInt pass = 0; pass < 2; pass++) {
@@ -203,13 +312,9 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
         }
         ChoiceTransform(&rule, code, s, o, &tr);
         for (PetscInt d = 0; d < dim; d++) y[d] = s[d] * xi[d] + o[d];
-        for (PetscMPIInt q = 0; q < size; q++) {
-          PetscBool in = (PetscBool)(q != rank && InBox(dim, &rbox[(2 * dim + 1) * q], y)); /* the rank's box first */
-          if (in) {
-            in = PETSC_FALSE;
-            for (PetscInt b = boxoff[q]; b < boxoff[q + 1] && !in; b++) in = InBox(dim, &box[(2 * dim + 1) * b], y);
-          }
-          if (!in) continue;
+        BoxGridQuery(&grid, boxrank, box, y, stamp++, seen, found, &nfound);
+        for (PetscInt k = 0; k < nfound; k++) {
+          const PetscMPIInt q = found[k];
           if (pass == 1) {
             const PetscInt at = start[q] + cnt[q];
             send[2 * at]      = i;
@@ -282,6 +387,8 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(PetscFree2(toranks, tocnt));
   PetscCall(PetscFree(send));
   PetscCall(PetscFree2(cnt, start));
+  PetscCall(BoxGridDestroy(&grid));
+  PetscCall(PetscFree3(boxrank, seen, found));
   PetscCall(PetscFree(boxoff));
   PetscCall(PetscFree(box));
   PetscCall(PetscFree(rbox));
