@@ -28,6 +28,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->dim            = 1;
   s->n_global       = 400;
   s->rebalance_threshold = 0.1;
+  s->migrate_fraction    = 0.005;
   s->nperh          = 2.01;
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
@@ -165,6 +166,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsInt("-svph_jitter_seed", "Seed of the set-up jitter", "SVPHSetFromOptions", svph->jitter_seed, &svph->jitter_seed, NULL));
   PetscCall(PetscOptionsReal("-svph_rebalance_threshold", "N ranks: repartition when the largest rank's particle count exceeds the mean by more than this fraction", "SVPHMigrateStep", svph->rebalance_threshold, &svph->rebalance_threshold, NULL));
   PetscCheck(svph->rebalance_threshold >= 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_rebalance_threshold %g must be >= 0", (double)svph->rebalance_threshold);
+  PetscCall(PetscOptionsReal("-svph_migrate_fraction", "N ranks: migrate the particles that left their rank's range once they are this fraction of all (0: at every step)", "SVPHMigrateStep", svph->migrate_fraction, &svph->migrate_fraction, NULL));
+  PetscCheck(svph->migrate_fraction >= 0.0 && svph->migrate_fraction < 1.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_migrate_fraction %g must be in [0, 1)", (double)svph->migrate_fraction);
   PetscCall(PetscOptionsEnum("-svph_partition", "How N ranks share the particles: morton (contiguous ranges of the space-filling curve) or random (a test of every halo path: particles scattered over the ranks)", "SVPHPartitionInitial", SVPHPartitionTypes, (PetscEnum)svph->partition, (PetscEnum *)&svph->partition, NULL));
   PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsBool("-svph_compatible_energy", "Compatible (conservative) energy update in the svph TS type", "SVPHSetFromOptions", svph->compatible, &svph->compatible, NULL));

@@ -288,8 +288,8 @@ static PetscErrorCode Splitters(SVPH svph, PetscInt n, uint64_t keys[])
 }
 
 /*@C
-   SVPHMigrateStep - after an accepted step (before the end-of-step update): every particle that left its
-   rank's key range moves to its owner; if then the largest rank count exceeds the mean by more than
+   SVPHMigrateStep - after an accepted step (before the end-of-step update): once the particles that left
+   their rank's key range are -svph_migrate_fraction of all, every one moves to its owner; if then the largest rank count exceeds the mean by more than
    -svph_rebalance_threshold, new splitters for equal counts are chosen and the particles move again
 
    Collective
@@ -298,8 +298,10 @@ static PetscErrorCode Splitters(SVPH svph, PetscInt n, uint64_t keys[])
 +  svph - the solver
 -  X - the state after the step (replaced by a new vector when particles moved: use svph->X)
 
-   Options Database Key:
-.  -svph_rebalance_threshold <0.1> - the imbalance max_r n_r / mean - 1 that triggers a repartition
+   Options Database Keys:
++  -svph_rebalance_threshold <0.1> - the imbalance max_r n_r / mean - 1 that triggers a repartition
+-  -svph_migrate_fraction <0.005> - the particles off their rank's range (a fraction of all) that
+   trigger a migration (0: every step that any particle left its range)
 
    Notes:
    A particle carries its fields, the TS svph predictor rates, the rates the next CFL vote reads and the
@@ -339,7 +341,9 @@ PetscErrorCode SVPHMigrateStep(SVPH svph, Vec X)
       nmove += dest[i] != rank;
     }
     PetscCall(MPIU_Allreduce(&nmove, &g, 1, MPIU_INT, MPI_SUM, comm));
-    if (g) {
+    /* a particle off its rank's range is still right (the halo follows the particles): the moves wait
+       until they are worth their fixed cost, a fraction of the particles, or a repartition */
+    if (g && (pass == 1 || g >= svph->migrate_fraction * N)) {
       PetscCall(Migrate(svph, dest));
       svph->migrations++;
       svph->migrated += g;

@@ -147,11 +147,11 @@ def test_heavy_migration(runs, scene, direction):
 def test_rebalance_threshold(runs):
     """A tight threshold repartitions more often and a huge one never, with the same answer: where a particle
     lives changes only the order of sums, and a rank without particles takes part in every collective."""
-    tight, never = runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 0.01), runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 1e9)
+    tight, never = runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 0.01), runs("noh-lattice-tensor", 2, "-svph_rebalance_threshold", 1e9, "-svph_migrate_fraction", 0)
     default = runs("noh-lattice-tensor", 2)
     assert tight.report["parallel"]["rebalances"] > default.report["parallel"]["rebalances"] > 0, (tight.report["parallel"], default.report["parallel"])
     assert never.report["parallel"]["rebalances"] == 0
-    # without repartitions the inflow empties a rank (every particle ends on the other): still the answer
+    # without repartitions (and every mover moved at once) the inflow empties a rank: still the answer
     assert never.report["parallel"]["particles_per_rank"]["min"] == 0 and never.report["parallel"]["imbalance"] == 1.0
     assert tight.report["parallel"]["imbalance_max"] <= 0.01 + 2.0 / 158  # one particle of a ~158-particle rank
     one = runs("noh-lattice-tensor", 1)
@@ -197,3 +197,13 @@ def test_asph_sod2d_amplifies_roundoff(runs, tmp_path):
     assert diff <= 4 * sens, (diff, sens)
     c = two.report["conservation"]
     assert c["mass_rel"] <= 1e-13 and c["momentum_abs"] <= 1e-14 and c["energy_rel"] <= 1e-13, c
+
+
+@pytest.mark.mpi
+def test_lazy_migration(runs):
+    """-svph_migrate_fraction: movers wait until they are that fraction of the particles (default 0.005);
+    0 moves them at every step. Fewer migrations, the same answer (a particle off its range is right)."""
+    eager, lazy = runs("noh-paved", 2, "-svph_migrate_fraction", 0), runs("noh-paved", 2, "-svph_migrate_fraction", 0.05)
+    assert eager.report["parallel"]["migrations"] > lazy.report["parallel"]["migrations"] > 0, (eager.report["parallel"], lazy.report["parallel"])
+    one = runs("noh-paved", 1)
+    assert max_rel_diff(one, eager) <= 1e-10 and max_rel_diff(one, lazy) <= 1e-10

@@ -350,6 +350,7 @@ struct _p_SVPH {
   SVPHPhase         phase;
   SVPHPartitionType partition;
   PetscReal         rebalance_threshold; /* -svph_rebalance_threshold: repartition when max/mean - 1 of the rank counts exceeds it */
+  PetscReal         migrate_fraction;    /* -svph_migrate_fraction: migrate once this fraction of the particles is off its rank's range */
   uint64_t         *split;               /* [size + 1] the key splitters: rank r owns the keys in [split[r], split[r + 1]) */
   PetscInt          nhistory;            /* reals per particle of the "history" swarm field (0: not registered, one rank) */
   PetscInt          migrations, migrated, rebalances; /* migration events, particles sent, repartitions (summed over ranks for migrated) */
