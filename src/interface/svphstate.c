@@ -118,7 +118,7 @@ static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
   SVPHParticles  p   = svph->p;
   SVPHTess      *t   = &svph->tess;
   const PetscInt dim = svph->dim, nl = p->nlocal;
-  PetscReal      hmax = 0.0, hg, rmax = 0.0, gr[2], lr[2];
+  PetscReal      hmax = 0.0, hg, lr = 0.0;
   PetscBool      ok = PETSC_TRUE, gok;
 
   PetscFunctionBeginUser;
@@ -140,18 +140,14 @@ static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
     }
     need = PetscMax(svph->kernel->kappa * hg + r, 2.0 * r);
     if (dim == 2 && svph->voids) need = PetscMax(need, 2.0 * t->r1[i]);
-    rmax = PetscMax(rmax, need);
     if (need > svph->preach[i]) ok = PETSC_FALSE;
     svph->preach[i] = 1.25 * need;
   }
   PetscCall(MPIU_Allreduce(&ok, &gok, 1, MPIU_BOOL, MPI_LAND, PetscObjectComm((PetscObject)svph)));
   *redo = (PetscBool)!gok;
   /* the boundary images of every rank reach as far as its farthest-reaching particle */
-  lr[0] = 0.0;
-  for (PetscInt i = 0; i < nl; i++) lr[0] = PetscMax(lr[0], svph->preach[i]);
-  lr[1] = rmax;
-  PetscCall(MPIU_Allreduce(lr, gr, 2, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
-  svph->ghost_reach = gr[0];
+  for (PetscInt i = 0; i < nl; i++) lr = PetscMax(lr, svph->preach[i]);
+  PetscCall(MPIU_Allreduce(&lr, &svph->ghost_reach, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -72,10 +72,10 @@ static inline PetscBool InBox(PetscInt dim, const PetscReal b[], const PetscReal
    blocks per rank of a Morton partition), each with the largest halo reach of its particles (N ranks,
    a tessellating method: svph->preach, the completeness test of HaloReachCheck() in svphstate.c;
    otherwise the ghost reach), gathered from every rank (boxes of rank q: box[boxoff[q] .. boxoff[q+1]),
-   as (min_d, -max_d, reach)), and each rank's bounding box rbox with its largest reach. The bounding
+   as (min_d, -max_d, reach)). The bounding
    box of a Morton range alone can span the domain (a range that ends inside a quadrant), and with it
    the halo. */
-static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, PetscReal **box, PetscReal **rbox)
+static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, PetscReal **box)
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)svph);
   SVPHParticles    p    = svph->p;
@@ -130,16 +130,6 @@ static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, Pe
   *nbox = (*boxoff)[size];
   PetscCall(PetscMalloc1(*nbox * bw + 1, box));
   PetscCallMPI(MPI_Allgatherv(mine, nmine * (PetscMPIInt)bw, MPIU_REAL, *box, rc, rd, MPIU_REAL, comm));
-  PetscCall(PetscMalloc1(size * bw, rbox));
-  for (PetscMPIInt q = 0; q < size; q++) {
-    PetscReal *r = &(*rbox)[q * bw];
-    for (PetscInt k = 0; k < bw - 1; k++) r[k] = PETSC_MAX_REAL;
-    r[bw - 1] = 0.0;
-    for (PetscInt b = (*boxoff)[q]; b < (*boxoff)[q + 1]; b++) {
-      for (PetscInt k = 0; k < bw - 1; k++) r[k] = PetscMin(r[k], (*box)[b * bw + k]);
-      r[bw - 1] = PetscMax(r[bw - 1], (*box)[b * bw + bw - 1]);
-    }
-  }
   PetscCall(PetscFree2(rc, rd));
   PetscCall(PetscFree(mine));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -268,7 +258,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   const PetscInt  dim = svph->dim, nl = p->nlocal;
   const PetscReal R   = svph->ghost_reach;
   PetscMPIInt     size, rank, nto = 0, nfrom = 0, *toranks = NULL, *fromranks = NULL, tag;
-  PetscReal      *box, *rbox;
+  PetscReal      *box;
   BoxGrid         grid;
   PetscInt       *boxrank, *seen, stamp = 0, nfound;
   PetscMPIInt    *found;
@@ -284,7 +274,7 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(ImageRuleGet(svph, &rule));
   PetscCall(PetscLogEventBegin(SVPH_Halo, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(RankBoxes(svph, &nbox, &boxoff, &box, &rbox));
+  PetscCall(RankBoxes(svph, &nbox, &boxoff, &box));
   PetscCall(BoxGridCreate(svph, rank, nbox, boxoff, box, &grid));
   PetscCall(PetscMalloc3(nbox + 1, &boxrank, size, &seen, size, &found));
   for (PetscMPIInt q = 0; q < size; q++) {
@@ -391,7 +381,6 @@ PetscErrorCode SVPHHaloBuild(SVPH svph)
   PetscCall(PetscFree3(boxrank, seen, found));
   PetscCall(PetscFree(boxoff));
   PetscCall(PetscFree(box));
-  PetscCall(PetscFree(rbox));
   (void)nbox;
   PetscCall(PetscLogEventEnd(SVPH_Halo, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
