@@ -446,6 +446,26 @@ PetscErrorCode SVPHSwarmSync(SVPH svph)
 }
 
 /*@C
+   SVPHStateCreate - a new packed state vector for the current local particles (bs 2 dim + 2, named
+   "state"), filled from the particle fields (SVPHStatePack())
+
+   Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHStateCreate(SVPH svph, Vec *X)
+{
+  const PetscInt bs = 2 * svph->dim + 2;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), svph->p->nlocal * bs, PETSC_DETERMINE, X));
+  PetscCall(VecSetBlockSize(*X, bs));
+  PetscCall(PetscObjectSetName((PetscObject)*X, "state"));
+  PetscCall(SVPHStatePack(svph, *X));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHStatePack - writes x, v, eps, rho of the local particles into the packed state X (bs 2 dim + 2)
 
    Level: developer
@@ -482,7 +502,7 @@ PetscErrorCode SVPHStatePack(SVPH svph, Vec X)
 @*/
 PetscErrorCode SVPHSetUp(SVPH svph)
 {
-  PetscInt nl, bs;
+  PetscInt nl;
 
   PetscFunctionBeginUser;
   PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
@@ -540,11 +560,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscCall(SVPHEOSCheckMaterials(svph->eos, nl, svph->p->mat, svph->p->id)); /* the EOS ops index by mat unchecked */
   PetscCall(SVPHPartitionInitial(svph)); /* N ranks: each keeps its share of the scene, by space */
   nl = svph->p->nlocal;
-  bs = 2 * svph->dim + 2;
-  PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &svph->X));
-  PetscCall(VecSetBlockSize(svph->X, bs));
-  PetscCall(PetscObjectSetName((PetscObject)svph->X, "state"));
-  PetscCall(SVPHStatePack(svph, svph->X));
+  PetscCall(SVPHStateCreate(svph, &svph->X));
   if (svph->voids && svph->method->needs_tess && svph->dim == 2) {
     /* the void rule reads the smoothing tensors: the first ones come from the cells without voids (on
        any number of ranks: SVPHStateUpdate() restores them if it tessellates twice) */

@@ -11,6 +11,7 @@ const char *const SVPHOpenFaces[]      = {"free", "spheral", "SVPHOpenFace", "SV
 static PetscErrorCode ScratchReserve(SVPH svph)
 {
   const PetscInt n = svph->p->nlocal + svph->p->nghost, dim = svph->dim, need = n * (2 * dim + 4);
+  PetscMPIInt    size;
 
   PetscFunctionBeginUser;
   if (n > svph->rates_alloc) { /* the rates of the last evaluation are kept: the next step's CFL vote reads them */
@@ -29,7 +30,8 @@ static PetscErrorCode ScratchReserve(SVPH svph)
     svph->a = a, svph->xdot = xdot, svph->udot = udot, svph->rhodot = rhodot, svph->G = G, svph->qmax = qmax;
     svph->rates_alloc = na;
   }
-  if (svph->p->nlocal > svph->preach_alloc) { /* N ranks: the halo reach of each particle, kept */
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (size > 1 && svph->method->needs_tess && svph->p->nlocal > svph->preach_alloc) { /* N ranks: the halo reach of each particle, kept */
     const PetscInt na = svph->p->nlocal + svph->p->nlocal / 4 + 16;
     PetscReal     *r;
     PetscCall(PetscMalloc1(na, &r));
@@ -264,8 +266,6 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
       break;
     }
     svph->ghost_reach = 1.25 * need; /* smoothing scales grew: widen the ghost layer and redo */
-    if (size > 1)
-      for (PetscInt i = 0; i < svph->p->nlocal; i++) svph->preach[i] = svph->ghost_reach;
   }
   PetscCall(EOSUpdate(svph));
   PetscCall(SVPHGhostsRefresh(svph));

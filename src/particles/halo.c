@@ -67,6 +67,14 @@ static inline PetscBool InBox(PetscInt dim, const PetscReal b[], const PetscReal
   return PETSC_TRUE;
 }
 
+/* the level L of the Morton blocks: 2^L cells per axis, the fewest with 2^{L dim} >= 64 size */
+static PetscInt BlockLevel(PetscInt dim, PetscMPIInt size)
+{
+  PetscInt L = 0;
+  while (L < 62 / dim && ((PetscInt64)1 << (L * dim)) < 64 * (PetscInt64)size) L++;
+  return L;
+}
+
 /* What each rank publishes of where its particles are: the tight boxes of its particles in each block of
    a Morton grid over the tessellation box (2^L cells per axis, 2^{L dim} >= 64 size, so about 64
    blocks per rank of a Morton partition), each with the largest halo reach of its particles (N ranks,
@@ -83,13 +91,13 @@ static PetscErrorCode RankBoxes(SVPH svph, PetscInt *nbox, PetscInt **boxoff, Pe
   PetscMPIInt      size, *rc, *rd, nmine = 0;
   PetscBool        per = (PetscBool)(svph->preach && svph->method->needs_tess); /* the reach of each particle, or R for all */
   const PetscReal *tlo, *thi;
-  PetscInt         L = 0, shift;
+  PetscInt         L, shift;
   uint64_t         bmin = UINT64_MAX, bmax = 0, *blk;
   PetscReal       *mine;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  while (L < bits && ((PetscInt64)1 << (L * dim)) < 64 * (PetscInt64)size) L++;
+  L = BlockLevel(dim, size);
   shift = (bits - L) * dim;
   PetscCall(SVPHDomainGetTessellationBox(svph->domain, &tlo, &thi));
   PetscCall(PetscMalloc1(nl, &blk));
@@ -151,14 +159,14 @@ static PetscInt GridCoord(const BoxGrid *g, PetscInt d, PetscReal x)
 
 static PetscErrorCode BoxGridCreate(SVPH svph, PetscMPIInt rank, PetscInt nbox, const PetscInt boxoff[], const PetscReal box[], BoxGrid *g)
 {
-  const PetscInt   dim = svph->dim, bw = 2 * dim + 1, bits = 62 / dim;
+  const PetscInt   dim = svph->dim, bw = 2 * dim + 1;
   const PetscReal *tlo, *thi;
   PetscMPIInt      size;
-  PetscInt         L = 0, ncell = 1, *cell;
+  PetscInt         L, ncell = 1, *cell;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  while (L < bits && ((PetscInt64)1 << (L * dim)) < 64 * (PetscInt64)size) L++; /* the level of RankBoxes() */
+  L = BlockLevel(dim, size);
   PetscCall(SVPHDomainGetTessellationBox(svph->domain, &tlo, &thi));
   g->dim  = dim;
   g->G    = (PetscInt)1 << L;

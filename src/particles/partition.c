@@ -211,12 +211,12 @@ static PetscErrorCode Migrate(SVPH svph, const PetscInt dest[])
   PetscCall(SVPHParticlesOpen(p));
   PetscCall(SVPHStateReserve(svph));
   /* the new state vector, and the TS on it */
-  PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)svph), nl * bs, PETSC_DETERMINE, &X));
-  PetscCall(VecSetBlockSize(X, bs));
-  PetscCall(PetscObjectSetName((PetscObject)X, "state"));
+  PetscCall(SVPHStateCreate(svph, &X));
   PetscCall(VecDestroy(&svph->X));
   svph->X = X;
-  PetscCall(SVPHStatePack(svph, X));
+  /* the reaches of the new order: the largest for all, until the next completeness test sets each */
+  if (svph->preach)
+    for (PetscInt i = 0; i < nl; i++) svph->preach[i] = svph->ghost_reach;
   PetscCall(TSReset(svph->ts));
   PetscCall(TSSetSolution(svph->ts, X));
   PetscCall(TSSetUp(svph->ts));
@@ -242,7 +242,7 @@ static PetscErrorCode Migrate(SVPH svph, const PetscInt dest[])
 }
 
 /* New splitters for equal counts: for each cut r the smallest key s with #{keys < s} >= N r / size over
-   all ranks, found by bisection on the key (keys < 2^62), all cuts at once: 63 reductions of size - 1
+   all ranks, found by bisection on the key (keys < 2^62), all cuts at once: at most 64 reductions of size - 1
    counts, independent of where the particles are. */
 static PetscErrorCode Splitters(SVPH svph, PetscInt n, uint64_t keys[])
 {
@@ -289,8 +289,9 @@ static PetscErrorCode Splitters(SVPH svph, PetscInt n, uint64_t keys[])
 
 /*@C
    SVPHMigrateStep - after an accepted step (before the end-of-step update): once the particles that left
-   their rank's key range are -svph_migrate_fraction of all, every one moves to its owner; if then the largest rank count exceeds the mean by more than
-   -svph_rebalance_threshold, new splitters for equal counts are chosen and the particles move again
+   their rank's key range are -svph_migrate_fraction of all, every one moves to its owner; if then the
+   largest rank count exceeds the mean by more than -svph_rebalance_threshold, new splitters for equal
+   counts are chosen and the particles move again
 
    Collective
 

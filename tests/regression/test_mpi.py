@@ -137,7 +137,7 @@ def test_heavy_migration(runs, scene, direction):
     diff = check_parallel(runs, scene, 4)
     par = runs(scene, 4).report["parallel"]
     assert par["n_ranks"] == 4 and par["partition"] == "morton"
-    assert par["migrations"] >= 10 and par["migrated_particles"] >= 50, par  # measured: 151 / 1207 (Noh), see docs/parallel.md
+    assert par["migrations"] >= 10 and par["migrated_particles"] >= 50, par  # measured: Noh 130 / 1186, Sedov 51 / 307
     assert par["imbalance_max"] <= par["rebalance_threshold"] == 0.1, par
     assert par["particles_per_rank"]["max"] <= 1.1 * par["particles_per_rank"]["mean"], par
     assert diff <= 1e-10
@@ -166,12 +166,12 @@ def test_random_partition_does_not_migrate(runs):
 
 @pytest.mark.mpi
 def test_halo_is_a_layer(tmp_path):
-    """The halo of a 2-rank Morton split of the 7857-particle Noh lattice is a layer along the cut: 16 % of
-    the local particles (measured 637 per rank of 3929). With the rank's bounding box as the published
-    region (a Morton range ending inside a quadrant spans the domain) it was 2758 and 211 %."""
+    """The halo of a 2-rank Morton split of the 7857-particle Noh lattice is a layer along the cut: 13 % of
+    the local particles (measured 521 per rank of 3929, bound 1.3 x). With the rank's bounding box as the
+    published region (a Morton range ending inside a quadrant spans the domain) it was 2758 and 211 %."""
     r = runner.run("-svph_noh_nr", 100, "-ts_max_steps", 2, options_file="noh-cyl-2d-lattice.opts", np=2, cwd=tmp_path, timeout=300)
     par = r.report["parallel"]
-    assert par["halo_fraction"] <= 0.21, par
+    assert par["halo_fraction"] <= 0.17, par
     assert par["halo_per_rank"]["min"] > 0
 
 

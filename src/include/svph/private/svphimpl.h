@@ -440,6 +440,7 @@ PETSC_EXTERN PetscErrorCode SVPHHaloDestroy(SVPHParticles);
 PETSC_EXTERN PetscErrorCode SVPHPartitionInitial(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHMigrateStep(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHStatePack(SVPH, Vec);
+PETSC_EXTERN PetscErrorCode SVPHStateCreate(SVPH, Vec *);
 PETSC_EXTERN PetscErrorCode SVPHStateReserve(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHHistorySize(SVPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode TSSVPHGetPreviousRates(TS, Vec *, PetscBool *);
