@@ -49,7 +49,9 @@ calls ``MPI_Abort`` after :data:`MPI_ERROR_TIMEOUT` seconds (``$SVPH_MPI_ERROR_T
 Errors
 ------
 Every C function returns a ``PetscErrorCode``; a nonzero code raises :class:`Error`, carrying the
-code and the message of the ``SETERRQ``/``PetscCheck`` that failed. With the error handler that
+code and the message of the ``SETERRQ``/``PetscCheck`` that failed; a run that stops (time-step
+collapse, stall, rejected states) raises its subclass :class:`DivergedError`, which also carries the
+time, step and particle. With the error handler that
 :mod:`petsc4py` installs nothing is printed and nothing aborts: the C function just returns the
 code (with PETSc's ``traceback`` handler, e.g. after ``PETSc.Sys.pushErrorHandler("traceback")``,
 the traceback is also printed on stderr; ``-on_error_abort`` makes every error fatal).
@@ -64,7 +66,7 @@ error agreement on N ranks), :mod:`svph.kernels` (registries, kernels), :mod:`sv
 cost studies: ``python -m svph.study``). The public names are re-exported here.
 """
 
-from .capi import PETSc, PetscBool, PetscInt, PetscReal, MPI_Comm, Error, lib, _call  # noqa: F401
+from .capi import PETSc, PetscBool, PetscInt, PetscReal, MPI_Comm, Error, DivergedError, lib, _call  # noqa: F401
 from .comm import MPI_ERROR_TIMEOUT
 from .options import flatten_options, parse_options_file
 from .kernels import Kernel, kernel, registered
@@ -72,6 +74,6 @@ from .domain import BOUNDARY_TYPES, REGIONS, Domain
 from .solver import Solver, field_names, run
 from .tessellation import voronoi2d
 
-__all__ = ["Error", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file", "field_names",
+__all__ = ["Error", "DivergedError", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file", "field_names",
            "flatten_options", "lib", "PETSc", "MPI_ERROR_TIMEOUT", "Domain", "BOUNDARY_TYPES", "REGIONS", "voronoi2d",
            "PetscInt", "PetscReal", "PetscBool", "MPI_Comm"]

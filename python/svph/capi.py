@@ -95,6 +95,8 @@ PROTOTYPES = {
     "SVPHSetUp": [_vp],
     "SVPHSetInitialParticles": [_vp, PetscInt, _pReal, _pReal, _pReal, _pReal, _pReal, _pInt],
     "SVPHSolve": [_vp],
+    "SVPHSolveTo": [_vp, PetscReal, PetscInt],
+    "SVPHGetDivergence": [_vp, ctypes.POINTER(PetscBool), ctypes.POINTER(PetscReal), ctypes.POINTER(PetscInt), ctypes.POINTER(PetscInt)],
     "SVPHView": [_vp, _vp],
     "SVPHDestroy": [ctypes.POINTER(_vp)],
     "SVPHGetTS": [_vp, ctypes.POINTER(_vp)],
@@ -147,6 +149,9 @@ PROTOTYPES = {
     "PetscErrorMessage": [ctypes.c_int, ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_char_p)],
     "PetscObjectSetOptionsPrefix": [_vp, ctypes.c_char_p],
     "TSSetOptionsPrefix": [_vp, ctypes.c_char_p],
+    "TSGetTime": [_vp, ctypes.POINTER(PetscReal)],
+    "TSGetMaxTime": [_vp, ctypes.POINTER(PetscReal)],
+    "TSGetStepNumber": [_vp, ctypes.POINTER(PetscInt)],
     "TSSetFromOptions": [_vp],
     "DMPlexCheckSymmetry": [_vp],
     "DMPlexCheckSkeleton": [_vp, PetscInt],
@@ -195,6 +200,27 @@ class Error(RuntimeError):
         where += f"{self.function}: " if self.function else ""
         what = f" [PETSc error {self.code}: {self.text}]" if self.text else f" [PETSc error {self.code}]"
         return f"{where}{self.message}{what}"
+
+
+class DivergedError(Error):
+    """A run that stopped (:meth:`svph.Solver.solve`): the stall guard, a time step that collapsed
+    or was rejected ``-ts_svph_max_rejections`` times, a TS failure, a non-finite state.
+
+    Besides the attributes of :class:`Error`: :attr:`t` (the time reached), :attr:`step` (the steps
+    taken) and :attr:`particle` (the id of the particle the message names: the one limiting the time
+    step, or whose state was rejected; ``None`` if it names none). The report up to that point is
+    built (:meth:`svph.Solver.report`).
+    """
+
+    def __init__(self, code, message, t, step, particle, function=None, text=None, rank=None, ranks=None):
+        super().__init__(code, message, function=function, text=text, rank=rank, ranks=ranks)
+        self.t = float(t)
+        self.step = int(step)
+        self.particle = None if particle is None or particle < 0 else int(particle)
+
+    def __str__(self):
+        where = f" (stopped at t = {self.t:g}, step {self.step}" + (f", particle {self.particle})" if self.particle is not None else ")")
+        return super().__str__() + where
 
 
 def _error_text(code):

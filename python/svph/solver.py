@@ -3,12 +3,13 @@ and report at hand, on one or N ranks), :func:`run` and :func:`field_names`."""
 
 import ctypes
 import json
+import math
 import os
 import sys
 
 import numpy as np
 
-from .capi import (Error, PETSc, PetscBool, PetscInt, PetscReal, _Handle, _IntDtype, _PyPetscComm_Get, _PyPetscDM_New,
+from .capi import (DivergedError, Error, PETSc, PetscBool, PetscInt, PetscReal, _Handle, _IntDtype, _PyPetscComm_Get, _PyPetscDM_New,
                    _PyPetscTS_New, _PyPetscVec_New, _RealDtype, _call, _copy, _flush_c_stdout, _pInt, _pReal, _vp)
 from .comm import _Agreement, _petsc_comm
 from .domain import Domain
@@ -181,21 +182,81 @@ class Solver(_Handle):
             raise ValueError("the solver has been destroyed")
         return self._agree.run(fn, *args)
 
-    def solve(self):
-        """Integrate to the final time (``SVPHSolve``); builds the report and writes the outputs.
-        Collective.
+    def solve(self, t_final=None, steps=None):
+        """Advance the run (``SVPHSolveTo``): to ``t_final`` or by ``steps`` steps, whichever comes
+        first; with neither, to the run's final time (``SVPHSolve``). Builds the report of the state
+        reached; at the run's final time it also writes the outputs. Collective.
 
+        Call it repeatedly to advance in chunks and look at the fields in between::
+
+            with svph.Solver(opts) as s:
+                while s.time < s.t_final:
+                    s.solve(steps=100)
+                    print(s.time, s.steps, s.field("rho").max())
+
+        :kwarg t_final: the time to stop at (the last step is cut to land on it); ``None``: the run's
+            final time; a time beyond it extends the run.
+        :kwarg steps: the most steps to take in this call; ``None``: no bound.
         :returns: ``self``.
-        :raises Error: if the run fails, e.g. the TS stops (the report up to that point is built).
+        :raises DivergedError: the run stopped (time step collapse, stall, rejected states, a
+            non-finite state), with the time, step and particle; the report up to that point is built.
+        :raises Error: bad arguments, another failure.
+
+        Chunks by steps continue bitwise as the uninterrupted run; a chunk ending on a time cuts one
+        step to land on it (the next chunk grows from that step's CFL vote). The report's wall time
+        and timings are those of all chunks so far.
         """
+        t_stop = -1.0 if t_final is None else float(t_final)  # PETSC_DETERMINE
+        nstep = -1 if steps is None else int(steps)
+        if t_final is not None and not math.isfinite(t_stop):
+            raise Error(63, f"solve(t_final={t_final!r}): the stop time must be a finite number", function="Solver.solve")
+        if t_final is not None and t_stop < self.time:
+            raise Error(63, f"solve(t_final={t_final!r}): the stop time lies before the current time {self.time!r} "
+                        f"(step {self.steps})", function="Solver.solve")
+        if steps is not None and nstep < 0:
+            raise Error(63, f"solve(steps={steps!r}): the step count must be >= 0", function="Solver.solve")
+
         def _solve():
             try:
-                _call("SVPHSolve", self._check())
+                _call("SVPHSolveTo", self._check(), PetscReal(t_stop), PetscInt(nstep))
+            except Error as e:
+                div, t, step, pid = PetscBool(), PetscReal(), PetscInt(), PetscInt()
+                _call("SVPHGetDivergence", self._h, ctypes.byref(div), ctypes.byref(t), ctypes.byref(step), ctypes.byref(pid))
+                if div.value:
+                    raise DivergedError(e.code, e.message, t.value, step.value, pid.value, function=e.function, text=e.text) from None
+                raise
             finally:
                 self._remove_options()
         self._collective(_solve)
         self._solved = True
         return self
+
+    @property
+    def time(self):
+        """The time of the current state (``TSGetTime``)."""
+        t = PetscReal()
+        _call("TSGetTime", self._ts_handle(), ctypes.byref(t))
+        return t.value
+
+    @property
+    def t_final(self):
+        """The run's final time (``-ts_max_time``, default from the problem; a later ``solve(t_final=...)``
+        extends it)."""
+        t = PetscReal()
+        _call("TSGetMaxTime", self._ts_handle(), ctypes.byref(t))
+        return t.value
+
+    @property
+    def steps(self):
+        """The steps taken so far (``TSGetStepNumber``)."""
+        n = PetscInt()
+        _call("TSGetStepNumber", self._ts_handle(), ctypes.byref(n))
+        return int(n.value)
+
+    def _ts_handle(self):
+        ts = _vp()
+        _call("SVPHGetTS", self._check(), ctypes.byref(ts))
+        return ts
 
     def report(self):
         """The run report of the last :meth:`solve` (errors against the exact solution,

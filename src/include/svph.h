@@ -69,6 +69,8 @@ PETSC_EXTERN PetscErrorCode SVPHSetFromOptions(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHSetInitialParticles(SVPH, PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], const PetscReal[], const PetscReal[], const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SVPHSetUp(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHSolve(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHSolveTo(SVPH, PetscReal, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHGetDivergence(SVPH, PetscBool *, PetscReal *, PetscInt *, PetscInt *);
 PETSC_EXTERN PetscErrorCode SVPHView(SVPH, PetscViewer);
 PETSC_EXTERN PetscErrorCode SVPHDestroy(SVPH *);
 

@@ -48,13 +48,18 @@ static PetscErrorCode Vec3String(PetscInt dim, const PetscReal x[], char buf[], 
 
    Collective
 
+   Output Parameters:
++  buf - the message
+-  id - (optional) the particle it names, the same on every rank; -1 if none
+
    Level: developer
 @*/
-PetscErrorCode SVPHDomainMessage(SVPH svph, char buf[], size_t len)
+PetscErrorCode SVPHDomainMessage(SVPH svph, char buf[], size_t len, PetscInt *id)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)svph);
   PetscMPIInt rank, size, who, mine;
   char        msg[sizeof(svph->domain_msg)];
+  PetscInt    pid = svph->domain_id;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -62,16 +67,19 @@ PetscErrorCode SVPHDomainMessage(SVPH svph, char buf[], size_t len)
   mine = svph->domain_msg[0] ? rank : size;
   PetscCallMPI(MPIU_Allreduce(&mine, &who, 1, MPI_INT, MPI_MIN, comm));
   buf[0] = 0;
+  if (id) *id = -1;
   if (who == size) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscStrncpy(msg, svph->domain_msg, sizeof(msg)));
   PetscCallMPI(MPI_Bcast(msg, (PetscMPIInt)sizeof(msg), MPI_CHAR, who, comm));
+  PetscCallMPI(MPI_Bcast(&pid, 1, MPIU_INT, who, comm));
+  if (id) *id = pid;
   PetscCall(PetscSNPrintf(buf, len, "rank %d: %s", who, msg));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* The limiting particle of the whole run (MINLOC of its candidate over the ranks), described by the
    rank that holds it; the same string on every rank */
-static PetscErrorCode LimiterMessage(SVPH svph, char buf[], size_t len)
+static PetscErrorCode LimiterMessage(SVPH svph, char buf[], size_t len, PetscInt *id)
 {
   MPI_Comm             comm = PetscObjectComm((PetscObject)svph);
   const SVPHDtLimiter *lim  = &svph->dtlim;
@@ -100,6 +108,8 @@ static PetscErrorCode LimiterMessage(SVPH svph, char buf[], size_t len)
     }
   }
   PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)len, MPI_CHAR, out.r, comm));
+  *id = lim->i >= 0 ? lim->id : -1;
+  PetscCallMPI(MPI_Bcast(id, 1, MPIU_INT, out.r, comm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -144,7 +154,7 @@ PetscErrorCode SVPHStallCheck(SVPH svph, PetscBool vote, PetscReal t, PetscReal 
     if (svph->dt_ref == 0.0) svph->dt_ref = dt;
     if (svph->stall_steps > 0.0 && svph->steps >= SVPH_STALL_WINDOW && t > svph->stall_t[k]) {
       rate      = (t - svph->stall_t[k]) / SVPH_STALL_WINDOW; /* mean step of the last 128 */
-      projected = (tmax - t) / rate;
+      projected = ((svph->started ? svph->t_end : tmax) - t) / rate; /* to the run's end, not a chunk's (SVPHSolveTo()) */
       slow      = (PetscBool)(svph->steps + projected > svph->stall_steps);
     }
     svph->stall_t[k] = t;
@@ -155,7 +165,7 @@ PetscErrorCode SVPHStallCheck(SVPH svph, PetscBool vote, PetscReal t, PetscReal 
     PetscCall(PetscSNPrintf(why, sizeof(why), "the time step fell to %g at step %" PetscInt_FMT ", t = %g, %g times below the run's first step %g (-svph_dt_stall_factor %g)", (double)dt, svph->steps, (double)t, (double)(svph->dt_ref / dt), (double)svph->dt_ref, (double)svph->dt_stall_factor));
   else
     PetscCall(PetscSNPrintf(why, sizeof(why), "the run crawls at step %" PetscInt_FMT ", t = %g: the last %d steps averaged dt = %g, which needs %g more steps to the final time %g (-svph_stall_steps %g)", svph->steps, (double)t, SVPH_STALL_WINDOW, (double)rate, (double)projected, (double)tmax, (double)svph->stall_steps));
-  PetscCall(LimiterMessage(svph, who, sizeof(who)));
-  PetscCall(SVPHDomainMessage(svph, dom, sizeof(dom)));
+  PetscCall(LimiterMessage(svph, who, sizeof(who), &svph->fail_id)); /* DivergedError's particle (the Python layer) */
+  PetscCall(SVPHDomainMessage(svph, dom, sizeof(dom), NULL));
   SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_NOT_CONVERGED, "SVPH stall guard: %s; %s; domain retries: %" PetscInt_FMT " in this step (each halves dt), %" PetscInt_FMT " in the run%s%s", why, who, retries, svph->retries, dom[0] ? "; last domain error: " : "", dom);
 }

@@ -38,6 +38,9 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->dt_initial     = 0.0;
   s->dt_growth      = 2.0;
   s->dt_stall_factor = 1.0e4;
+  s->domain_id       = -1;
+  s->fail_id         = -1;
+  s->fail_step       = -1;
   s->stall_steps     = 1.0e7;
   s->density        = SVPH_DENSITY_FACESUM;
   s->sph_density    = SVPH_DENSITY_SPHSUM;
@@ -283,7 +286,9 @@ static PetscErrorCode SVPHPreStep(TS ts)
   if (svph->steps == 0) {
     if (svph->dt_initial > 0.0) dt = PetscMin(dt, svph->dt_initial);
   } else dt = PetscMin(dt, svph->dt_growth * dtprev);
+  svph->dt_vote = dt;
   if (t + dt > tmax || tmax - (t + dt) < 1e-12 * tmax) dt = tmax - t;
+  svph->dt_cut = dt; /* SVPHSolveTo(): a chunk that ends on this cut gives the next one the vote to grow from */
   PetscCheck(dt > 0.0 && PetscIsNormalReal(dt), PetscObjectComm((PetscObject)svph), PETSC_ERR_FP, "SVPH: time step %g at t = %g, step %" PetscInt_FMT " is not a positive number", (double)dt, (double)t, svph->steps);
   PetscCall(SVPHCheckTimeStep(svph, t, dt)); /* every TS type: the CFL step itself may have collapsed */
   PetscCall(SVPHStallCheck(svph, PETSC_TRUE, t, dt, 0));
@@ -419,14 +424,16 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
       else if (dim == 2) PetscCall(PetscSNPrintf(pos, sizeof(pos), "(%g, %g)", (double)xi[0], (double)xi[1]));
       else PetscCall(PetscSNPrintf(pos, sizeof(pos), "(%g, %g, %g)", (double)xi[0], (double)xi[1], (double)xi[2]));
       PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at x = %s has u = %g, rho = %g at t = %g", svph->p->id[i], pos, (double)xi[2 * dim], (double)xi[2 * dim + 1], (double)t));
-      ok = PETSC_FALSE;
+      svph->domain_id = svph->p->id[i];
+      ok              = PETSC_FALSE;
     }
     if (!svph->method->needs_tess || !ok) continue; /* no tessellation inside the step: SVPHReflectWalls() mends it */
     PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_DOMAIN, xi, tol, &inside, &side, &dist));
     if (inside) continue;
     if (dim == 2 && npoly) PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)dist, side, (double)t));
     else PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->id[i], side / 2, (double)xi[side / 2], (double)lo[side / 2], (double)hi[side / 2], (double)t));
-    ok = PETSC_FALSE;
+    svph->domain_id = svph->p->id[i];
+    ok              = PETSC_FALSE;
   }
   PetscCall(VecRestoreArrayRead(X, &x));
   if (!ok) PetscCall(PetscInfo(svph, "Domain error: %s\n", svph->domain_msg));
@@ -657,27 +664,79 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/*@C
-   SVPHSolve - integrates to the final time (-ts_max_time, default from the problem), then builds
-   the report (errors against the exact solution, drifts, timings) and writes the requested outputs
-
-   Collective
-
-   Level: beginner
-
-.seealso: `SVPHReportView()`, `SVPHReportGetJSON()`
-@*/
-PetscErrorCode SVPHSolve(SVPH svph)
+/* The first state's outputs, and the run's end and step bound, once per run */
+static PetscErrorCode SVPHSolveStart(SVPH svph)
 {
-  PetscLogDouble t0, t1;
-  TSConvergedReason reason;
-  PetscErrorCode    ierr;
-
   PetscFunctionBeginUser;
-  PetscCall(SVPHSetUp(svph));
+  if (svph->started) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(TSGetMaxTime(svph->ts, &svph->t_end));
+  PetscCall(TSGetMaxSteps(svph->ts, &svph->max_steps_run));
   PetscCall(PetscLogStagePush(SVPH_StageOutput));
   PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_TRUE)); /* the first state */
   PetscCall(PetscLogStagePop());
+  svph->started = PETSC_TRUE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHSolveTo - advances the run to the stop time t_stop or by steps more steps, whichever comes first,
+   then builds the report of the state reached; at the run's final time it also writes the outputs
+
+   Collective
+
+   Input Parameters:
++  svph - the solver
+.  t_stop - the time to stop at (the last step is cut to land on it, as on the final time); PETSC_DETERMINE:
+            the run's final time (-ts_max_time, default from the problem); a time beyond it extends the run
+-  steps - the most steps to take in this call; PETSC_DETERMINE: no bound (but -ts_max_steps for the run)
+
+   Notes:
+   A run may be advanced in chunks (a steering script looks at the fields in between). A chunk that ends
+   on a step count continues exactly as the uninterrupted run: its particles at the end are bitwise the
+   same. A chunk that ends on a time cuts one step to land on it, and the next chunk's first step grows
+   from the cut step's CFL vote (-svph_dt_growth), not from the cut, so that only that one step differs
+   from the uninterrupted sequence. The report after each chunk scores the state reached (errors against
+   the exact solution at that time), with the wall time and the event timings of all chunks so far. The
+   outputs of the run's end (-svph_particles_view, the final -svph_voronoi_vtu file, -svph_report_json, the
+   final checkpoint) are written when the run reaches its final time, or when it stops with an error.
+
+   A run that stops (the stall guard, a step collapsed or rejected -ts_svph_max_rejections times, a TS
+   failure, a non-finite state) raises PETSC_ERR_NOT_CONVERGED or PETSC_ERR_FP after building the report
+   and writing the run's end outputs of the state reached (on N ranks, when every rank stopped: the
+   collective checks; one rank's non-finite state returns at once); SVPHGetDivergence() then gives its
+   time, step and the particle named in the message. Such a run cannot continue.
+
+   Level: intermediate
+
+.seealso: `SVPHSolve()`, `SVPHGetDivergence()`, `SVPHReportGetJSON()`
+@*/
+PetscErrorCode SVPHSolveTo(SVPH svph, PetscReal t_stop, PetscInt steps)
+{
+  PetscLogDouble    t0, t1, wall;
+  TSConvergedReason reason;
+  PetscReal         t;
+  PetscInt          step0;
+  PetscBool         end, stopped;
+  PetscMPIInt       size;
+  PetscErrorCode    ierr;
+
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCall(SVPHSetUp(svph));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  PetscCheck(!svph->diverged, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "SVPHSolveTo: the run stopped at step %" PetscInt_FMT ", t = %g; it cannot continue", svph->fail_step, (double)svph->fail_t);
+  PetscCall(SVPHSolveStart(svph));
+  PetscCall(SVPHParticlesOpen(svph->p)); /* a chunk before gave the fields back to the swarm (SVPHSwarmSync()) */
+  PetscCall(TSGetTime(svph->ts, &t));
+  if (t_stop == (PetscReal)PETSC_DETERMINE) t_stop = svph->t_end;
+  PetscCheck(PetscIsNormalReal(t_stop) || t_stop == 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: stop time %g is not a finite number", (double)t_stop);
+  PetscCheck(t_stop >= t, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: stop time %g lies before the current time %g (step %" PetscInt_FMT ")", (double)t_stop, (double)t, svph->steps);
+  PetscCheck(steps == PETSC_DETERMINE || steps >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: step count %" PetscInt_FMT " must be >= 0 (PETSC_DETERMINE: no bound)", steps);
+  if (t_stop > svph->t_end) svph->t_end = t_stop; /* the run goes on to this later time */
+  if (svph->json && (steps == 0 || t_stop - t <= 1e-12 * PetscAbsReal(svph->t_end))) PetscFunctionReturn(PETSC_SUCCESS); /* nothing to advance: the report stands */
+  PetscCall(TSGetStepNumber(svph->ts, &step0));
+  PetscCall(TSSetMaxTime(svph->ts, t_stop));
+  PetscCall(TSSetMaxSteps(svph->ts, steps == PETSC_DETERMINE ? svph->max_steps_run : PetscMin(svph->max_steps_run, step0 + steps)));
   PetscCall(PetscLogStagePush(SVPH_StageSolve));
   PetscCall(PetscTime(&t0));
   PetscCall(SVPHProgress(svph, 0));
@@ -686,28 +745,99 @@ PetscErrorCode SVPHSolve(SVPH svph)
   PetscCall(SVPHCheckpointSignals(svph, PETSC_TRUE)); /* -svph_checkpoint: SIGINT/SIGTERM stop after a step, with a checkpoint */
   ierr = TSSolve(svph->ts, NULL);
   PetscCall(SVPHCheckpointSignals(svph, PETSC_FALSE));
-  PetscCall(ierr);
   PetscCall(PetscTime(&t1));
-  PetscCall(SVPHProgress(svph, 2));
-  PetscCall(PetscLogStagePop());
-  svph->wall   = t1 - t0;
-  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &svph->wall, 1, MPI_DOUBLE, MPI_MAX, PetscObjectComm((PetscObject)svph))); /* the slowest rank's: one report on every rank */
-  svph->solved = PETSC_TRUE;
+  PetscCall(TSSetMaxTime(svph->ts, svph->t_end));
+  PetscCall(TSSetMaxSteps(svph->ts, svph->max_steps_run));
   PetscCall(TSGetConvergedReason(svph->ts, &reason));
-  PetscCall(PetscLogStagePush(SVPH_StageOutput));
-  PetscCall(SVPHCheckpointFinal(svph)); /* the final checkpoint; the error of a run a signal stopped */
-  PetscCall(SVPHReportBuild(svph));
-  if (svph->particles_viewer) PetscCall(SVPHParticlesView(svph, svph->particles_viewer));
-  PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_TRUE)); /* the final state */
-  if (svph->report_json[0]) {
-    FILE *fp;
-    PetscCall(PetscFOpen(PetscObjectComm((PetscObject)svph), svph->report_json, "w", &fp));
-    PetscCall(PetscFPrintf(PetscObjectComm((PetscObject)svph), fp, "%s\n", svph->json));
-    PetscCall(PetscFClose(PetscObjectComm((PetscObject)svph), fp));
+  PetscCall(TSGetTime(svph->ts, &t));
+  stopped = (PetscBool)(ierr == PETSC_ERR_NOT_CONVERGED || ierr == PETSC_ERR_FP || (!ierr && reason < 0));
+  if (stopped) { /* the run stopped: record where (SVPHGetDivergence()) */
+    svph->diverged  = PETSC_TRUE;
+    svph->fail_t    = t;
+    svph->fail_step = svph->steps;
   }
-  PetscCall(SVPHSwarmSync(svph)); /* the swarm holds the final local particles */
   PetscCall(PetscLogStagePop());
+  /* a stop every rank raised (the stall guard, a collapsed or rejected step: collective checks) still gets
+     its report and outputs, as a finished run; any other error (e.g. one rank's non-finite state) returns now */
+  if (ierr && !(ierr == PETSC_ERR_NOT_CONVERGED || (ierr == PETSC_ERR_FP && size == 1))) PetscCall(ierr);
+  PetscCall(SVPHProgress(svph, 2));
+  wall = t1 - t0;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &wall, 1, MPI_DOUBLE, MPI_MAX, PetscObjectComm((PetscObject)svph))); /* the slowest rank's: one report on every rank */
+  svph->wall += wall;
+  svph->solved = PETSC_TRUE;
+  /* a chunk cut its last step to land on t_stop: the next chunk grows from that step's vote */
+  if (!stopped && t < svph->t_end && svph->steps > 0) { /* (not after the run's end: a checkpoint holds the step taken) */
+    PetscReal dt;
+    PetscCall(TSGetTimeStep(svph->ts, &dt));
+    if (dt == svph->dt_cut && svph->dt_vote > dt) PetscCall(TSSetTimeStep(svph->ts, svph->dt_vote));
+  }
+  PetscCall(TSGetStepNumber(svph->ts, &step0));
+  end = (PetscBool)(stopped || svph->interrupted || t >= svph->t_end - 1e-12 * PetscAbsReal(svph->t_end) || step0 >= svph->max_steps_run); /* the run's end: its final time, -ts_max_steps, a signal, a stop */
+  PetscCall(PetscLogStagePush(SVPH_StageOutput));
+  if (end && !ierr) PetscCall(SVPHCheckpointFinal(svph)); /* the final checkpoint; the error of a run a signal stopped */
+  PetscCall(SVPHReportBuild(svph));
+  if (end) {
+    if (svph->particles_viewer) PetscCall(SVPHParticlesView(svph, svph->particles_viewer));
+    PetscCall(SVPHVoronoiVTUSeries(svph, PETSC_TRUE)); /* the final state */
+    if (svph->report_json[0]) {
+      FILE *fp;
+      PetscCall(PetscFOpen(PetscObjectComm((PetscObject)svph), svph->report_json, "w", &fp));
+      PetscCall(PetscFPrintf(PetscObjectComm((PetscObject)svph), fp, "%s\n", svph->json));
+      PetscCall(PetscFClose(PetscObjectComm((PetscObject)svph), fp));
+    }
+  }
+  PetscCall(SVPHSwarmSync(svph)); /* the swarm holds the current local particles */
+  PetscCall(PetscLogStagePop());
+  if (ierr) PetscCallMPI(MPI_Barrier(PetscObjectComm((PetscObject)svph))); /* every rank's files are closed before any rank's error may end the job (the executable aborts on N ranks) */
+  PetscCall(ierr); /* the stop's own error, after its report and outputs */
   PetscCheck(reason >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_NOT_CONVERGED, "SVPH: TS stopped with reason %s at step %" PetscInt_FMT "; the report up to that point was written", TSConvergedReasons[reason], svph->steps);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHSolve - integrates to the final time (-ts_max_time, default from the problem), then builds
+   the report (errors against the exact solution, drifts, timings) and writes the requested outputs
+
+   Collective
+
+   Notes:
+   SVPHSolveTo(svph, PETSC_DETERMINE, PETSC_DETERMINE): after a run advanced in chunks, the rest of it.
+
+   Level: beginner
+
+.seealso: `SVPHSolveTo()`, `SVPHReportView()`, `SVPHReportGetJSON()`
+@*/
+PetscErrorCode SVPHSolve(SVPH svph)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SVPHSolveTo(svph, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetDivergence - whether the run stopped (SVPHSolveTo() raised PETSC_ERR_NOT_CONVERGED or
+   PETSC_ERR_FP: the stall guard, a collapsed or rejected step, a TS failure, a non-finite state), and where
+
+   Not Collective
+
+   Output Parameters:
++  diverged - PETSC_TRUE if it stopped
+.  t - the time reached
+.  step - the steps taken
+-  id - the particle the error names (the one limiting the step, or whose state was rejected); -1 if none
+
+   Level: intermediate
+
+.seealso: `SVPHSolveTo()`
+@*/
+PetscErrorCode SVPHGetDivergence(SVPH svph, PetscBool *diverged, PetscReal *t, PetscInt *step, PetscInt *id)
+{
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  if (diverged) *diverged = svph->diverged;
+  if (t) *t = svph->fail_t;
+  if (step) *step = svph->fail_step;
+  if (id) *id = svph->diverged ? svph->fail_id : -1;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

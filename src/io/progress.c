@@ -56,6 +56,7 @@ PetscErrorCode SVPHProgress(SVPH svph, PetscInt stage)
   if (stage == 1 && now - svph->progress_last < 0.5) PetscFunctionReturn(PETSC_SUCCESS);
   svph->progress_last = now;
   PetscCall(TSGetMaxTime(svph->ts, &tmax));
+  if (svph->started) tmax = svph->t_end; /* the run's end, not the end of a chunk (SVPHSolveTo()) */
   PetscCall(TSGetTimeStep(svph->ts, &dt));
   {
     const double el = now - svph->progress_wall0, done = t - svph->progress_t0, left = tmax - t;

@@ -38,9 +38,9 @@ static PetscErrorCode EventTotals(PetscLogEvent ev, PetscLogDouble *sec, PetscIn
    Notes:
    PETSc's event log holds the totals of the whole process, so two solvers run one after the other
    in one process (two `svph.Solver` in Python) would otherwise see their timings pile up. SVPHSetUp()
-   marks the start of a run and SVPHReportBuild() marks again when it is done, so every report gives
-   the events of its own run: the set-up, the solve and the report's final scoring, as the
-   executable's report always did. Events logged in between by another solver of the same process
+   marks the start of a run and SVPHReportBuild() adds the window to the run's totals and marks again,
+   so every report gives the events of its own run: the set-up, the solve (all chunks of
+   SVPHSolveTo() so far) and the reports' scoring, as the executable's report always did. Events logged in between by another solver of the same process
    (two solvers stepped alternately) count in both windows.
 
    Level: developer
@@ -97,7 +97,7 @@ PetscLogDouble SVPHHeapInUse(void)
 }
 
 /*@C
-   SVPHReportBuild - computes the report of a finished run (called by SVPHSolve())
+   SVPHReportBuild - computes the report of the state reached (called by SVPHSolveTo() after each chunk)
 
    Collective
 
@@ -115,13 +115,18 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   size_t         len = 0, cap = 4096;
   char           r1[32], r2[32], r3[32];
   const char    *names[4] = {"rho", "v", "P", "eps"};
+  PetscReal     *vsave = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Report, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(TSGetTime(svph->ts, &t));
   PetscCall(SVPHParticlesOpen(p));
-  if (!svph->method->needs_tess) PetscCall(SVPHTessBuild(svph)); /* volumes for the weights */
+  if (!svph->method->needs_tess) { /* volumes for the weights; the run's own (e.g. SPH's -svph_density_update voronoicell) are kept for its next step */
+    PetscCall(PetscMalloc1(p->nlocal, &vsave));
+    PetscCall(PetscArraycpy(vsave, p->vol, p->nlocal));
+    PetscCall(SVPHTessBuild(svph));
+  }
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
   PetscCall(SVPHBoundaryTotals(svph, &Wb, Ib));
   for (PetscInt d = 0; d < dim; d++) dP += PetscSqr(Pm[d] - svph->P0[d] - Ib[d]);
@@ -264,8 +269,10 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     for (PetscInt k = 0; k < nev; k++) { /* this run's share of the process's totals (SVPHReportMark()) */
       PetscLogDouble s;
       PetscCall(EventTotals(*ReportEvents[k], &s, &cnt[k]));
-      sec[k] = (PetscReal)(s - svph->ev_time0[k]);
-      cnt[k] -= svph->ev_count0[k];
+      svph->ev_time_acc[k] += s - svph->ev_time0[k]; /* this window joins the run's earlier ones (SVPHSolveTo() chunks) */
+      svph->ev_count_acc[k] += cnt[k] - svph->ev_count0[k];
+      sec[k] = (PetscReal)svph->ev_time_acc[k];
+      cnt[k] = svph->ev_count_acc[k];
     }
     /* the slowest rank's seconds (what the run waited for; -log_view's Max) and the mean over the ranks;
        the largest count: the same report on every rank */
@@ -281,8 +288,12 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscCall(Append(&buf, &len, &cap, "}}"));
   }
   svph->json = buf;
+  if (vsave) {
+    PetscCall(PetscArraycpy(p->vol, vsave, p->nlocal));
+    PetscCall(PetscFree(vsave));
+  }
   PetscCall(PetscLogEventEnd(SVPH_Report, 0, 0, 0, 0));
-  PetscCall(SVPHReportMark(svph)); /* a later solve of this object reports its own events */
+  PetscCall(SVPHReportMark(svph)); /* the next window starts here: a later chunk adds its events to these */
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -71,7 +71,7 @@ static PetscErrorCode TSStep_SVPH(TS ts)
     char msg[1024];
     PetscCall(VecCopy(s->Xn, X));
     ts->reason = TS_DIVERGED_STEP_REJECTED;
-    PetscCall(SVPHDomainMessage(svph, msg, sizeof(msg)));
+    PetscCall(SVPHDomainMessage(svph, msg, sizeof(msg), &svph->fail_id));
     SETERRQ(PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "TS svph: step %" PetscInt_FMT " at t = %g rejected %" PetscInt_FMT " times (-ts_svph_max_rejections), dt halved each time down to %g: %s", ts->steps, (double)t, s->max_rejections, (double)(2.0 * dt), msg);
   }
   PetscCall(SVPHCheckTimeStep(svph, t, dt));

@@ -491,9 +491,20 @@ struct _p_SVPH {
   PetscReal      dt_ref;           /* the first step of the run (0: not taken yet) */
   PetscReal      stall_t[128];     /* times at the last 128 steps (ring), for the projected step count */
   char           domain_msg[512]; /* the last domain error (SVPHFunctionDomainError) */
+  PetscInt       domain_id;        /* the particle of domain_msg (-1: none) */
+  /* SVPHSolveTo(): a run advanced in chunks */
+  PetscBool      started;          /* the first chunk has begun (the first state's outputs are written) */
+  PetscReal      t_end;            /* the run's final time (-ts_max_time, or a later stop time asked for) */
+  PetscInt       max_steps_run;    /* -ts_max_steps of the run */
+  PetscReal      dt_vote, dt_cut;  /* the last CFL vote before and after the cut to land on the stop time (SVPHPreStep) */
+  PetscBool      diverged;         /* the run stopped: a collapsed or stalled step, a rejected state, a TS failure */
+  PetscReal      fail_t;           /* time, step and particle (-1: none named) where it stopped */
+  PetscInt       fail_step, fail_id;
   PetscLogDouble t_solve0, wall;
-  PetscLogDouble ev_time0[SVPH_REPORT_MAX_EVENTS]; /* the process's event totals at the start of this run (SVPHReportMark()) */
+  PetscLogDouble ev_time0[SVPH_REPORT_MAX_EVENTS]; /* the process's event totals at the start of this report's window (SVPHReportMark()) */
   PetscInt       ev_count0[SVPH_REPORT_MAX_EVENTS];
+  PetscLogDouble ev_time_acc[SVPH_REPORT_MAX_EVENTS]; /* this run's events of the windows closed before (chunks of SVPHSolveTo()) */
+  PetscInt       ev_count_acc[SVPH_REPORT_MAX_EVENTS];
   PetscBool      solved, have_err;
   PetscReal      err[4][3]; /* L1, L2, Linf of rho, v, P, eps at the end of the run */
   char          *json;
@@ -604,7 +615,7 @@ PETSC_EXTERN PetscErrorCode SVPHEvaluateRates(SVPH, PetscReal, Vec, PetscReal, V
 PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHStallCheck(SVPH, PetscBool, PetscReal, PetscReal, PetscInt);
-PETSC_EXTERN PetscErrorCode SVPHDomainMessage(SVPH, char[], size_t);
+PETSC_EXTERN PetscErrorCode SVPHDomainMessage(SVPH, char[], size_t, PetscInt *);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHBoundaryTotals(SVPH, PetscReal *, PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
