@@ -727,6 +727,10 @@ PetscErrorCode SVPHSolveTo(SVPH svph, PetscReal t_stop, PetscInt steps)
   PetscCheck(!svph->diverged, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "SVPHSolveTo: the run stopped at step %" PetscInt_FMT ", t = %g; it cannot continue", svph->fail_step, (double)svph->fail_t);
   PetscCall(SVPHSolveStart(svph));
   PetscCall(SVPHParticlesOpen(svph->p)); /* a chunk before gave the fields back to the swarm (SVPHSwarmSync()) */
+  if (svph->vol_run) { /* and its report tessellated a method that does not: the run goes on with its own volumes */
+    PetscCall(PetscArraycpy(svph->p->vol, svph->vol_run, svph->p->nlocal));
+    PetscCall(PetscFree(svph->vol_run));
+  }
   PetscCall(TSGetTime(svph->ts, &t));
   if (t_stop == (PetscReal)PETSC_DETERMINE) t_stop = svph->t_end;
   PetscCheck(PetscIsNormalReal(t_stop) || t_stop == 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: stop time %g is not a finite number", (double)t_stop);
@@ -920,6 +924,7 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(PetscFree(s->xbuilt));
   PetscCall(SVPHCustomDestroy(&s->custom));
   PetscCall(PetscFree(s->hsave));
+  PetscCall(PetscFree(s->vol_run));
   PetscCall(SVPHParticlesDestroy(&s->p));
   PetscCall(SVPHTessDestroy(&s->tess));
   PetscCall(SVPHCellListDestroy(&s->cl));

@@ -115,16 +115,17 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   size_t         len = 0, cap = 4096;
   char           r1[32], r2[32], r3[32];
   const char    *names[4] = {"rho", "v", "P", "eps"};
-  PetscReal     *vsave = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Report, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(TSGetTime(svph->ts, &t));
   PetscCall(SVPHParticlesOpen(p));
-  if (!svph->method->needs_tess) { /* volumes for the weights; the run's own (e.g. SPH's -svph_density_update voronoicell) are kept for its next step */
-    PetscCall(PetscMalloc1(p->nlocal, &vsave));
-    PetscCall(PetscArraycpy(vsave, p->vol, p->nlocal));
+  if (!svph->method->needs_tess) { /* volumes for the weights (and the outputs); the run's own (e.g. SPH's
+                                       -svph_density_update voronoicell) are kept for a next chunk (SVPHSolveTo()) */
+    PetscCall(PetscFree(svph->vol_run));
+    PetscCall(PetscMalloc1(p->nlocal, &svph->vol_run));
+    PetscCall(PetscArraycpy(svph->vol_run, p->vol, p->nlocal));
     PetscCall(SVPHTessBuild(svph));
   }
   PetscCall(SVPHTotals(svph, &M, Pm, &E));
@@ -288,10 +289,6 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscCall(Append(&buf, &len, &cap, "}}"));
   }
   svph->json = buf;
-  if (vsave) {
-    PetscCall(PetscArraycpy(p->vol, vsave, p->nlocal));
-    PetscCall(PetscFree(vsave));
-  }
   PetscCall(PetscLogEventEnd(SVPH_Report, 0, 0, 0, 0));
   PetscCall(SVPHReportMark(svph)); /* the next window starts here: a later chunk adds its events to these */
   PetscFunctionReturn(PETSC_SUCCESS);

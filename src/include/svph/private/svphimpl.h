@@ -497,6 +497,7 @@ struct _p_SVPH {
   PetscReal      t_end;            /* the run's final time (-ts_max_time, or a later stop time asked for) */
   PetscInt       max_steps_run;    /* -ts_max_steps of the run */
   PetscReal      dt_vote, dt_cut;  /* the last CFL vote before and after the cut to land on the stop time (SVPHPreStep) */
+  PetscReal     *vol_run;          /* [nlocal] a method without a tessellation: its volumes before the report tessellated (restored for the next chunk) */
   PetscBool      diverged;         /* the run stopped: a collapsed or stalled step, a rejected state, a TS failure */
   PetscReal      fail_t;           /* time, step and particle (-1: none named) where it stopped */
   PetscInt       fail_step, fail_id;
