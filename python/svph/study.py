@@ -103,6 +103,9 @@ RESOLUTION = {
     ("points", 1, None): Resolution("-svph_problem_n", "points on the line", readback=_param("n")),
     ("points", 2, None): Resolution("-svph_problem_n", "points along a side (n^2 points in all)", value=lambda n: str(n * n),
                                     readback=_param("n")),
+    ("gresho", 2, None): Resolution("-svph_gresho_nx", "particles along a side (n x n lattice)", readback=_param("nx")),
+    ("kh", 2, None): Resolution("-svph_kh_nx", "particles along a side (n x n lattice, n a multiple of 4)",
+                                readback=_param("nx")),
     ("triplepoint", 2, None): Resolution("-svph_triplepoint_refine", "particles across the height 3 (60 at refine 1)",
                                          value=lambda n: repr(n / 60.0), readback=_param("refine")),
 }

@@ -56,6 +56,7 @@ typedef const char *SVPHProblemType;
 #define SVPHPROBLEMSEDOV "sedov"
 #define SVPHPROBLEMTRIPLEPOINT "triplepoint"
 #define SVPHPROBLEMGRESHO "gresho"
+#define SVPHPROBLEMKH "kh"
 
 /* The compatible predictor-corrector, registered as a TS type */
 #define TSSVPH "svph"

@@ -16,6 +16,7 @@ PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Noh(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Points(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Sedov(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_Gresho(SVPHProblem);
+PETSC_EXTERN PetscErrorCode SVPHProblemCreate_KH(SVPHProblem);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate_TriplePoint(SVPHProblem);
 
 /* Built-ins; called once from SVPHInitializePackage() */
@@ -35,6 +36,7 @@ PetscErrorCode SVPHRegisterAll_Private(void)
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMPOINTS, SVPHProblemCreate_Points));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMSEDOV, SVPHProblemCreate_Sedov));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMGRESHO, SVPHProblemCreate_Gresho));
+  PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMKH, SVPHProblemCreate_KH));
   PetscCall(PetscFunctionListAdd(&SVPHProblemList, SVPHPROBLEMTRIPLEPOINT, SVPHProblemCreate_TriplePoint));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

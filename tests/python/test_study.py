@@ -6,6 +6,8 @@ on every scene. Sod 1D at n 50..400: every run well under a second."""
 import csv
 import json
 import os
+import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -226,13 +228,14 @@ def test_compare_flags_an_injected_regression(issue_study, tmp_path, capsys):
 # ------------------------------------------------------------------------------------------ resolution
 SCENES = [("sod-1d.opts", 30, 30), ("noh-planar-1d.opts", 30, 30), ("sod-2d.opts", 40, None),
           ("noh-cyl-2d-paved.opts", 10, None), ("noh-cyl-2d-lattice.opts", 10, None), ("sedov-cyl-2d.opts", 12, 144),
-          ("points-2d.opts", 12, 144), ("triple-point-2d.opts", 30, 1300)]
+          ("points-2d.opts", 12, 144), ("triple-point-2d.opts", 30, 1300), ("gresho-2d.opts", 12, 144),
+          ("kh-2d.opts", 16, 256)]
 
 
 @pytest.mark.parametrize("opts,n,n_particles", SCENES, ids=[s[0] for s in SCENES])
 def test_one_resolution_knob_for_every_scene(tmp_path, opts, n, n_particles):
     """--n (particles along the scene's reference length) reaches every scene through RESOLUTION, and
-    the report confirms the resolution the run used."""
+    the report confirms the resolution the run used; every options file of a 1D/2D scene is listed."""
     probe = runner.run("-ts_max_steps", 0, options_file=opts, cwd=tmp_path, tag="probe", timeout=300).report
     res = study.resolution_for(probe)
     r = runner.run(*res.args(n), "-ts_max_steps", 0, options_file=opts, cwd=tmp_path, tag="n", timeout=300).report
@@ -240,6 +243,19 @@ def test_one_resolution_knob_for_every_scene(tmp_path, opts, n, n_particles):
     if n_particles is not None:
         assert r["n_particles"] == n_particles
     assert r["n_particles"] < probe["n_particles"]  # the files' own resolutions are finer
+
+
+def test_every_2d_scene_file_has_a_knob(tmp_path):
+    """Each shipped 2D options file's problem (the stiff battery's included) maps to a RESOLUTION entry."""
+    import glob
+    problems = set()
+    for f in sorted(glob.glob(str(runner.ROOT / "options" / "*-2d*.opts"))):
+        text = pathlib.Path(f).read_text()
+        m = re.search(r"^-svph_problem_type\s+(\S+)", text, re.M)
+        if m:
+            problems.add(m.group(1))
+    keys = {k[0] for k in study.RESOLUTION if k[1] == 2}
+    assert problems and problems <= keys, problems - keys
 
 
 def test_a_scene_without_a_knob_is_named():
