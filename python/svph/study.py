@@ -217,13 +217,19 @@ class Study:
     """
 
     def __init__(self, options, n, methods, out, sets=None, np=(1,), repeat=1, jobs=1, timeout=900, cores=None,
-                 oversubscribe=False, build=None, extra=(), progress=True):
+                 oversubscribe=False, build=None, extra=(), progress=True, set_methods=None):
         self.options = pathlib.Path(runner._options_file(options)).resolve()
         if not self.options.exists():
             raise ValueError(f"--options {options}: no such options file")
         self.n = sorted(set(int(x) for x in n))
         self.methods = list(dict.fromkeys(methods))
         self.sets = dict(sets or {"base": ""})
+        self.set_methods = {k: list(v) for k, v in (set_methods or {}).items()}  # set -> the methods it applies to (default all)
+        for k, v in self.set_methods.items():
+            if k not in self.sets:
+                raise ValueError(f"--set-methods {k}=...: no --set named {k!r}")
+            if set(v) - set(self.methods):
+                raise ValueError(f"--set-methods {k}={','.join(v)}: {sorted(set(v) - set(self.methods))} not among --methods")
         self.np = sorted(set(int(x) for x in np))
         self.repeat, self.jobs, self.timeout = int(repeat), int(jobs), timeout
         self.cores = int(cores or os.cpu_count() or 1)
@@ -247,7 +253,7 @@ class Study:
     # ---------------------------------------------------------------- persistence
     def _meta(self):
         return {"options": str(self.options), "options_sha1": hashlib.sha1(self.options.read_bytes()).hexdigest(),
-                "n": self.n, "methods": self.methods, "sets": self.sets, "np": self.np, "repeat": self.repeat,
+                "n": self.n, "methods": self.methods, "sets": self.sets, "set_methods": self.set_methods, "np": self.np, "repeat": self.repeat,
                 "extra": self.extra, "session": self.session, "scene": self.scene,
                 "executable": str(runner.executable(self.build))}
 
@@ -298,7 +304,7 @@ class Study:
         """Every run of the study as ``(method, set, n, np, repeat)``; repeats outermost, so that load
         drift on a shared machine hits every case alike."""
         return [(m, s, n, p, k) for k in range(self.repeat) for m in self.methods for s in self.sets
-                for n in self.n for p in self.np]
+                if m in self.set_methods.get(s, self.methods) for n in self.n for p in self.np]
 
     def todo(self):
         """The cases without an ``ok`` record of the same options (missing, failed or changed)."""
@@ -681,6 +687,13 @@ def _parse_set(text):
     return name, opts
 
 
+def _parse_set_methods(text):
+    name, eq, methods = text.partition("=")
+    if not eq or not name or not methods:
+        raise argparse.ArgumentTypeError(f"--set-methods {text!r}: write NAME=M1,M2")
+    return name, [m for m in methods.split(",") if m]
+
+
 def parser():
     p = argparse.ArgumentParser(prog="python -m svph.study", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -690,6 +703,8 @@ def parser():
     p.add_argument("--methods", nargs="+", default=["svph"], help="values of -svph_method_type (default svph)")
     p.add_argument("--set", action="append", type=_parse_set, default=[], metavar='NAME="-opt v ..."',
                    help="a named option set (repeatable); default one set 'base' without options")
+    p.add_argument("--set-methods", action="append", type=_parse_set_methods, default=[], metavar="NAME=M1,M2",
+                   help="run the set NAME with these methods only (e.g. a viscosity only SVPH has); repeatable")
     p.add_argument("--np", type=int, nargs="+", default=[1], help="rank counts (mpiexec -n for > 1)")
     p.add_argument("--repeat", type=int, default=1, help="runs per case; the times are medians (default 1)")
     p.add_argument("--jobs", type=int, default=1, help="concurrent runs (default 1; never more ranks at once than cores)")
@@ -719,7 +734,7 @@ def main(argv=None):
     try:
         st = Study(args.options, args.n, args.methods, args.out, sets=sets, np=args.np, repeat=args.repeat, jobs=args.jobs,
                    timeout=args.timeout, cores=args.cores, oversubscribe=args.oversubscribe, build=args.build_dir,
-                   extra=args.extra, progress=not args.quiet)
+                   extra=args.extra, progress=not args.quiet, set_methods=dict(args.set_methods))
     except ValueError as e:
         parser().error(str(e))
     if not runner.executable(st.build).exists():

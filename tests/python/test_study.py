@@ -270,3 +270,19 @@ def test_flags_are_checked():
         study.main(["--options", "options/sod-1d.opts", "--n", "50", "--out", "/nonexistent/x", "--np", str(os.cpu_count() + 1)])
     with pytest.raises(SystemExit):
         study.main(["--options", "options/no-such.opts", "--n", "50", "--out", "/nonexistent/x"])
+
+
+def test_a_set_for_some_methods_only(tmp_path):
+    """--set-methods NAME=M: the set runs with those methods only (the tensor viscosity has no SPH form)."""
+    out = tmp_path / "s"
+    status = study.main(["--options", "sod-1d.opts", "--n", "40", "--methods", "svph", "sph", "--set", "base=",
+                         "--set", "half=-svph_cfl 0.25", "--set-methods", "half=svph", "--out", str(out), "--quiet", "--no-plots"])
+    assert status == 0
+    keys = sorted(study.main.study.runs)
+    assert keys == ["sph|base|40|1|0", "svph|base|40|1|0", "svph|half|40|1|0"], keys
+    runs = study.main.study.runs
+    assert runs["svph|half|40|1|0"]["report"]["steps"] > 1.5 * runs["svph|base|40|1|0"]["report"]["steps"]
+    with pytest.raises(SystemExit):
+        study.main(["--options", "sod-1d.opts", "--n", "40", "--set", "a=", "--set-methods", "b=svph", "--out", str(tmp_path / "t")])
+    with pytest.raises(SystemExit):
+        study.main(["--options", "sod-1d.opts", "--n", "40", "--set", "a=", "--set-methods", "a=asph", "--out", str(tmp_path / "t")])
