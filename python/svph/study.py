@@ -531,7 +531,7 @@ def _series_label(m, s, nsets):
     return m if nsets <= 1 else f"{m} [{s}]"
 
 
-def plot(series, out, scene=None, title=None):
+def plot(series, out, scene=None, title=None, field="rho"):
     """Write ``out/convergence.png`` and ``out/error_vs_time.png`` from :meth:`Study.series`.
 
     convergence: one panel per error field, L1 against n (log-log); one line per (method, set) at the
@@ -599,16 +599,16 @@ def plot(series, out, scene=None, title=None):
     allpts = []
     for k in keys:
         m, s, p = k
-        pts = [x for x in series[k] if x.get("L1_rho") and x.get("wall_s")]
+        pts = [x for x in series[k] if x.get(f"L1_{field}") and x.get("wall_s")]
         if not pts:
             continue
-        ax.loglog([x["wall_s"] for x in pts], [x["L1_rho"] for x in pts], marker=markers[p], color=colors[(m, s)],
+        ax.loglog([x["wall_s"] for x in pts], [x[f"L1_{field}"] for x in pts], marker=markers[p], color=colors[(m, s)],
                   ls="-" if p == nps[0] else "--",
                   label=f"{_series_label(m, s, len(sets))}, {p} rank{'s' if p > 1 else ''}")
         for x in pts:
-            ax.annotate(f"{x['n']}", (x["wall_s"], x["L1_rho"]), textcoords="offset points", xytext=(4, 4), fontsize=7,
+            ax.annotate(f"{x['n']}", (x["wall_s"], x[f"L1_{field}"]), textcoords="offset points", xytext=(4, 4), fontsize=7,
                         color=colors[(m, s)])
-            allpts.append((x["wall_s"], x["L1_rho"]))
+            allpts.append((x["wall_s"], x[f"L1_{field}"]))
     if allpts:
         front, best = [], math.inf
         for t, e in sorted(allpts):
@@ -620,7 +620,7 @@ def plot(series, out, scene=None, title=None):
     else:
         ax.text(0.5, 0.5, "no exact solution:\nno errors to plot", ha="center", va="center", transform=ax.transAxes)
     ax.set_xlabel("solve wall time per run [s] (TSSolve, median of the repeats)")
-    ax.set_ylabel(r"$L_1(\rho)$ error (code units)")
+    ax.set_ylabel(f"{_FIELD_LABEL[field]} error (code units)")
     ax.set_title(f"{what}: error against run time (labels: n)")
     ax.grid(True, which="both", alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
@@ -721,6 +721,8 @@ def parser():
     p.add_argument("--build-dir", default=None, help="the build holding svph (default $SVPH_BUILD_DIR or build/)")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.add_argument("--no-plots", action="store_true", help="do not (re)draw the two PNGs (they take ~2 s)")
+    p.add_argument("--pareto-field", choices=ERROR_FIELDS, default="rho",
+                   help="the L1 error of error_vs_time.png (default rho; e.g. v for a shear flow)")
     p.add_argument("extra", nargs="*", help="options added to every run, after --")
     return p
 
@@ -749,7 +751,7 @@ def main(argv=None):
     st.save()
     ser = st.series()
     if not args.no_plots:
-        plot(ser, st.out, st.scene, title=st.options.stem)
+        plot(ser, st.out, st.scene, title=st.options.stem, field=args.pareto_field)
     print(st.report_text())
     print(f"\n{len(st.executed)} run(s) made, {len(st.reused)} reused from {st.out}; wrote results.csv, results.json"
           + ("" if args.no_plots else ", convergence.png, error_vs_time.png"))
