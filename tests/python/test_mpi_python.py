@@ -211,6 +211,35 @@ def test_run_under_mpiexec(scene_runs, tmp_path):
         assert r["errors"][f]["L1"] == pytest.approx(ref["errors"][f]["L1"], rel=1e-9)
 
 
+def test_chunked_solve_on_two_ranks(tmp_path):
+    """Solver.solve(steps=k) on 2 ranks (particles migrate between chunks' steps: the noh-paved scene)
+    continues bitwise as the uninterrupted 2-rank run, and a stop time lands on every rank."""
+    code = PRELUDE + """
+opts["ts_max_steps"] = 24
+with svph.Solver(opts, comm=world) as s:
+    s.solve()
+    ref = {k: s.field(k, gather=True) for k in FIELDS}
+with svph.Solver(opts, comm=world) as s:
+    while s.steps < 24:
+        s.solve(steps=5)
+    got = {k: s.field(k, gather=True) for k in FIELDS}
+    rep = s.report()
+with svph.Solver(opts, comm=world) as s:
+    s.solve(t_final=0.01)
+    t = world.allgather(s.time)
+same = all(np.array_equal(ref[k], got[k]) for k in FIELDS)
+if world.rank == 0:
+    with open(out + ".json", "w") as fh:
+        json.dump({"same": same, "steps": rep["steps"], "t": t, "migrations": rep["parallel"]["migrations"]}, fh)
+"""
+    opts, extra = SCENES["noh-paved"]
+    extra = {k: v for k, v in extra.items() if k != "ts_max_steps"}
+    mpirun(tmp_path, code, runner.ROOT / "options" / opts, json.dumps(extra), tmp_path / "chunks")
+    info = json.loads((tmp_path / "chunks.json").read_text())
+    assert info["same"] and info["steps"] == 24 and info["t"] == [0.01, 0.01], info
+    assert info["migrations"] > 0  # measured 12: chunk boundaries fall between migrating steps
+
+
 def test_error_on_one_rank_is_raised_on_every_rank(tmp_path):
     """A bad option value on rank 1 only (-svph_cfl 5), a wrong array on rank 1 only (interpolate) and a
     bad name on both ranks: every rank raises (svph.Error, or the failing rank's own exception), with the
