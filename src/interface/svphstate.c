@@ -2,6 +2,7 @@
    ghost images, tessellate, smoothing scales, EOS; the RHS of TS; the end-of-step density; the
    CFL vote (7.1); conservation totals and the domain check. */
 #include <svph/private/svphimpl.h>
+#include <math.h> /* isfinite() */
 
 const char *const SVPHDensityUpdates[] = {"default", "facesum", "sphsum", "voronoisum", "voronoicell", "integrate", "SVPHDensityUpdate", "SVPH_DENSITY_", NULL};
 const char *const SVPHOpenFaces[]      = {"free", "spheral", "SVPHOpenFace", "SVPH_OPEN_", NULL};
@@ -82,8 +83,9 @@ PetscErrorCode SVPHStateLoad(SVPH svph, Vec X)
   }
   PetscCall(VecRestoreArrayRead(X, &x));
   for (PetscInt i = 0; i < p->nlocal; i++) {
-    PetscBool ok = (PetscBool)(!PetscIsInfOrNanReal(p->eps[i]) && !PetscIsInfOrNanReal(p->rho[i]));
-    for (PetscInt d = 0; d < dim; d++) ok = (PetscBool)(ok && !PetscIsInfOrNanReal(p->x[i * dim + d]) && !PetscIsInfOrNanReal(p->v[i * dim + d]));
+    /* isfinite() is inlined; PETSc's PetscIsInfOrNanReal() is a library call per value (3 % of a 1D step) */
+    PetscBool ok = (PetscBool)(isfinite(p->eps[i]) && isfinite(p->rho[i]));
+    for (PetscInt d = 0; d < dim; d++) ok = (PetscBool)(ok && isfinite(p->x[i * dim + d]) && isfinite(p->v[i * dim + d]));
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_FP, "SVPH: non-finite state of particle %" PetscInt_FMT " (rank %d, x = %g): v = %g, u = %g, rho = %g at step %" PetscInt_FMT, p->id[i], PetscGlobalRank, (double)p->x[i * dim], (double)p->v[i * dim], (double)p->eps[i], (double)p->rho[i], svph->steps);
     PetscCheck(p->rho[i] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "SVPH: density %g <= 0 of particle %" PetscInt_FMT " (rank %d, x = %g) at step %" PetscInt_FMT, (double)p->rho[i], p->id[i], PetscGlobalRank, (double)p->x[i * dim], svph->steps);
   }

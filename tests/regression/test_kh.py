@@ -61,3 +61,17 @@ def test_short_run_conserves(runs, method):
 def test_bad_parameters(tmp_path, opt, val, text):
     r = runner.run(opt, val, "-ts_max_time", 0, options_file=OPTS, cwd=tmp_path, check=False)
     assert r.returncode != 0 and text in r.error_message, r.error_message
+
+
+@pytest.mark.slow
+def test_the_mode_grows_and_svph_resolves_it(tmp_path):
+    """64^2 to t = 1.5 (~2 min for svph here): the seeded mode grows as the billows roll up. Measured:
+    svph 0.0688 (from 0.01; 810 steps), sph 0.0202 (peak 0.0237 at t = 1.2: SPH's spurious surface
+    tension at the density jump damps the roll-up, docs/kh.md)."""
+    r = {m: runner.run("-svph_method_type", m, options_file=OPTS, cwd=tmp_path, tag=m, timeout=1800).report
+         for m in ("svph", "sph")}
+    a = {m: r[m]["diagnostics"]["mode_amplitude"] for m in r}
+    assert a["svph"] > 5 * 0.01 and a["svph"] > 2.5 * a["sph"], a
+    for m in r:
+        c = r[m]["conservation"]
+        assert c["energy_rel"] <= 1e-12 and c["momentum_abs"] <= 1e-13, (m, c)
