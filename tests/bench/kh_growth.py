@@ -3,7 +3,8 @@ against time for each method, from one run per method advanced in chunks (svph.S
 with the run's wall time; a figure and a JSON of the curves.
 
     PYTHONPATH=python /usr/bin/python3 tests/bench/kh_growth.py [--nx 64] [--methods svph sph asph]
-        [--t-final 1.5] [--dt-out 0.05] [--out docs/kh-growth.png]
+        [--runs svph:64 sph:64 sph:128] [--t-final 1.5] [--dt-out 0.05] [--out docs/kh-growth.png]
+        [--reuse docs/kh-growth.json]
 
 Prints, per method: the amplitude at each output time, the e-folding rate of the early growth (a
 least-squares fit of ln M over the times where M is between 1.5x and 5x its start), the peak amplitude
@@ -57,22 +58,28 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--nx", type=int, nargs="+", default=[64])
     ap.add_argument("--methods", nargs="+", default=["svph", "sph", "asph"])
+    ap.add_argument("--runs", nargs="+", default=None, metavar="METHOD:NX",
+                    help="explicit runs (e.g. svph:64 sph:64 sph:128) instead of --methods x --nx")
+    ap.add_argument("--reuse", default=None, help="a JSON written by an earlier call: its runs are kept, not rerun")
     ap.add_argument("--t-final", type=float, default=1.5)
     ap.add_argument("--dt-out", type=float, default=0.05)
     ap.add_argument("--out", default=None, help="figure (PNG); the curves go to the same name with .json")
     a = ap.parse_args(argv)
     runs = []
-    for nx in a.nx:
-        for m in a.methods:
+    todo = [(r.split(":")[0], int(r.split(":")[1])) for r in a.runs] if a.runs else [(m, nx) for nx in a.nx for m in a.methods]
+    old = {(r["method"], r["nx"]): r for r in json.loads(pathlib.Path(a.reuse).read_text())} if a.reuse else {}
+    for m, nx in todo:
+        run = old.get((m, nx))
+        if run is None:
             run = growth(m, nx, a.t_final, a.dt_out)
             run["early_rate"] = early_rate(run)
             k = int(np.argmax(run["amplitude"]))
             run["peak"], run["t_peak"] = run["amplitude"][k], run["t"][k]
-            runs.append(run)
-            print(f"{m:5s} nx {nx:4d}: steps {run['steps']:6d}  wall {run['wall_s']:8.2f} s  early e-folding rate "
-                  f"{run['early_rate']:.3f} (sheet {run['sheet_growth_rate']:.3f})  peak M {run['peak']:.4f} at t = "
-                  f"{run['t_peak']:.2f}  M(t_final) {run['amplitude'][-1]:.4f}  mixed {run['mixed'][-1]:.4f}", flush=True)
-            print("      M(t): " + " ".join(f"{t:.2f}:{v:.4f}" for t, v in zip(run["t"], run["amplitude"])), flush=True)
+        runs.append(run)
+        print(f"{m:5s} nx {nx:4d}: steps {run['steps']:6d}  wall {run['wall_s']:8.2f} s  early e-folding rate "
+              f"{run['early_rate']:.3f} (sheet {run['sheet_growth_rate']:.3f})  peak M {run['peak']:.4f} at t = "
+              f"{run['t_peak']:.2f}  M(t_final) {run['amplitude'][-1]:.4f}  mixed {run['mixed'][-1]:.4f}", flush=True)
+        print("      M(t): " + " ".join(f"{t:.2f}:{v:.4f}" for t, v in zip(run["t"], run["amplitude"])), flush=True)
     if a.out:
         out = pathlib.Path(a.out)
         out.with_suffix(".json").write_text(json.dumps(runs, indent=1))
