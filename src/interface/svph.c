@@ -50,6 +50,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->p_ext          = 0.0;
   s->visc_opening   = 0.1; /* docs/stiff.md: the 2D point-spike Sedov finishes; Sedov -15 %, the other shipped scenes within 0.3 % */
   s->void_gap_ratio = 3.0; /* docs/stiff.md: the 123 and vacuum tubes 2-4x closer to the exact solution, the shipped 1D scenes unchanged */
+  s->void_closure   = SVPH_VOID_CLOSURE_EXTRAPOLATE; /* docs/stiff.md: the vacuum tube 1.17e-2 -> 6.9e-3, the 123 -7 %, the shipped scenes (no interior void) unchanged */
   s->contact_ratio  = 2.0; /* the contact limiter (docs/stiff.md: LeBlanc finishes; the shipped scenes change below 1e-4) */
   s->jitter_seed    = 14892042;
   s->ckpt_step      = -1;
@@ -81,6 +82,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_stall_steps <1e7> - stall guard: a rate of progress that projects more steps than this stops the run
 .  -svph_contact_limiter <2> - SVPH: P_f within this factor of the static-contact pressure of the face's two particles (0: off)
 .  -svph_void_gap_ratio <3> - 1D: a gap wider than this times the spacings beyond it is a void (0: off)
+.  -svph_void_closure <extrapolate> - 1D: a cell facing an interior void closes half its inner spacing out (mirror) or half the next spacing extrapolated from the last two (extrapolate)
 .  -svph_visc_opening <0.1> - SVPH: no viscous stress on a face whose particles separate faster than this times c_f (< 0: off)
 .  -svph_energy_split <owen> - compatible energy split: owen, pdv or adiabatic
 .  -svph_mass_from_volume <false> - masses rho V from the first tessellation (uniform states exactly uniform)
@@ -180,8 +182,9 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsReal("-svph_fcellpressure", "Cell-pressure blend f_cp in [0, 1]", "SVPHSetFromOptions", svph->fcellpressure, &svph->fcellpressure, NULL));
   PetscCheck(svph->fcellpressure >= 0.0 && svph->fcellpressure <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcellpressure %g must be in [0, 1]", (double)svph->fcellpressure);
   PetscCall(PetscOptionsBool("-svph_voids", "2D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));
-  PetscCall(PetscOptionsReal("-svph_void_gap_ratio", "1D: separating neighbours whose gap exceeds this times the two spacings beyond each of them (a vacuum opening) get open faces, each cell closed half its inner spacing out, as at open ends (method.md 3.2; 0: off)", "SVPHTessBuild_1D", svph->void_gap_ratio, &svph->void_gap_ratio, NULL));
+  PetscCall(PetscOptionsReal("-svph_void_gap_ratio", "1D: separating neighbours whose gap exceeds this times the two spacings beyond each of them (a vacuum opening) get open faces, each cell closed as -svph_void_closure says (method.md 3.2; 0: off)", "SVPHTessBuild_1D", svph->void_gap_ratio, &svph->void_gap_ratio, NULL));
   PetscCheck(svph->void_gap_ratio == 0.0 || svph->void_gap_ratio > 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_void_gap_ratio %g must be > 1 (or 0: off)", (double)svph->void_gap_ratio);
+  PetscCall(PetscOptionsEnum("-svph_void_closure", "1D: where the cell of a particle facing an interior void (-svph_void_gap_ratio) closes: half the spacing of its void generator, which mirrors the inner neighbour (mirror: half the inner spacing d1 out) or continues the growth of the last two spacings d1, d2 (extrapolate: d1 q / 2 out, q = d1/d2 limited to [1, -svph_void_gap_ratio]; the tail of a rarefaction into vacuum)", "SVPHTessBuild_1D", SVPHVoidClosures, (PetscEnum)svph->void_closure, (PetscEnum *)&svph->void_closure, NULL));
   PetscCall(PetscOptionsEnum("-svph_open_face", "Open-face rule: free (P_f = P_ext, no Q) or spheral (interpolated P_f)", "SVPHSetFromOptions", SVPHOpenFaces, (PetscEnum)svph->open_face, (PetscEnum *)&svph->open_face, NULL));
   PetscCall(PetscOptionsReal("-svph_open_pressure", "External pressure P_ext on free open faces", "SVPHSetFromOptions", svph->p_ext, &svph->p_ext, NULL));
   PetscCheck(svph->p_ext >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_open_pressure %g must be >= 0", (double)svph->p_ext);
@@ -386,6 +389,7 @@ static PetscErrorCode SVPHPostStep(TS ts)
 }
 
 const char *const SVPHEnergySplits[] = {"owen", "pdv", "adiabatic", "SVPHEnergySplit", "SVPH_SPLIT_", NULL};
+const char *const SVPHVoidClosures[] = {"mirror", "extrapolate", "SVPHVoidClosure", "SVPH_VOID_CLOSURE_", NULL};
 
 /* A domain error, after which TS svph retries the step with dt/2: a negative specific energy or
    density, or a particle beyond a wall or outside the clip polygon (the tessellation of that state

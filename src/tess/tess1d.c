@@ -2,8 +2,9 @@
    Open ends (no ghost beyond the outermost particle) are closed by the void rule of method.md 3.2
    in its 1D form: the void generator is the mirror of the inner neighbour, so the end particle
    sits at the middle of its cell; the face is clipped to the tessellation box. An interior gap much
-   wider than the spacings beyond it (a vacuum opening, -svph_void_gap_ratio) is closed the same way
-   from both sides: two open faces instead of the shared midpoint face (docs/stiff.md). */
+   wider than the spacings beyond it (a vacuum opening, -svph_void_gap_ratio) is closed from both sides:
+   two open faces instead of the shared midpoint face, each cell closed half the spacing of its void
+   generator out, by default continuing the spacings' growth (-svph_void_closure; docs/stiff.md). */
 #include <svph/private/svphimpl.h>
 
 PETSC_EXTERN PetscErrorCode SVPHTessPlexFromCones(SVPH, PetscInt, PetscInt, PetscInt, PetscInt, const PetscInt[], const PetscReal[]);
@@ -18,6 +19,18 @@ static inline PetscInt FaceAppend(SVPHTess *t, PetscReal vx[], PetscInt nf, Pets
   t->fx[nf] = xf;
   vx[nf]    = xf;
   return nf + 1;
+}
+
+/* How far beyond a particle facing an interior void its cell closes, given its inner spacing d1 and the
+   spacing d2 beyond that (0: none): half the spacing of its void generator. mirror: the void generator mirrors
+   the inner neighbour (d1 / 2, the rule of the open ends); extrapolate: it continues the spacing growth of the
+   last two, d1 q with q = d1/d2 limited to [1, tau] (the tail of a rarefaction into vacuum, where the spacings
+   grow outward; q <= tau: the extrapolated spacing is no gap itself) (docs/stiff.md) */
+static inline PetscReal VoidClosure(SVPHVoidClosure mode, PetscReal tau, PetscReal d1, PetscReal d2)
+{
+  PetscReal q = 1.0;
+  if (mode == SVPH_VOID_CLOSURE_EXTRAPOLATE && d2 > 0.0) q = PetscMin(PetscMax(d1 / d2, 1.0), tau);
+  return 0.5 * q * d1;
 }
 
 PetscErrorCode SVPHTessBuild_1D(SVPH svph)
@@ -61,7 +74,7 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
   {
     /* interior voids (method.md 3.2, the 1D gap rule): separating neighbours k, k+1 whose gap exceeds
        -svph_void_gap_ratio times the two spacings beyond each of them (a vacuum opening between them) get
-       open faces, each closing its cell half its inner spacing beyond it, as the open ends do; a
+       open faces, each closing its cell as -svph_void_closure says (VoidClosure()); a
        contact between a dense and a light side is no gap (the light side's own spacing is the larger) */
     for (PetscInt k = 0; k < n; k++) gap[k] = 0;
     if (svph->void_gap_ratio > 0.0)
@@ -86,8 +99,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         xl    = PetscMax(xl, blo[0]);
         fL[c] = nf;
         nf    = FaceAppend(t, vx, nf, i, -1, -1.0, xl);
-      } else if (gap[k - 1]) { /* a void on the left: open, half the right spacing out */
-        xl    = p->x[i] - 0.5 * (p->x[perm[k + 1]] - p->x[i]);
+      } else if (gap[k - 1]) { /* a void on the left: open, closed as -svph_void_closure says */
+        xl    = p->x[i] - VoidClosure(svph->void_closure, svph->void_gap_ratio, p->x[perm[k + 1]] - p->x[i], k + 2 < n ? p->x[perm[k + 2]] - p->x[perm[k + 1]] : 0.0);
         fL[c] = nf;
         nf    = FaceAppend(t, vx, nf, i, -1, -1.0, xl);
         t->nvoid++;
@@ -103,8 +116,8 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
         }
       }
       /* right face */
-      if (k < n - 1 && gap[k]) { /* a void on the right: open, half the left spacing out */
-        xr = p->x[i] + 0.5 * (p->x[i] - p->x[perm[k - 1]]);
+      if (k < n - 1 && gap[k]) { /* a void on the right: open, closed as -svph_void_closure says */
+        xr = p->x[i] + VoidClosure(svph->void_closure, svph->void_gap_ratio, p->x[i] - p->x[perm[k - 1]], k >= 2 ? p->x[perm[k - 1]] - p->x[perm[k - 2]] : 0.0);
         t->nvoid++;
       } else if (k == n - 1) {
         xr = k > 0 ? p->x[i] + 0.5 * (p->x[i] - p->x[perm[k - 1]]) : bhi[0];

@@ -396,6 +396,10 @@ PETSC_EXTERN const char *const SVPHDensityUpdates[];
 typedef enum { SVPH_SPLIT_OWEN, SVPH_SPLIT_PDV, SVPH_SPLIT_ADIABATIC } SVPHEnergySplit;
 PETSC_EXTERN const char *const SVPHEnergySplits[];
 typedef enum { SVPH_OPEN_FREE, SVPH_OPEN_SPHERAL } SVPHOpenFace;
+/* 1D interior voids: where the cell of a particle facing one closes (docs/stiff.md): half the spacing of its void
+   generator, which mirrors the inner neighbour (the spacing d1) or continues the last two spacings (d1^2/d2) */
+typedef enum { SVPH_VOID_CLOSURE_MIRROR, SVPH_VOID_CLOSURE_EXTRAPOLATE } SVPHVoidClosure;
+PETSC_EXTERN const char *const SVPHVoidClosures[];
 PETSC_EXTERN const char *const SVPHOpenFaces[];
 
 /* the caller's initial particles (SVPHSetInitialParticles(), src/interface/custom.c) */
@@ -430,6 +434,7 @@ struct _p_SVPH {
   SVPHOpenFace      open_face;
   PetscBool         voids;       /* 2D: close open surfaces with void generators (method.md 3.2) */
   PetscReal         void_gap_ratio; /* 1D: a gap wider than this times the spacing beyond each side is a void (0: off) */
+  SVPHVoidClosure   void_closure;   /* 1D: where a cell facing an interior void closes */
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   PetscReal         visc_opening;        /* SVPH: no viscous stress on a face whose two particles separate faster than this times c_f (< 0: off) */
   SVPHEnergySplit   energy_split;        /* weights of the compatible energy split (method.md 5.4) */
