@@ -21,16 +21,31 @@ static inline PetscInt FaceAppend(SVPHTess *t, PetscReal vx[], PetscInt nf, Pets
   return nf + 1;
 }
 
-/* How far beyond a particle facing an interior void its cell closes, given its inner spacing d1 and the
-   spacing d2 beyond that (0: none): half the spacing of its void generator. mirror: the void generator mirrors
-   the inner neighbour (d1 / 2, the rule of the open ends); extrapolate: it continues the spacing growth of the
-   last two, d1 q with q = d1/d2 limited to [1, tau] (the tail of a rarefaction into vacuum, where the spacings
-   grow outward; q <= tau: the extrapolated spacing is no gap itself) (docs/stiff.md) */
+/* How far beyond a particle facing a void its cell closes, given its inner spacing d1 and the spacing d2 beyond
+   that (0: none): half the spacing of its void generator. mirror: the void generator mirrors the inner
+   neighbour (d1 / 2); extrapolate: it continues the spacing growth of the last two, d1 q with q = d1/d2 limited
+   to [1, tau] (the tail of a rarefaction into vacuum, where the spacings grow outward; q <= tau: the
+   extrapolated spacing is no gap itself; q = 1 with the gap rule off, tau = 0) (docs/stiff.md) */
 static inline PetscReal VoidClosure(SVPHVoidClosure mode, PetscReal tau, PetscReal d1, PetscReal d2)
 {
   PetscReal q = 1.0;
-  if (mode == SVPH_VOID_CLOSURE_EXTRAPOLATE && d2 > 0.0) q = PetscMin(PetscMax(d1 / d2, 1.0), tau);
+  if (mode == SVPH_VOID_CLOSURE_EXTRAPOLATE && d2 > 0.0 && tau > 1.0) q = PetscMin(PetscMax(d1 / d2, 1.0), tau);
   return 0.5 * q * d1;
+}
+
+/* The closure distance beyond the sorted generator k facing a void on side s (-1 left, +1 right): its inner
+   neighbours are k - s and k - 2 s. interior: an interior void (its pair separates by the gap rule); else an open
+   end, a free surface, which closes as a void does when it expands (the end particle separates from its inner
+   neighbour) and half the inner spacing out otherwise (a gas at rest or in uniform motion: the open ends as they
+   were). On N ranks a vacuum opening between two ranks' particles (no image across it) is such an end. */
+static PetscReal VoidClosureAt(SVPH svph, const PetscInt perm[], PetscInt n, PetscInt k, PetscInt s, PetscBool interior)
+{
+  const SVPHParticles p = svph->p;
+  const PetscInt      i = perm[k], j = perm[k - s], j2 = (k - 2 * s >= 0 && k - 2 * s < n) ? perm[k - 2 * s] : -1;
+  const PetscReal     d1 = PetscAbsReal(p->x[i] - p->x[j]), d2 = j2 >= 0 ? PetscAbsReal(p->x[j] - p->x[j2]) : 0.0;
+  if (!interior && !(s * (p->v[i] - p->v[j]) > 0.0)) return 0.5 * d1;
+  if (interior && p->id[perm[k + s]] == p->id[i]) return 0.5 * d1; /* the gap to its own wall image: no vacuum, the mirror closure */
+  return VoidClosure(svph->void_closure, svph->void_gap_ratio, d1, d2);
 }
 
 PetscErrorCode SVPHTessBuild_1D(SVPH svph)
@@ -95,12 +110,12 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
       PetscInt  b = -1; /* the generator across the right face (-1: open) */
       /* left face */
       if (k == 0) {
-        xl = k + 1 < n ? p->x[i] - 0.5 * (p->x[perm[k + 1]] - p->x[i]) : blo[0];
+        xl = k + 1 < n ? p->x[i] - VoidClosureAt(svph, perm, n, k, -1, PETSC_FALSE) : blo[0];
         xl    = PetscMax(xl, blo[0]);
         fL[c] = nf;
         nf    = FaceAppend(t, vx, nf, i, -1, -1.0, xl);
       } else if (gap[k - 1]) { /* a void on the left: open, closed as -svph_void_closure says */
-        xl    = p->x[i] - VoidClosure(svph->void_closure, svph->void_gap_ratio, p->x[perm[k + 1]] - p->x[i], k + 2 < n ? p->x[perm[k + 2]] - p->x[perm[k + 1]] : 0.0);
+        xl    = p->x[i] - VoidClosureAt(svph, perm, n, k, -1, PETSC_TRUE);
         fL[c] = nf;
         nf    = FaceAppend(t, vx, nf, i, -1, -1.0, xl);
         t->nvoid++;
@@ -117,10 +132,10 @@ PetscErrorCode SVPHTessBuild_1D(SVPH svph)
       }
       /* right face */
       if (k < n - 1 && gap[k]) { /* a void on the right: open, closed as -svph_void_closure says */
-        xr = p->x[i] + VoidClosure(svph->void_closure, svph->void_gap_ratio, p->x[i] - p->x[perm[k - 1]], k >= 2 ? p->x[perm[k - 1]] - p->x[perm[k - 2]] : 0.0);
+        xr = p->x[i] + VoidClosureAt(svph, perm, n, k, 1, PETSC_TRUE);
         t->nvoid++;
       } else if (k == n - 1) {
-        xr = k > 0 ? p->x[i] + 0.5 * (p->x[i] - p->x[perm[k - 1]]) : bhi[0];
+        xr = k > 0 ? p->x[i] + VoidClosureAt(svph, perm, n, k, 1, PETSC_FALSE) : bhi[0];
         xr = PetscMin(xr, bhi[0]);
       } else {
         const PetscInt j = perm[k + 1];

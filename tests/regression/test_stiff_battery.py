@@ -18,17 +18,18 @@ def _final_time(scene, report):
             return float(line.split()[1])
     return report["problem_params"]["t_final_default"]  # Sedov: the time of the exact r_s 0.8
 
-# scene: (svph L1(rho), sph L1(rho)) measured with the defaults of docs/stiff.md (400 particles per unit length)
+# scene: (svph L1(rho), sph L1(rho)) measured with the defaults of docs/stiff.md (400 particles per unit length; the
+# void closure of docs/stiff.md 3.7 moved the vacuum tube, the 123, Toro 5 and LeBlanc)
 MEASURED = {
     "toro1-1d": (3.902e-3, 3.102e-3),
-    "toro2-1d": (4.683e-3, 5.837e-3),
+    "toro2-1d": (4.350e-3, 5.837e-3),
     "toro3-1d": (1.021e-2, 2.994e-2),
     "toro4-1d": (1.020e-2, 3.010e-2),
-    "toro5-1d": (8.366e-2, 7.963e-2),
-    "vacuum-1d": (1.167e-2, 9.139e-3),
-    "leblanc-1d": (5.028e-3, 3.438e-3),
-    "leblanc-em-1d": (5.879e-3, 3.593e-3),
-    "sedov-planar-point-1d": (2.441e-2, 2.035e-1),
+    "toro5-1d": (8.384e-2, 7.963e-2),
+    "vacuum-1d": (6.881e-3, 9.539e-3),
+    "leblanc-1d": (5.045e-3, 3.438e-3),
+    "leblanc-em-1d": (5.263e-3, 4.132e-3),
+    "sedov-planar-point-1d": (2.578e-2, 2.036e-1),
     "noh-planar-1000-1d": (5.695e-3, 7.225e-2),
     "sedov-cyl-point-2d": (1.962e-1, 1.950e-1),
     "blast-2d": (1.916e-1, 2.011e-1),

@@ -1,9 +1,12 @@
 """The method changes of docs/stiff.md, each against the method as it was on the scene it was made
 for: the contact limiter (-svph_contact_limiter, LeBlanc), the 1D gap rule (-svph_void_gap_ratio,
-the vacuum opening), no viscosity on separating faces (-svph_visc_opening, the point-spike Sedov in
+the vacuum opening) and the closure of a cell facing a void (-svph_void_closure), no viscosity on separating faces (-svph_visc_opening, the point-spike Sedov in
 2D), the empty-stencil fallback (the equal-mass LeBlanc), the adiabatic energy split (an option),
 the third Riemann state (Woodward-Colella). Measured values next to the bounds."""
+import numpy as np
 import pytest
+
+from svph.runner import max_rel_diff
 
 
 def _l1(r):
@@ -11,13 +14,57 @@ def _l1(r):
 
 
 def test_gap_rule_on_the_vacuum_opening(run_svph):
-    """Measured: 2 interior voids at t = 0.1; L1(rho) 4.63e-2 without the rule, 1.17e-2 with it."""
+    """Measured: 2 interior voids at t = 0.1; L1(rho) 4.63e-2 without the rule, 6.88e-3 with it (1.17e-2 with
+    the mirror closure)."""
     on = run_svph("vacuum-1d.opts")
     off = run_svph("vacuum-1d.opts", "-svph_void_gap_ratio", 0)
     assert on.report["tessellation"]["n_voids"] == 2, on.report["tessellation"]
     assert off.report["tessellation"]["n_voids"] == 0
     assert on.report["conservation"]["energy_rel"] <= 1e-12
-    assert _l1(on) < 1.25 * 1.167e-2 and _l1(off) > 3.0 * _l1(on), (_l1(on), _l1(off))
+    assert _l1(on) < 1.25 * 6.881e-3 and _l1(off) > 3.0 * _l1(on), (_l1(on), _l1(off))
+
+
+def test_void_closure_on_the_vacuum_opening(run_svph):
+    """-svph_void_closure extrapolate (default): the cell of the particle facing the vacuum continues the growth of
+    its last two spacings; measured L1(rho) 6.88e-3, below SPH's 9.54e-3 on the same particles (the target of
+    issue 11), and 1.167e-2 with the mirror closure (the rule before); energy to round-off."""
+    ext = run_svph("vacuum-1d.opts")
+    mir = run_svph("vacuum-1d.opts", "-svph_void_closure", "mirror")
+    sph = run_svph("vacuum-1d.opts", "-svph_method_type", "sph")
+    assert ext.report["conservation"]["energy_rel"] <= 1e-12 and ext.report["conservation"]["mass_rel"] <= 1e-14
+    assert _l1(ext) < 1.05 * 6.881e-3 and _l1(ext) < _l1(sph), (_l1(ext), _l1(sph))
+    assert _l1(mir) > 1.5 * _l1(ext), (_l1(mir), _l1(ext))
+
+
+@pytest.mark.parametrize("closure", ["extrapolate", "mirror"])
+def test_void_closure_geometry(run_svph, closure):
+    """The two cells facing the vacuum at t = 0.1 (the widest gap between sorted neighbours): half the inner
+    spacing d1 inside, and outside half the spacing of the void generator, d1 q / 2 with q = d1/d2 limited to
+    [1, 3] (the gap ratio), or d1 / 2 with the mirror closure; the last two spacings grow outward here (q > 1)."""
+    p = run_svph("vacuum-1d.opts", "-svph_void_closure", closure, csv=True).particles()
+    o = np.argsort(p["x"])
+    x, vol = p["x"][o], p["vol"][o]
+    g = int(np.argmax(np.diff(x)))  # the particles g (left of the vacuum) and g + 1 (right of it)
+    for k, s in ((g, -1), (g + 1, 1)):
+        d1, d2 = abs(x[k] - x[k + s]), abs(x[k + s] - x[k + 2 * s])
+        q = min(max(d1 / d2, 1.0), 3.0) if closure == "extrapolate" else 1.0
+        assert d1 / d2 > 1.2  # the spacings grow towards the vacuum: the extrapolated cell is the longer one
+        assert vol[k] == pytest.approx(0.5 * d1 + 0.5 * q * d1, rel=1e-12), (k, vol[k], d1, d2)
+
+
+@pytest.mark.mpi
+def test_void_closure_on_two_ranks(run_svph):
+    """On 2 ranks the vacuum opens between the ranks' particles and no image crosses it: each rank's particle
+    facing it is an open end, which closes as the void does when it expands: the one-rank answer bitwise (measured
+    0). The report's n_voids counts the interior voids a rank sees: 2 on one rank, 0 here."""
+    one = run_svph("vacuum-1d.opts", csv=True)
+    two = run_svph("vacuum-1d.opts", csv=True, np=2)
+    assert one.report["steps"] == two.report["steps"] and max_rel_diff(one, two) <= 1e-10
+
+
+def test_void_closure_checked(run_svph):
+    r = run_svph("sod-1d.opts", "-svph_void_closure", "outward", check=False)
+    assert r.returncode != 0 and "-svph_void_closure" in r.stderr + r.stdout
 
 
 def test_gap_rule_leaves_contacts_alone(run_svph):
