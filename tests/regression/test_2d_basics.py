@@ -81,12 +81,13 @@ def test_wall_crossing_is_named(run_svph):
     last domain error, particle 331 past y = 0. Without the guard (-svph_dt_stall_factor 0
     -svph_stall_steps 0) dt falls below -svph_dt_min at step 36 (step 31 before docs/stiff.md)."""
     r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10, check=False)
-    assert r.returncode != 0 and r.report is None, r
+    # the stopped run's report of the state it reached is written (issue 10: nothing computed is lost)
+    assert r.returncode != 0 and r.report is not None and r.report["steps"] == 27, r
     assert "SVPH stall guard: the time step fell to" in r.stderr and "at step 27" in r.stderr, r
     assert "last domain error: rank 0: particle 331 has crossed a wall: coordinate 1 = -" in r.stderr, r
     r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10,
                  "-svph_dt_stall_factor", 0, "-svph_stall_steps", 0, check=False)
-    assert r.returncode != 0 and r.report is None, r
+    assert r.returncode != 0 and r.report is not None and 35 <= r.report["steps"] <= 38, r
     # (the step of the collapse follows the round-off of the cells: 36 before the circumcentre of a face
     # was computed from the vertex opposite its longest side, 37 after)
     assert "the time step collapsed" in r.stderr and re.search(r"at step 3[5-8],", r.stderr), r
