@@ -59,7 +59,7 @@ CASES = {
     "kernel-type": (SOD, ("-svph_kernel_type", "gauss"), 'Unknown kernel type "gauss" (-svph_kernel_type); registered: cubic, quintic, wendlandc4'),
     "visc-type": (SOD, ("-svph_visc_type", "vnr"), 'Unknown viscosity type "vnr" (-svph_visc_type); registered: none, talk, mg, tensor'),
     "eos-type": (SOD, ("-svph_eos_type", "stiffened"), 'Unknown EOS type "stiffened" (-svph_eos_type); registered: ideal'),
-    "problem-type": (SOD, ("-svph_problem_type", "kh"), 'Unknown problem type "kh" (-svph_problem_type); registered: riemann, noh, points, sedov, gresho, triplepoint'),
+    "problem-type": (SOD, ("-svph_problem_type", "rayleigh-taylor"), 'Unknown problem type "rayleigh-taylor" (-svph_problem_type); registered: riemann, noh, points, sedov, gresho, kh, triplepoint'),
     "enum-value": (SOD, ("-svph_density_update", "sum"), "Unknown option sum for -svph_density_update"),
     "ts-type": (SOD, ("-ts_type", "rk9"), "rk9"),
     # states that are not physical

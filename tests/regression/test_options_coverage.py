@@ -295,7 +295,7 @@ def test_dt_initial_and_growth(module_runs):
 
 def test_dt_min_stops_with_clear_error(run_svph):
     r = run_svph(SOD, *N200, "-svph_dt_min", 1e-3, check=False)
-    assert r.returncode != 0 and r.report is None
+    assert r.returncode != 0 and r.report is not None and r.report["steps"] == 0  # the state reached: the start
     assert "the time step collapsed to 0.0001 (< -svph_dt_min 0.001) at step 0" in r.stderr
 
 
@@ -311,7 +311,7 @@ def test_dt_min_with_petsc_ts(run_svph):
     """-svph_dt_min holds for every TS type (the CFL step is checked before each step): with -ts_type rk
     every step (<= 5.9e-4) is below 1e-3, and the run stops at step 0 (before: it completed, 339 steps)."""
     r = run_svph(SOD, *N200, "-ts_type", "rk", "-svph_dt_min", 1e-3, check=False)
-    assert r.returncode != 0 and r.report is None
+    assert r.returncode != 0 and r.report is not None and r.report["steps"] == 0
     assert "TS rk: the time step collapsed to" in r.stderr and "(< -svph_dt_min 0.001) at step 0" in r.stderr
 
 
