@@ -84,6 +84,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_dt_stall_factor <1e4> - stall guard: a step this factor below the first step stops the run, naming the limiting particle
 .  -svph_stall_steps <1e7> - stall guard: a rate of progress that projects more steps than this stops the run
 .  -svph_contact_limiter <2> - SVPH: P_f within this factor of the static-contact pressure of the face's two particles (0: off)
+.  -svph_stencil_reach <0> - SVPH: face-stencil members reach at most this times kappa max(h_a, h_b) of the face's two particles (0: off)
 .  -svph_void_gap_ratio <3> - 1D: a gap wider than this times the spacings beyond it is a void (0: off)
 .  -svph_void_closure <extrapolate> - 1D: a cell facing an interior void closes half its inner spacing out (mirror) or half the next spacing extrapolated from the last two (extrapolate)
 .  -svph_visc_opening <0.1> - SVPH: no viscous stress on a face whose particles separate faster than this times c_f (< 0: off)
@@ -182,6 +183,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsBool("-svph_face_pressure_bound", "SVPH: bound the interpolated face pressure by the pressures of the face's two particles (keeps a wide stencil from pushing two cold particles with a distant hot one's pressure)", "SVPHSetFromOptions", svph->face_pressure_bound, &svph->face_pressure_bound, NULL));
   PetscCall(PetscOptionsReal("-svph_contact_limiter", "SVPH: on a face whose two particle pressures differ by more than this factor r, keep P_f within a factor r of their static-contact pressure (the Riemann pressure of the two states at rest; 0: off)", "SVPHSetFromOptions", svph->contact_ratio, &svph->contact_ratio, NULL));
   PetscCheck(svph->contact_ratio == 0.0 || svph->contact_ratio >= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_contact_limiter %g must be >= 1 (or 0: off)", (double)svph->contact_ratio);
+  PetscCall(PetscOptionsReal("-svph_stencil_reach", "SVPH: a face-stencil member whose smoothing scale exceeds this factor c times the larger one of the face's two particles is weighted with its kernel shrunk to c max(h_a, h_b) (a wide cell next to fine ones no longer reaches across them; docs/stiff.md 3.9); 0: off, the scatter stencil (method.md 4.1)", "SVPHSetFromOptions", svph->stencil_reach, &svph->stencil_reach, NULL));
+  PetscCheck(svph->stencil_reach == 0.0 || (svph->stencil_reach >= 1.0 && PetscIsNormalReal(svph->stencil_reach)), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_stencil_reach %g must be >= 1 (or 0: off)", (double)svph->stencil_reach);
   PetscCall(PetscOptionsReal("-svph_fcellpressure", "Cell-pressure blend f_cp in [0, 1]", "SVPHSetFromOptions", svph->fcellpressure, &svph->fcellpressure, NULL));
   PetscCheck(svph->fcellpressure >= 0.0 && svph->fcellpressure <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcellpressure %g must be in [0, 1]", (double)svph->fcellpressure);
   PetscCall(PetscOptionsBool("-svph_voids", "2D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));

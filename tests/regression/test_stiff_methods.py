@@ -2,7 +2,8 @@
 for: the contact limiter (-svph_contact_limiter, LeBlanc), the 1D gap rule (-svph_void_gap_ratio,
 the vacuum opening) and the closure of a cell facing a void (-svph_void_closure), no viscosity on separating faces (-svph_visc_opening, the point-spike Sedov in
 2D), the empty-stencil fallback (the equal-mass LeBlanc), the adiabatic energy split (an option),
-the third Riemann state (Woodward-Colella). Measured values next to the bounds."""
+the third Riemann state (Woodward-Colella), the stencil reach (-svph_stencil_reach, an option: Toro 1). Measured
+values next to the bounds."""
 import numpy as np
 import pytest
 
@@ -118,3 +119,32 @@ def test_woodward_colella(run_svph, method, peak, xpeak):
 def test_third_state_checked(run_svph):
     r = run_svph("wc-blast-1d.opts", "-svph_riemann_x1", 0.05, check=False)
     assert r.returncode != 0 and "-svph_riemann_x1" in r.stderr
+
+
+def test_stencil_reach_on_toro1(run_svph):
+    """-svph_stencil_reach 1 (an option, docs/stiff.md 3.9): no face-stencil member reaches farther than the
+    larger support of the face's two particles, so the wide cells of the light side no longer carry its pressure
+    into the dense gas. Measured on Toro 1: L1(rho) 3.902e-3 -> 3.674e-3 (SPH 3.102e-3: the gap narrows, it stays);
+    off by default: the default run is the scatter stencil (method.md 4.1), 3.9015e-3."""
+    off = run_svph("toro1-1d.opts")
+    on = run_svph("toro1-1d.opts", "-svph_stencil_reach", 1)
+    for r in (off, on):
+        assert r.report["conservation"]["energy_rel"] <= 1e-12 and r.report["conservation"]["mass_rel"] <= 1e-14
+    assert _l1(off) == pytest.approx(3.9015e-3, rel=1e-4), _l1(off)
+    assert _l1(on) < 0.96 * _l1(off) and _l1(on) < 1.02 * 3.674e-3, (_l1(on), _l1(off))
+
+
+def test_stencil_reach_uniform_state(run_svph):
+    """The shrunk kernels are still normalised (and RK-corrected): a uniform state at rest on jittered particles
+    (masses rho V, h from 1.8e-3 to 3.2e-3, so neighbours wider than both particles of a face are shrunk) stays at
+    rest to round-off (measured |v| 7.8e-16 after 20 steps, P exactly 1)."""
+    args = ("-svph_riemann_p_r", 1, "-svph_riemann_rho_r", 1, "-svph_jitter", 0.3, "-svph_mass_from_volume", "true",
+            "-ts_max_steps", 20, "-svph_stencil_reach", 1)
+    p = run_svph("toro1-1d.opts", *args, csv=True).particles()
+    assert p["h"].max() > 1.5 * p["h"].min()
+    assert np.abs(p["vx"]).max() < 1e-13 and np.abs(p["P"] - 1.0).max() < 1e-13, (np.abs(p["vx"]).max(), np.abs(p["P"] - 1.0).max())
+
+
+def test_stencil_reach_checked(run_svph):
+    r = run_svph("sod-1d.opts", "-svph_stencil_reach", 0.5, check=False)
+    assert r.returncode != 0 and "-svph_stencil_reach" in r.stderr

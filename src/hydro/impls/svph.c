@@ -33,15 +33,21 @@ static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscIn
 }
 
 /* psi_j = V_j W_j(x_f) of the candidates c[], keeping (in order) those with W_j > 0 in j[], w[]; called
-   with a literal dim so that the kernel evaluation is unrolled (the arithmetic is the same) */
-static inline PetscInt StencilWeights(PetscInt dim, const struct _n_SVPHKernel *kernel, SVPHParticles p, const PetscReal xf[], PetscInt nc, const PetscInt c[], PetscInt j[], PetscReal w[])
+   with a literal dim so that the kernel evaluation is unrolled (the arithmetic is the same). hcap > 0
+   (-svph_stencil_reach): a member whose h_j exceeds hcap is weighted with H_j h_j/hcap, its kernel shrunk
+   to the largest principal scale hcap (the same shape), so that it reaches no farther than hcap kappa. */
+static inline PetscInt StencilWeights(PetscInt dim, const struct _n_SVPHKernel *kernel, SVPHParticles p, const PetscReal xf[], PetscInt nc, const PetscInt c[], PetscInt j[], PetscReal w[], PetscReal hcap)
 {
   PetscInt m = 0;
   for (PetscInt k = 0; k < nc; k++) {
     const PetscInt jk = c[k];
     PetscReal      r[SVPH_MAX_DIM], W;
     for (PetscInt d = 0; d < dim; d++) r[d] = xf[d] - p->x[jk * dim + d];
-    W = SVPHKernelAt(kernel, dim, &p->H[jk * dim * dim], r, NULL);
+    if (hcap > 0.0 && p->h[jk] > hcap) {
+      PetscReal Hc[SVPH_MAX_DIM * SVPH_MAX_DIM];
+      for (PetscInt d = 0; d < dim * dim; d++) Hc[d] = p->H[jk * dim * dim + d] * (p->h[jk] / hcap);
+      W = SVPHKernelAt(kernel, dim, Hc, r, NULL);
+    } else W = SVPHKernelAt(kernel, dim, &p->H[jk * dim * dim], r, NULL);
     if (W > 0.0) {
       j[m]   = jk;
       w[m++] = p->vol[jk] * W;
@@ -68,6 +74,7 @@ static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscIn
   const PetscReal *xf  = &t->fx[f * dim];
   PetscInt         nc;
   const PetscInt  *c;
+  PetscReal        hcap = 0.0;
 
   PetscFunctionBeginUser;
   if (f < s->f0 || f >= s->f1) {
@@ -78,9 +85,13 @@ static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscIn
   c  = &s->bidx[s->boff[f - s->f0]];
   nc = s->boff[f - s->f0 + 1] - s->boff[f - s->f0];
   PetscCall(Reserve(s, 0, dim, nc));
-  if (dim == 1) *n = StencilWeights(1, svph->kernel, p, xf, nc, c, s->j, s->w);
-  else if (dim == 2) *n = StencilWeights(2, svph->kernel, p, xf, nc, c, s->j, s->w);
-  else *n = StencilWeights(3, svph->kernel, p, xf, nc, c, s->j, s->w);
+  if (svph->stencil_reach > 0.0) { /* no member reaches farther than c times the larger h of the face's two particles */
+    const PetscInt a = t->fa[f], o = t->fb[f] >= 0 ? t->fb[f] : a;
+    hcap = svph->stencil_reach * PetscMax(p->h[a], p->h[o]);
+  }
+  if (dim == 1) *n = StencilWeights(1, svph->kernel, p, xf, nc, c, s->j, s->w, hcap);
+  else if (dim == 2) *n = StencilWeights(2, svph->kernel, p, xf, nc, c, s->j, s->w, hcap);
+  else *n = StencilWeights(3, svph->kernel, p, xf, nc, c, s->j, s->w, hcap);
   if (*n == 0) { /* no support reaches the face (h bounded by -svph_hmax below the cell size): its two particles, by volume */
     const PetscInt a = t->fa[f], o = t->fb[f] >= 0 ? t->fb[f] : a;
     PetscCall(Reserve(s, 0, dim, 2));
@@ -456,7 +467,7 @@ static PetscErrorCode SVPHMethodTimestep_SVPH(SVPH svph, PetscReal *dt)
 static PetscErrorCode SVPHMethodView_SVPH(SVPHMethod m, SVPH svph, PetscViewer viewer)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: svph (faceted), density %s, XSVPH %s, linear RK correction %s (%s normalisation), fcentroidal %g, fcellpressure %g, face-pressure bound %s, open faces %s (P_ext %g), void generators %s\n", SVPHDensityUpdates[svph->density], PetscBools[svph->xsvph], PetscBools[svph->linear_consistent], svph->rk_corrected ? "corrected" : "Spheral", (double)svph->fcentroidal, (double)svph->fcellpressure, PetscBools[svph->face_pressure_bound], SVPHOpenFaces[svph->open_face], (double)svph->p_ext, PetscBools[svph->voids]));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Method: svph (faceted), density %s, XSVPH %s, linear RK correction %s (%s normalisation), fcentroidal %g, fcellpressure %g, face-pressure bound %s, stencil reach %g, open faces %s (P_ext %g), void generators %s\n", SVPHDensityUpdates[svph->density], PetscBools[svph->xsvph], PetscBools[svph->linear_consistent], svph->rk_corrected ? "corrected" : "Spheral", (double)svph->fcentroidal, (double)svph->fcellpressure, PetscBools[svph->face_pressure_bound], (double)svph->stencil_reach, SVPHOpenFaces[svph->open_face], (double)svph->p_ext, PetscBools[svph->voids]));
   PetscCall(PetscViewerASCIIPrintf(viewer, "  mesh ideal H: %s (method.md 2.5)%s\n", svph->svph_htensor ? "tensor, vertex second moment about the cell centroid" : "scalar, n_h V^{1/nu}", svph->svph_htensor && svph->dim == 1 ? ", the scalar one in 1D" : ""));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -502,6 +513,8 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
 .  -svph_face_pressure_bound <false> - bound P_f by the pressures of the face's two particles
 .  -svph_contact_limiter <2> - keep P_f within a factor r of the static-contact pressure P_s of the face's two
    particles (f_a(P_s) + f_b(P_s) = 0, Toro 4.6-4.8, the two states at rest; docs/stiff.md); 0: off
+.  -svph_stencil_reach <0> - a face-stencil member reaches no farther than c kappa max(h_a, h_b) of the face's
+   two particles (its kernel shrunk to that scale; 0: off, the scatter stencil of 4.1; docs/stiff.md 3.9)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its

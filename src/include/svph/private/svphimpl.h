@@ -438,6 +438,7 @@ struct _p_SVPH {
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   PetscReal         visc_opening;        /* SVPH: no viscous stress on a face whose two particles separate faster than this times c_f (< 0: off) */
   SVPHEnergySplit   energy_split;        /* weights of the compatible energy split (method.md 5.4) */
+  PetscReal         stencil_reach;       /* SVPH: face-stencil members reach at most this times kappa max(h_a, h_b) (0: off) */
   PetscReal         contact_ratio;       /* SVPH contact limiter: P_f within this factor of the face's static-contact pressure (0: off) */
   SVPHPhase         phase;
   SVPHPartitionType partition;
