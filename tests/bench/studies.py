@@ -15,10 +15,10 @@ sys.path.insert(0, str(ROOT / "python"))
 from svph import study  # noqa: E402
 
 STUDIES = {
-    "sod-1d": ["--options", "sod-1d.opts", "--n", "100", "200", "400", "800", "1600", "--methods", "svph", "sph",
-               "--np", "1", "2", "--repeat", "3"],
-    "noh-cyl-2d-lattice": ["--options", "noh-cyl-2d-lattice.opts", "--n", "25", "35", "50", "70", "--methods", "svph", "sph",
-                           "--set", "scalar=", "--set", "tensor=-svph_visc_type tensor", "--set-methods", "tensor=svph"],
+    "sod-1d": ["--options", "sod-1d.opts", "--n", "100", "200", "400", "800", "1600", "3200", "6400", "--methods", "svph",
+               "sph", "--np", "1", "2"],
+    "noh-cyl-2d-lattice": ["--options", "noh-cyl-2d-lattice.opts", "--n", "25", "35", "50", "70", "100", "--methods", "svph",
+                           "sph", "--set", "scalar=", "--set", "tensor=-svph_visc_type tensor", "--set-methods", "tensor=svph"],
     "noh-cyl-2d-paved": ["--options", "noh-cyl-2d-paved.opts", "--n", "25", "35", "50", "70", "--methods", "svph", "sph"],
     "sedov-cyl-2d": ["--options", "sedov-cyl-2d.opts", "--n", "20", "30", "40", "60", "--methods", "svph", "sph"],
     "sod-2d": ["--options", "sod-2d.opts", "--n", "50", "100", "200", "--methods", "svph", "sph"],
