@@ -60,7 +60,7 @@ Modules
 :class:`Error`), :mod:`svph.options` (options dicts and files), :mod:`svph.comm` (communicators, the
 error agreement on N ranks), :mod:`svph.kernels` (registries, kernels), :mod:`svph.solver`
 (:class:`Solver`, :func:`run`), :mod:`svph.domain` (:class:`Domain`), :mod:`svph.tessellation`
-(:func:`voronoi2d`), :mod:`svph.runner` (runs of the executable) and :mod:`svph.study` (convergence and
+(:func:`voronoi2d`, :func:`voronoi3d`), :mod:`svph.runner` (runs of the executable) and :mod:`svph.study` (convergence and
 cost studies: ``python -m svph.study``). The public names are re-exported here.
 """
 
@@ -70,8 +70,8 @@ from .options import flatten_options, parse_options_file
 from .kernels import Kernel, kernel, registered
 from .domain import BOUNDARY_TYPES, REGIONS, Domain
 from .solver import Solver, field_names, run
-from .tessellation import voronoi2d
+from .tessellation import voronoi2d, voronoi3d
 
 __all__ = ["Error", "Solver", "Kernel", "kernel", "registered", "run", "parse_options_file", "field_names",
-           "flatten_options", "lib", "PETSc", "MPI_ERROR_TIMEOUT", "Domain", "BOUNDARY_TYPES", "REGIONS", "voronoi2d",
+           "flatten_options", "lib", "PETSc", "MPI_ERROR_TIMEOUT", "Domain", "BOUNDARY_TYPES", "REGIONS", "voronoi2d", "voronoi3d",
            "PetscInt", "PetscReal", "PetscBool", "MPI_Comm"]

@@ -88,6 +88,15 @@ class _Voronoi2DCells(ctypes.Structure):
                 ("vx", _pReal), ("nmerged", PetscInt)]
 
 
+class _Voronoi3DCells(ctypes.Structure):
+    """``SVPHVoronoi3DCells`` (src/include/svph/private/svphimpl.h): the polyhedra of the bare 3D tessellator."""
+    _fields_ = [("ncell", PetscInt), ("nvert", PetscInt), ("nface", PetscInt), ("nedge", PetscInt),
+                ("cstart", _pInt), ("cslot", _pInt), ("cface", _pInt), ("fstart", _pInt), ("fvert", _pInt),
+                ("fedge", _pInt), ("fa", _pInt), ("fb", _pInt), ("ev", _pInt),
+                ("fA", _pReal), ("fx", _pReal), ("vx", _pReal), ("vol", _pReal), ("cen", _pReal),
+                ("nmerged", PetscInt), ("tol", PetscReal)]
+
+
 PROTOTYPES = {
     "SVPHInitializePackage": [],
     "SVPHCreate": [MPI_Comm, ctypes.POINTER(_vp)],
@@ -123,6 +132,10 @@ PROTOTYPES = {
     "SVPHVoronoi2DCreate": [ctypes.POINTER(_vp)],
     "SVPHVoronoi2DDestroy": [ctypes.POINTER(_vp)],
     "SVPHVoronoi2DCompute": [_vp, PetscInt, PetscInt, _pReal, _pInt, _vp, PetscReal, ctypes.POINTER(_Voronoi2DCells)],
+    "SVPHVoronoi3DCreate": [ctypes.POINTER(_vp)],
+    "SVPHVoronoi3DDestroy": [ctypes.POINTER(_vp)],
+    "SVPHVoronoi3DCompute": [_vp, PetscInt, PetscInt, _pReal, _pInt, PetscInt, _pReal, PetscReal,
+                             ctypes.POINTER(_Voronoi3DCells)],
     "SVPHRiemannExactEvaluate": [PetscReal] * 7 + [PetscInt, _pReal, _pReal, _pReal, _pReal, _pReal],
     "SVPHSedovExactEvaluate": [PetscInt, PetscReal, PetscReal, PetscReal, PetscReal, PetscInt] + [_pReal] * 6,
     "SVPHVoronoiViewVTU": [_vp, ctypes.c_char_p],

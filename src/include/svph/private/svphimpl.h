@@ -244,6 +244,30 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
+/* ------------------------------------------------------------------ 3D Voronoi polyhedra from CGAL (src/tess/voronoi3d.cxx)
+   Input: n generators x[3n], the first nl local; a convex clip polyhedron as nplane half-spaces
+   n . x <= c (4 numbers per plane).
+   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
+   k = cslot[c], its faces cface[cstart[k] .. cstart[k+1]). Face f is the vertex loop
+   fvert[fstart[f] .. fstart[f+1]) (starting at its lexicographically smallest vertex), counter-clockwise
+   seen from outside cell fa[f] (a local generator); fb[f] is the generator on the other side (local or
+   ghost), or -1 - s for a face on clip plane s. fedge (parallel to fvert) numbers the edge from each
+   loop vertex to the next; edge e runs ev[2e] -> ev[2e+1]. fA[3f] is the area vector (pointing from
+   fa to fb), fx[3f] the area centroid, both computed once per face in a canonical orientation. vol and
+   cen are the volume and centroid of each local cell, in particle order. tol is the on-the-plane band
+   used. Cells are stored in a spatially coherent order (cslot). */
+typedef struct {
+  PetscInt         ncell, nvert, nface, nedge;
+  const PetscInt  *cstart, *cslot, *cface, *fstart, *fvert, *fedge, *fa, *fb, *ev;
+  const PetscReal *fA, *fx, *vx, *vol, *cen;
+  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
+  PetscReal        tol;
+} SVPHVoronoi3DCells;
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCreate(void **);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDestroy(void **);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
+
 /* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
 /* Bins of a few points each (at most size wide), points sorted by bin (index order within a bin)
    with copies of their coordinates; the supports of scatter queries are filled lazily, and the
