@@ -892,7 +892,8 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     const P3 &xi = V.gx[i];
     V.inc.clear();
     V.dt.finite_incident_cells(vh, std::back_inserter(V.inc));
-    if (!needclip[i]) {
+    /* each Delaunay neighbour w (generator j) of i once, with a tetrahedron c of the edge: fn(c, w, j) */
+    auto each_neighbour = [&](auto fn) {
       for (const Cell c : V.inc) {
         const int ic = c->index(vh);
         for (int q = 0; q < 4; q++) {
@@ -901,41 +902,40 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
           const PetscInt j = w->info(), sj = V.SeenSlot(j);
           if (V.seen[sj] == i) continue;
           V.seen[sj] = i;
-          PetscCheck(j > FRAME, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The unclipped Voronoi cell of particle %" PetscInt_FMT " at (%g, %g, %g) borders the tessellation frame", gid[i], xi.x, xi.y, xi.z);
-          PetscInt f = -1;
-          if (j < nl && V.cslot[j] >= 0) f = find_face(j, i);
-          if (f < 0) {
-            walk(c, vh, w);
-            if (V.ring.size() >= 3) f = new_face(i, j, V.ring.data(), (PetscInt)V.ring.size());
-          }
-          if (f >= 0) V.cface.push_back(f);
+          fn(c, w, j);
         }
       }
+    };
+    if (!needclip[i]) {
+      bool frame = false;
+      each_neighbour([&](Cell c, Vert w, PetscInt j) {
+        PetscInt f = -1;
+        frame      = frame || j <= FRAME;
+        if (j >= 0 && j < nl && V.cslot[j] >= 0) f = find_face(j, i);
+        if (f < 0) {
+          walk(c, vh, w);
+          if (V.ring.size() >= 3) f = new_face(i, j, V.ring.data(), (PetscInt)V.ring.size());
+        }
+        if (f >= 0) V.cface.push_back(f);
+      });
+      PetscCheck(!frame, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The unclipped Voronoi cell of particle %" PetscInt_FMT " at (%g, %g, %g) borders the tessellation frame", gid[i], xi.x, xi.y, xi.z);
     } else { /* the whole polyhedron, clipped plane by plane */
       Poly &P = V.P;
       P.Clear();
-      for (const Cell c : V.inc) {
-        const int ic = c->index(vh);
-        for (int q = 0; q < 4; q++) {
-          if (q == ic) continue;
-          const Vert     w = c->vertex(q);
-          const PetscInt j = w->info(), sj = V.SeenSlot(j);
-          if (V.seen[sj] == i) continue;
-          V.seen[sj] = i;
-          walk(c, vh, w);
-          if (V.ring.size() < 3) continue;
-          for (PetscInt r : V.ring) {
-            if (V.lmark[r] != i) {
-              V.lmark[r] = i;
-              V.lidx[r]  = (PetscInt)P.lv.size();
-              P.lv.push_back(LV{V.cc[r], r, 0.0});
-            }
-            P.fv.push_back((int)V.lidx[r]);
+      each_neighbour([&](Cell c, Vert w, PetscInt j) {
+        walk(c, vh, w);
+        if (V.ring.size() < 3) return;
+        for (PetscInt r : V.ring) {
+          if (V.lmark[r] != i) {
+            V.lmark[r] = i;
+            V.lidx[r]  = (PetscInt)P.lv.size();
+            P.lv.push_back(LV{V.cc[r], r, 0.0});
           }
-          P.fs.push_back((int)P.fv.size());
-          P.fl.push_back(j);
+          P.fv.push_back((int)V.lidx[r]);
         }
-      }
+        P.fs.push_back((int)P.fv.size());
+        P.fl.push_back(j);
+      });
       double R = 0.0;
       for (const LV &v : P.lv) R = std::max(R, Norm2(Sub(v.p, xi)));
       R      = std::sqrt(R) * (1.0 + 1e-12);

@@ -1,4 +1,4 @@
-/* bench_tess.c - cost of the 2D Voronoi dual against the bare CGAL Delaunay triangulation (issue 3).
+/* bench_tess.c - cost of the Voronoi dual against the bare CGAL Delaunay triangulation (issues 3, 12).
 
    For the points scene (-svph_problem_type points, uniform random points in the unit square, no
    ghosts) it times, each -repeat times on the same generators, and prints the medians as one JSON line:
@@ -6,7 +6,13 @@
      t_pipeline_s  SVPHTessBuild: triangulation + Voronoi cells + clipping + face list + geometry +
                    DMPlex, with the plex rebuilt from scratch every time (no topology reuse),
      t_reuse_s     the same with an unchanged topology (the plex and its arrays reused),
-   and their ratio. Run by tests/bench/bench_tess.py (make bench-tess). */
+   and their ratio.
+
+   With -dim 3 (the 3D tessellator, not yet behind SVPHTessBuild) it times, on n uniform random points
+   in the unit cube (a fixed seed), the bare CGAL Delaunay_3 (SVPHVoronoi3DDelaunayOnly) against
+   SVPHVoronoi3DCompute: triangulation + circumcentres + degeneracy rule + polyhedra + clipping by the
+   six planes of the cube + face geometry + edges + cell volumes and centroids, one JSON line with
+   "dim": 3. Run by tests/bench/bench_tess.py (make bench-tess). */
 #include <svph/private/svphimpl.h>
 
 static int CmpReal(const void *a, const void *b)
@@ -21,10 +27,51 @@ static PetscReal Median(PetscInt n, PetscReal t[])
   return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
 }
 
+/* The 3D rows: n random points in the unit cube. */
+static PetscErrorCode Bench3D(PetscInt n, PetscInt repeat)
+{
+  void              *vor;
+  PetscReal         *x, *td, *tp;
+  PetscInt          *gid;
+  PetscRandom        rnd;
+  PetscLogDouble     t0, t1;
+  SVPHVoronoi3DCells vc;
+  const PetscReal    planes[24] = {-1, 0, 0, 0, 1, 0, 0, 1, 0, -1, 0, 0, 0, 1, 0, 1, 0, 0, -1, 0, 0, 0, 1, 1};
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc4(3 * n, &x, n, &gid, repeat, &td, repeat, &tp));
+  PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
+  PetscCall(PetscRandomSetSeed(rnd, 12));
+  PetscCall(PetscRandomSeed(rnd));
+  for (PetscInt i = 0; i < 3 * n; i++) PetscCall(PetscRandomGetValueReal(rnd, &x[i]));
+  for (PetscInt i = 0; i < n; i++) gid[i] = i;
+  PetscCall(PetscRandomDestroy(&rnd));
+  PetscCall(SVPHVoronoi3DCreate(&vor));
+  for (PetscInt k = 0; k < repeat; k++) {
+    PetscCall(PetscTime(&t0));
+    PetscCall(SVPHVoronoi3DDelaunayOnly(vor, n, x));
+    PetscCall(PetscTime(&t1));
+    td[k] = t1 - t0;
+    PetscCall(PetscTime(&t0));
+    PetscCall(SVPHVoronoi3DCompute(vor, n, n, x, gid, 6, planes, -1.0, &vc));
+    PetscCall(PetscTime(&t1));
+    tp[k] = t1 - t0;
+  }
+  {
+    const PetscReal d = Median(repeat, td), p = Median(repeat, tp);
+    PetscReal       V = 0.0;
+    for (PetscInt c = 0; c < n; c++) V += vc.vol[c];
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "{\"dim\": 3, \"n\": %" PetscInt_FMT ", \"t_delaunay_s\": %.6g, \"t_pipeline_s\": %.6g, \"ratio\": %.4g, \"n_faces\": %" PetscInt_FMT ", \"n_edges\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"volume_error\": %.3g, \"repeat\": %" PetscInt_FMT "}\n", n, (double)d, (double)p, (double)(p / d), vc.nface, vc.nedge, vc.nvert, (double)(V - 1.0), repeat));
+  }
+  PetscCall(SVPHVoronoi3DDestroy(&vor));
+  PetscCall(PetscFree4(x, gid, td, tp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 int main(int argc, char **argv)
 {
   SVPH           svph;
-  PetscInt       n = 100000, repeat = 5;
+  PetscInt       n = 100000, repeat = 5, dim = 2;
   PetscReal     *td, *tp, *tr;
   PetscLogDouble t0, t1;
   char           opts[512], dist[64] = "random";
@@ -33,6 +80,12 @@ int main(int argc, char **argv)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-n", &n, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-repeat", &repeat, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-distribution", dist, sizeof(dist), NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-dim", &dim, NULL));
+  if (dim == 3) {
+    PetscCall(Bench3D(n, repeat));
+    PetscCall(PetscFinalize());
+    return 0;
+  }
   PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution %s -svph_points_bc open -svph_problem_n %" PetscInt_FMT, dist, n));
   PetscCall(PetscOptionsInsertString(NULL, opts));
   PetscCall(SVPHCreate(PETSC_COMM_WORLD, &svph));

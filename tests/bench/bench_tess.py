@@ -1,10 +1,12 @@
-"""Benchmark of the 2D Voronoi dual (issue 3): bare CGAL triangulation against the full pipeline
-(triangulation + cells + clipping + face list + geometry + DMPlex) for N random points in the unit
-square. Runs build/svph_bench_tess once per N; prints a table and one JSON line per N
-(n, t_delaunay_s, t_pipeline_s, ratio, ...). Medians of --repeat runs.
+"""Benchmark of the Voronoi dual (issues 3, 12): bare CGAL triangulation against the pipeline, for N
+random points. 2D (unit square): triangulation + cells + clipping + face list + geometry + DMPlex.
+3D (unit cube, rows with "dim": 3): Delaunay_3 + polyhedra + clipping + face geometry + edges + cell
+geometry (SVPHVoronoi3DCompute; no DMPlex yet). Runs build/svph_bench_tess once per N and dimension;
+prints a table and one JSON line per row (n, t_delaunay_s, t_pipeline_s, ratio, ...). Medians of
+--repeat runs (--repeat-1e6 for N >= 1e6).
 
-    make bench-tess                      # N = 1e4, 1e5, 1e6
-    python3 tests/bench/bench_tess.py --n 10000 100000 --repeat 7
+    make bench-tess                      # 2D and 3D, N = 1e4, 1e5, 1e6
+    python3 tests/bench/bench_tess.py --dims 3 --n 10000 100000 --repeat 7
 """
 import argparse
 import json
@@ -21,20 +23,27 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat-1e6", type=int, default=3, help="repeats for N >= 1e6")
+    ap.add_argument("--dims", type=int, nargs="+", default=[2, 3])
     args = ap.parse_args()
     exe = BUILD / "svph_bench_tess"
     if not exe.exists():
         sys.exit(f"bench_tess: {exe} not built (needs CGAL; run make build)")
     rows = []
-    for n in args.n:
-        out = subprocess.run([str(exe), "-n", str(n), "-repeat", str(args.repeat)], check=True,
-                             capture_output=True, text=True).stdout
-        rows.append(json.loads(out.strip().splitlines()[-1]))
-    print(f"{'N':>9} {'delaunay s':>11} {'pipeline s':>11} {'ratio':>6} {'reuse s':>9} {'ratio':>6} "
+    for dim in args.dims:
+        for n in args.n:
+            rep = args.repeat if n < 1_000_000 else args.repeat_1e6
+            out = subprocess.run([str(exe), "-dim", str(dim), "-n", str(n), "-repeat", str(rep)], check=True,
+                                 capture_output=True, text=True).stdout
+            r = json.loads(out.strip().splitlines()[-1])
+            r.setdefault("dim", 2)
+            rows.append(r)
+    print(f"{'dim':>3} {'N':>9} {'delaunay s':>11} {'pipeline s':>11} {'ratio':>6} {'reuse s':>9} {'ratio':>6} "
           f"{'us/pt pipe':>10}")
     for r in rows:
-        print(f"{r['n']:>9} {r['t_delaunay_s']:>11.4f} {r['t_pipeline_s']:>11.4f} {r['ratio']:>6.2f} "
-              f"{r['t_reuse_s']:>9.4f} {r['ratio_reuse']:>6.2f} {1e6 * r['t_pipeline_s'] / r['n']:>10.2f}")
+        reuse = f"{r['t_reuse_s']:>9.4f} {r['ratio_reuse']:>6.2f}" if "t_reuse_s" in r else f"{'-':>9} {'-':>6}"
+        print(f"{r['dim']:>3} {r['n']:>9} {r['t_delaunay_s']:>11.4f} {r['t_pipeline_s']:>11.4f} {r['ratio']:>6.2f} "
+              f"{reuse} {1e6 * r['t_pipeline_s'] / r['n']:>10.2f}")
     for r in rows:
         print(json.dumps(r))
 
