@@ -426,7 +426,9 @@ struct Vor3D {
   P3                                     ball_c{0, 0, 0}; /* a ball inside the clip polyhedron */
   double                                 ball_r = 0.0;
   Poly                                   P;
-  EdgeMap                                emap;
+  EdgeMap                                emap;   /* edges beyond a vertex's slots */
+  std::vector<PetscInt>                  slotw, slote; /* per vertex: the other ends and numbers of its first edges */
+  std::vector<PetscInt>                  rank;   /* per generator (+ frame): its place in lexicographic order */
   /* output */
   std::vector<PetscInt>  cstart, cslot, cface, fstart, fvert, fedge, fa, fb, ev;
   std::vector<PetscReal> vx, fA, fx, vol, cen;
@@ -964,6 +966,14 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     V.cslot[i] = nslot++;
   }
   PetscCheck(nslot == nl, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " of %" PetscInt_FMT " local cells built", nslot, nl);
+  /* the generators' lexicographic ranks (the order in which a cell sums its faces) */
+  {
+    std::vector<PetscInt> idx(n);
+    for (PetscInt i = 0; i < n; i++) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](PetscInt a, PetscInt b) { return LexLess(V.gx[a], V.gx[b]); });
+    V.rank.resize(n);
+    for (PetscInt r = 0; r < n; r++) V.rank[idx[r]] = r;
+  }
   /* 6. face geometry, canonical */
   const PetscInt nf = (PetscInt)V.fa.size();
   V.fA.resize(3 * nf);
@@ -973,44 +983,63 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     const bool     flip = b >= 0 && LexLess(V.gx[b], V.gx[a]);
     FaceGeometry(V, &V.fvert[V.fstart[f]], V.fstart[f + 1] - V.fstart[f], flip, &V.fA[3 * f], &V.fx[3 * f]);
   }
-  /* edges */
-  V.emap.Reset((size_t)(V.fvert.size() / 2 + 16));
-  V.fedge.resize(V.fvert.size());
-  V.ev.clear();
-  for (PetscInt f = 0; f < nf; f++) {
-    const PetscInt b = V.fstart[f], m = V.fstart[f + 1] - b;
-    for (PetscInt k = 0; k < m; k++) {
-      const PetscInt u = V.fvert[b + k], w = V.fvert[b + (k + 1) % m];
-      const uint64_t key = ((uint64_t)(uint32_t)std::min(u, w) << 32) | (uint32_t)std::max(u, w);
-      bool           fresh;
-      const PetscInt e = V.emap.Get(key, (PetscInt)(V.ev.size() / 2), &fresh);
-      if (fresh) {
-        V.ev.push_back(u);
-        V.ev.push_back(w);
+  /* edges: numbered in face order; each looked up among the (few) edges of its smaller vertex
+     (SLOTS per vertex, the rest in a hash map): vertex numbers are spatially coherent, so are these */
+  {
+    const PetscInt nv = (PetscInt)(V.vx.size() / 3);
+    const int      SLOTS = 6;
+    V.slotw.assign((size_t)SLOTS * nv, -1);
+    V.slote.resize((size_t)SLOTS * nv);
+    V.emap.Reset(64);
+    V.fedge.resize(V.fvert.size());
+    V.ev.clear();
+    for (PetscInt f = 0; f < nf; f++) {
+      const PetscInt b = V.fstart[f], m = V.fstart[f + 1] - b;
+      for (PetscInt k = 0; k < m; k++) {
+        const PetscInt u = V.fvert[b + k], w = V.fvert[b + (k + 1) % m], lo = std::min(u, w), hi = std::max(u, w);
+        PetscInt      *sw = &V.slotw[(size_t)SLOTS * lo], *se = &V.slote[(size_t)SLOTS * lo], e = -1;
+        int            q  = 0;
+        for (; q < SLOTS && sw[q] >= 0; q++)
+          if (sw[q] == hi) {
+            e = se[q];
+            break;
+          }
+        if (e < 0) {
+          const PetscInt ne = (PetscInt)(V.ev.size() / 2);
+          bool           fresh = true;
+          if (q < SLOTS) {
+            sw[q] = hi;
+            se[q] = ne;
+            e     = ne;
+          } else e = V.emap.Get(((uint64_t)(uint32_t)lo << 32) | (uint32_t)hi, ne, &fresh);
+          if (fresh) {
+            V.ev.push_back(u);
+            V.ev.push_back(w);
+          }
+        }
+        V.fedge[b + k] = e;
       }
-      V.fedge[b + k] = e;
     }
   }
   /* cell volumes and centroids, faces summed in the order of their neighbours */
   V.vol.resize(nl);
   V.cen.resize(3 * nl);
   {
-    std::vector<PetscInt> ord;
+    std::vector<std::pair<PetscInt, PetscInt>> ord; /* (key, face): generators by rank, then planes */
     for (PetscInt c = 0; c < nl; c++) {
       const PetscInt k = V.cslot[c];
       const P3      &xc = V.gx[c];
-      ord.assign(V.cface.begin() + V.cstart[k], V.cface.begin() + V.cstart[k + 1]);
-      auto other = [&](PetscInt f) { return V.fa[f] == c ? V.fb[f] : V.fa[f]; };
-      std::sort(ord.begin(), ord.end(), [&](PetscInt f, PetscInt g) {
-        const PetscInt a = other(f), b = other(g);
-        if ((a < 0) != (b < 0)) return a >= 0; /* generators first, then clip planes */
-        if (a < 0) return a > b;               /* planes by index */
-        return LexLess(V.gx[a], V.gx[b]);
-      });
+      ord.clear();
+      for (PetscInt q = V.cstart[k]; q < V.cstart[k + 1]; q++) {
+        const PetscInt f = V.cface[q], o = V.fa[f] == c ? V.fb[f] : V.fa[f];
+        ord.push_back(std::make_pair(o >= 0 ? V.rank[o] : n - 1 - o, f));
+      }
+      SortFew(ord.data(), (int)ord.size(), [](const std::pair<PetscInt, PetscInt> &a, const std::pair<PetscInt, PetscInt> &b) { return a.first < b.first; });
       double vsum = 0.0;
       P3     m{0, 0, 0};
-      for (PetscInt f : ord) {
-        const double sg = V.fa[f] == c ? 1.0 : -1.0;
+      for (const auto &kf : ord) {
+        const PetscInt f  = kf.second;
+        const double   sg = V.fa[f] == c ? 1.0 : -1.0;
         const P3     S{sg * V.fA[3 * f], sg * V.fA[3 * f + 1], sg * V.fA[3 * f + 2]};
         const P3     r = Sub(P3{V.fx[3 * f], V.fx[3 * f + 1], V.fx[3 * f + 2]}, xc);
         const double v = Dot(S, r) / 3.0;
