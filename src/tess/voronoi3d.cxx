@@ -8,15 +8,18 @@
    1. The generators (local particles, then ghosts) and eight far "frame" points (the corners of a cube
       twice the size of the box around the generators and the clip polyhedron) are triangulated: every
       real cell is bounded and no frame point shapes any part of a cell inside the clip polyhedron.
-   2. A Voronoi vertex is the circumcentre of a Delaunay tetrahedron, computed from its four points in
-      lexicographic order relative to the smaller end of the tetrahedron's shortest edge (accurate for
-      near-coincident pairs), so that its bits do not depend on the input order.
+   2. A Voronoi vertex is the circumcentre of a Delaunay tetrahedron, from its four points in
+      lexicographic order (EquidistantPoint()): three bisector conditions of point pairs, the shortest
+      pair first, each difference taken from the points themselves (exact for a near pair) -- so its
+      bits do not depend on the input order and a pair 1e-12 apart still gets a planar face. A
+      tetrahedron of normalised volume below SVPH_VOR_EXACT (1e-3) has its circumcentre solved in
+      exact rational arithmetic and rounded.
    3. Degeneracy rule (co-spherical points, e.g. lattices): a Voronoi edge (dual to a Delaunay facet)
-      shorter than SVPH_VOR_MERGE times the shortest side of its facet is collapsed: the two
-      tetrahedra's vertices are one (union-find over the tetrahedra). The merged vertex is the
-      circumcentre of four of the group's generators chosen from the lexicographically sorted set
-      alone (the two smallest, then the best-conditioned third and fourth), so it is the same point
-      for any triangulation of a co-spherical set. A Voronoi face left with fewer than three distinct
+      shorter than SVPH_VOR_MERGE (1e-12) times the shortest side of its facet is collapsed: the two
+      tetrahedra's vertices are one (union-find over the tetrahedra). A merged group's point is the
+      circumcentre of its best-shaped member (largest normalised volume, ties by the sorted points):
+      CGAL's triangulation is unique for a point set (symbolic perturbation), so this is the same
+      point for the same points in any order. A Voronoi face left with fewer than three distinct
       vertices is dropped: its two generators are not neighbours (a cubic lattice gives exact cubes).
    4. The face between generators i and j is the cycle of (merged) vertices of the tetrahedra around
       the Delaunay edge ij, walked so that its area vector points from i to j. Faces are keyed by the
@@ -24,16 +27,18 @@
    5. Cells with a vertex beyond a clip plane (by more than tol) are clipped plane by plane
       (Sutherland-Hodgman on every face, the cut closed by a new face on the plane; vertices within
       tol of the plane count as on it, so mirror faces on a wall are not cut into slivers). A clip
-      vertex is keyed by the four sites it is equidistant from or lies on (generators and planes: the
-      Voronoi edge ijk and plane s; the bisector ij and planes s, t; the domain corner s, t, u) and
-      computed from those sites alone, in a canonical order: every cell that has it gets the same bits.
+      vertex is keyed by the two end vertices of the edge it cuts and the plane (every cell that has
+      the edge has the same two ends, also when more than three cells share a degenerate edge), and
+      computed from the edge's sites -- the generators and planes both ends are equidistant from or
+      lie on -- in a canonical order: every cell that has it gets the same bits.
    6. Face geometry once per face, in a canonical orientation (from the lexicographically smaller
       generator; start at the lexicographically smallest vertex): area vector
       S = 1/2 sum_k (p_k - q) x (p_{k+1} - q) about the vertex mean q, and the area centroid x_f.
       Cell volume and centroid from the pyramids on the faces with apex the generator x_c:
       V = 1/3 sum_f S_f . (x_f - x_c), centroid x_c + sum_f V_f 3/4 (x_f - x_c) / V, the faces summed
-      in the order of their neighbours' positions. Both are the same bits for the same points in
-      any order. */
+      in the lexicographic order of their neighbours. Both are the same bits for the same points in
+      any order.
+   7. Edges are numbered from the face loops (the first face that has an edge names its direction). */
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
