@@ -77,7 +77,6 @@ struct P3 {
   double x, y, z;
 };
 inline bool   LexLess(const P3 &a, const P3 &b) { return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z))); }
-inline bool   Same(const P3 &a, const P3 &b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 inline P3     Sub(const P3 &a, const P3 &b) { return P3{a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline P3     Add(const P3 &a, const P3 &b) { return P3{a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline P3     Scale(double s, const P3 &a) { return P3{s * a.x, s * a.y, s * a.z}; }
@@ -438,7 +437,6 @@ struct Vor3D {
   std::vector<PetscInt>  cstart, cslot, cface, fstart, fvert, fedge, fa, fb, ev;
   std::vector<PetscReal> vx, fA, fx, vol, cen;
   PetscInt               nmerged = 0;
-  PetscInt               ntri    = 0;
 
   PetscInt Find(PetscInt t)
   {
@@ -680,7 +678,6 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   /* 1. triangulate */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
   Triangulate(V, n, x, lo, hi);
-  V.ntri = n;
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 8) { /* duplicates: name the first pair */
     std::vector<char> seen(n, 0);
@@ -1150,7 +1147,6 @@ PetscErrorCode SVPHVoronoi3DDelaunayOnly(void *ctx, PetscInt n, const PetscReal 
     const double lo[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[3] = {PETSC_MIN_REAL, PETSC_MIN_REAL, PETSC_MIN_REAL};
     PetscCheck(n > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "No points to triangulate");
     Triangulate(V, n, x, lo, hi);
-    V.ntri = -1;
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "Delaunay triangulation (CGAL) failed: %s", e.what());
   }
