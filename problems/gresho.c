@@ -54,18 +54,13 @@ static PetscErrorCode SVPHProblemSetFromOptions_Gresho(SVPHProblem pr, SVPH svph
 
 static PetscErrorCode SVPHProblemSetUp_Gresho(SVPHProblem pr, SVPH svph)
 {
-  const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {1.0, 1.0}, blo[2] = {-1.0, -1.0}, bhi[2] = {2.0, 2.0};
+  const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {1.0, 1.0};
   SVPHDomain      dom;
 
   PetscFunctionBeginUser;
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &((Problem_Gresho *)pr->data)->gamma));
   PetscCall(SVPHGetDomain(svph, &dom));
-  PetscCall(SVPHDomainSetBox(dom, lo, hi));
-  PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi)); /* periodic: the images reach one period beyond */
-  for (PetscInt d = 0; d < 2; d++) {
-    PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_PERIODIC));
-    PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_PERIODIC));
-  }
+  PetscCall(SVPHDomainSetPeriodicBox(dom, lo, hi)); /* the periodic unit box; the images reach one period beyond */
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -137,6 +137,7 @@ PETSC_EXTERN PetscErrorCode SVPHDomainSetBoundary(SVPHDomain, PetscInt, PetscInt
 PETSC_EXTERN PetscErrorCode SVPHDomainGetBoundary(SVPHDomain, PetscInt, PetscInt, SVPHBoundaryType *);
 PETSC_EXTERN PetscErrorCode SVPHDomainHasBoundary(SVPHDomain, SVPHBoundaryType, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHDomainSetTessellationBox(SVPHDomain, const PetscReal[], const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetPeriodicBox(SVPHDomain, const PetscReal[], const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetTessellationBox(SVPHDomain, const PetscReal **, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHDomainSetPolygon(SVPHDomain, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetPolygon(SVPHDomain, PetscInt *, const PetscReal **);

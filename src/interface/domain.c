@@ -353,6 +353,40 @@ PetscErrorCode SVPHDomainSetTessellationBox(SVPHDomain dom, const PetscReal lo[]
 }
 
 /*@C
+   SVPHDomainSetPeriodicBox - the box [lo, hi] periodic on every axis, its tessellation box one period
+   beyond each side (the periodic images of the cells there are then not clipped)
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain
+.  lo - the lower corner, dim numbers
+-  hi - the upper corner, dim numbers
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetBox()`, `SVPHDomainSetTessellationBox()`, `SVPHDomainSetBoundary()`
+@*/
+PetscErrorCode SVPHDomainSetPeriodicBox(SVPHDomain dom, const PetscReal lo[], const PetscReal hi[])
+{
+  PetscReal blo[SVPH_MAX_DIM], bhi[SVPH_MAX_DIM];
+
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCall(SVPHDomainSetBox(dom, lo, hi));
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    blo[d] = lo[d] - (hi[d] - lo[d]);
+    bhi[d] = hi[d] + (hi[d] - lo[d]);
+  }
+  PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi));
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_PERIODIC));
+    PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_PERIODIC));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHDomainGetTessellationBox - the box the tessellation covers
 
    Not Collective
