@@ -722,7 +722,7 @@ PetscErrorCode SVPHSolveTo(SVPH svph, PetscReal t_stop, PetscInt steps)
   PetscLogDouble    t0, t1, wall;
   TSConvergedReason reason;
   PetscReal         t;
-  PetscInt          step0;
+  PetscInt          step0, nsteps;
   PetscBool         end, stopped;
   PetscMPIInt       size;
   PetscErrorCode    ierr;
@@ -733,18 +733,18 @@ PetscErrorCode SVPHSolveTo(SVPH svph, PetscReal t_stop, PetscInt steps)
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   PetscCheck(!svph->diverged, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "SVPHSolveTo: the run stopped at step %" PetscInt_FMT ", t = %g; it cannot continue", svph->fail_step, (double)svph->fail_t);
   PetscCall(SVPHSolveStart(svph));
-  PetscCall(SVPHParticlesOpen(svph->p)); /* a chunk before gave the fields back to the swarm (SVPHSwarmSync()) */
-  if (svph->vol_run) { /* and its report tessellated a method that does not: the run goes on with its own volumes */
-    PetscCall(PetscArraycpy(svph->p->vol, svph->vol_run, svph->p->nlocal));
-    PetscCall(PetscFree(svph->vol_run));
-  }
   PetscCall(TSGetTime(svph->ts, &t));
   if (t_stop == (PetscReal)PETSC_DETERMINE) t_stop = svph->t_end;
   PetscCheck(PetscIsNormalReal(t_stop) || t_stop == 0.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: stop time %g is not a finite number", (double)t_stop);
   PetscCheck(t_stop >= t, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: stop time %g lies before the current time %g (step %" PetscInt_FMT ")", (double)t_stop, (double)t, svph->steps);
   PetscCheck(steps == PETSC_DETERMINE || steps >= 0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "SVPHSolveTo: step count %" PetscInt_FMT " must be >= 0 (PETSC_DETERMINE: no bound)", steps);
   if (t_stop > svph->t_end) svph->t_end = t_stop; /* the run goes on to this later time */
-  if (svph->json && (steps == 0 || t_stop - t <= 1e-12 * PetscAbsReal(svph->t_end))) PetscFunctionReturn(PETSC_SUCCESS); /* nothing to advance: the report stands */
+  if (svph->json && (steps == 0 || t_stop - t <= 1e-12 * PetscAbsReal(svph->t_end))) PetscFunctionReturn(PETSC_SUCCESS); /* nothing to advance: the report (and the swarm) stand */
+  PetscCall(SVPHParticlesOpen(svph->p)); /* a chunk before gave the fields back to the swarm (SVPHSwarmSync()) */
+  if (svph->vol_run) { /* and its report tessellated a method that does not: the run goes on with its own volumes */
+    PetscCall(PetscArraycpy(svph->p->vol, svph->vol_run, svph->p->nlocal));
+    PetscCall(PetscFree(svph->vol_run));
+  }
   PetscCall(TSGetStepNumber(svph->ts, &step0));
   PetscCall(TSSetMaxTime(svph->ts, t_stop));
   PetscCall(TSSetMaxSteps(svph->ts, steps == PETSC_DETERMINE ? svph->max_steps_run : PetscMin(svph->max_steps_run, step0 + steps)));
@@ -782,8 +782,8 @@ PetscErrorCode SVPHSolveTo(SVPH svph, PetscReal t_stop, PetscInt steps)
     PetscCall(TSGetTimeStep(svph->ts, &dt));
     if (dt == svph->dt_cut && svph->dt_vote > dt) PetscCall(TSSetTimeStep(svph->ts, svph->dt_vote));
   }
-  PetscCall(TSGetStepNumber(svph->ts, &step0));
-  end = (PetscBool)(stopped || svph->interrupted || t >= svph->t_end - 1e-12 * PetscAbsReal(svph->t_end) || step0 >= svph->max_steps_run); /* the run's end: its final time, -ts_max_steps, a signal, a stop */
+  PetscCall(TSGetStepNumber(svph->ts, &nsteps));
+  end = (PetscBool)(stopped || svph->interrupted || t >= svph->t_end - 1e-12 * PetscAbsReal(svph->t_end) || nsteps >= svph->max_steps_run); /* the run's end: its final time, -ts_max_steps, a signal, a stop */
   PetscCall(PetscLogStagePush(SVPH_StageOutput));
   if (end && !ierr) PetscCall(SVPHCheckpointFinal(svph)); /* the final checkpoint; the error of a run a signal stopped */
   PetscCall(SVPHReportBuild(svph));

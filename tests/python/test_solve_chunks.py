@@ -101,8 +101,9 @@ def test_a_later_stop_time_extends_the_run():
     with svph.Solver(sod()) as s:
         s.solve()
         n = s.steps
-        s.solve()  # at the end already: nothing to do
-        assert s.steps == n
+        rho = s.field("rho")
+        s.solve()  # at the end already: nothing to do (the fields stay readable, unchanged)
+        assert s.steps == n and np.array_equal(s.field("rho"), rho)
         s.solve(t_final=0.22)
         assert s.time == 0.22 and s.t_final == 0.22 and s.steps > n
 
