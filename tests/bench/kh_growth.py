@@ -2,7 +2,7 @@
 against time for each method, from one run per method advanced in chunks (svph.Solver.solve(t_final=...)),
 with the run's wall time; a figure and a JSON of the curves.
 
-    PYTHONPATH=python /usr/bin/python3 tests/bench/kh_growth.py [--nx 64] [--methods svph sph asph]
+    PYTHONPATH=python $(PYTHON) tests/bench/kh_growth.py [--nx 64] [--methods svph sph asph]
         [--runs svph:64 sph:64 sph:128] [--t-final 1.5] [--dt-out 0.05] [--out docs/kh-growth.png]
         [--reuse docs/kh-growth.json]
 

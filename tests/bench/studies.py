@@ -1,9 +1,11 @@
 """The measured studies of README's "Studies" section and docs/studies.md, each one `python -m svph.study`
 call: run them all (or those named) and copy their plots into docs/.
 
-    PYTHONPATH=python /usr/bin/python3 tests/bench/studies.py [NAME ...] [--out out/studies] [--no-copy]
+    make studies [STUDIES="sod-1d gresho-2d"]
+    PYTHONPATH=python $(PYTHON) tests/bench/studies.py [NAME ...] [--out out/studies] [--no-copy]
 
-Run on a quiet machine (the times are the point; `touch /work/QUIET` keeps the helpers' jobs off).
+($(PYTHON): the interpreter that has petsc4py, the Makefile's PYTHON.) Run on a quiet machine: the
+times are the point.
 A study directory is resumed: a second call runs only what is missing. Names: """
 import argparse
 import pathlib

@@ -22,7 +22,7 @@ Every run is cached in ``--out`` (the JSON report, the particle CSV and the fina
 call only redraws; ``--force`` reruns. At most ``--jobs`` (default 2) runs at a time. A table of all the
 numbers is printed at the end (and written as ``--out``/numbers.json).
 
-    SVPH_BUILD_DIR=b /usr/bin/python3 tests/bench/talk_figures.py --out /tmp/talk2d [--only noh relax triple triple-relax]
+    SVPH_BUILD_DIR=b /usr/bin/python3 tests/bench/talk_figures.py --out out/talk2d [--only noh relax triple triple-relax]
 """
 import argparse
 import concurrent.futures
