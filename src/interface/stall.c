@@ -2,9 +2,9 @@
    it past a bound of steps, stops with an error that names the particle limiting the step (id, rank,
    position), the time-step candidate that limits it (method.md 7.1), and the particle's state,
    instead of creeping on as an apparent hang. */
-#include <svph/private/svphimpl.h>
+#include <svph/private/smoothingimpl.h>
 
-const char *const SVPHDtCandidateNames[] = {"sound speed", "viscosity", "divergence", "acceleration"};
+const char *const SVPHDtCandidateNames[] = {"sound speed", "viscosity", "divergence", "acceleration", "face signal"};
 
 #define SVPH_STALL_WINDOW 128 /* steps over which the rate of progress is measured (svph->stall_t) */
 
@@ -39,6 +39,28 @@ static PetscErrorCode Vec3String(PetscInt dim, const PetscReal x[], char buf[], 
   if (dim == 1) PetscCall(PetscSNPrintf(buf, len, "%.6g", (double)x[0]));
   else if (dim == 2) PetscCall(PetscSNPrintf(buf, len, "(%.6g, %.6g)", (double)x[0], (double)x[1]));
   else PetscCall(PetscSNPrintf(buf, len, "(%.6g, %.6g, %.6g)", (double)x[0], (double)x[1], (double)x[2]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDtLengthDescribe - the time-step length scale of the run's method as a short string: for svph the
+   -svph_dt_length type and its formula ("face: 2 min_f d_f"), for sph "h", for asph the smallest
+   principal smoothing scale (docs/timestep.md)
+
+   Not Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHDtLengthDescribe(SVPH svph, char buf[], size_t len)
+{
+  PetscBool svphm, asph;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrcmp(svph->method->type, SVPHMETHODSVPH, &svphm));
+  PetscCall(PetscStrcmp(svph->method->type, SVPHMETHODASPH, &asph));
+  if (svphm) PetscCall(PetscSNPrintf(buf, len, "%s: %s", SVPHDtLengths[svph->dt_length], SVPHDtLengthFormulas[svph->dt_length]));
+  else if (asph && svph->dim > 1) PetscCall(PetscSNPrintf(buf, len, "h: 1/lambda_max(H)"));
+  else PetscCall(PetscSNPrintf(buf, len, "h: the smoothing scale"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -91,12 +113,15 @@ static PetscErrorCode LimiterMessage(SVPH svph, char buf[], size_t len)
   if (rank == out.r) {
     if (lim->i < 0) PetscCall(PetscSNPrintf(buf, len, "no particle voted (no CFL vote yet)"));
     else {
-      char x[96], v[96];
+      char        x[96], v[96], sig[96] = "", scale[160];
+      const char *method = svph->method->type;
       PetscCall(Vec3String(dim, lim->x, x, sizeof(x)));
       PetscCall(Vec3String(dim, lim->v, v, sizeof(v)));
+      if (lim->cand[SVPH_DT_SIGNAL] < PETSC_MAX_REAL) PetscCall(PetscSNPrintf(sig, sizeof(sig), ", face signal min_f 2 r_ab/v_sig = %g", (double)lim->cand[SVPH_DT_SIGNAL]));
+      PetscCall(SVPHDtLengthDescribe(svph, scale, sizeof(scale)));
       PetscCall(PetscSNPrintf(buf, len,
-                              "the step is limited by particle %" PetscInt_FMT " (rank %d) at x = %s: its %s candidate %g (x cfl %g); its candidates: sound speed l/c = %g, viscosity l/sqrt(q_max/rho) = %g, divergence 1/|div v| = %g, acceleration sqrt(l/|a|) = %g, with cell size l = %g, c = %g, q_max = %g, div v = %g, |a| = %g; its state: rho = %g, P = %g, eps = %g, v = %s, h = %g, V = %g",
-                              lim->id, rank, x, SVPHDtCandidateNames[lim->which], (double)lim->cand[lim->which], (double)svph->cfl, (double)lim->cand[SVPH_DT_SOUND], (double)lim->cand[SVPH_DT_VISCOSITY], (double)lim->cand[SVPH_DT_DIVERGENCE], (double)lim->cand[SVPH_DT_ACCELERATION], (double)lim->l, (double)lim->cs, (double)lim->qmax, (double)lim->divv, (double)lim->anorm, (double)lim->rho, (double)lim->P, (double)lim->eps, v, (double)lim->h, (double)lim->V));
+                              "the step is limited by particle %" PetscInt_FMT " (rank %d) at x = %s: its %s candidate %g (x cfl %g); its candidates: sound speed l/c = %g, viscosity l/sqrt(q_max/rho) = %g, divergence 1/|div v| = %g, acceleration sqrt(l/|a|) = %g%s, with cell size l = %g (%s %s), c = %g, q_max = %g, div v = %g, |a| = %g; its state: rho = %g, P = %g, eps = %g, v = %s, h = %g, V = %g",
+                              lim->id, rank, x, SVPHDtCandidateNames[lim->which], (double)lim->cand[lim->which], (double)svph->cfl, (double)lim->cand[SVPH_DT_SOUND], (double)lim->cand[SVPH_DT_VISCOSITY], (double)lim->cand[SVPH_DT_DIVERGENCE], (double)lim->cand[SVPH_DT_ACCELERATION], sig, (double)lim->l, method, scale, (double)lim->cs, (double)lim->qmax, (double)lim->divv, (double)lim->anorm, (double)lim->rho, (double)lim->P, (double)lim->eps, v, (double)lim->h, (double)lim->V));
     }
   }
   PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)len, MPI_CHAR, out.r, comm));
@@ -120,8 +145,9 @@ static PetscErrorCode LimiterMessage(SVPH svph, char buf[], size_t len)
 
    Notes:
    The error names the particle with the smallest time-step candidate (id, rank, position), that
-   candidate (sound speed, viscosity, divergence or acceleration, method.md 7.1), the other candidates
-   and the cell size, the particle's state (rho, P, eps, v, h, V), and the step's domain retries with
+   candidate (sound speed, viscosity, divergence, acceleration or face signal, method.md 7.1 and
+   docs/timestep.md), the other candidates, the cell size and its length scale (SVPHDtLengthDescribe()),
+   the particle's state (rho, P, eps, v, h, V), and the step's domain retries with
    the last domain error. Every rank raises the same error. The last step, cut to end on the final
    time, is no collapse. A factor or step bound of 0 switches that test off.
 

@@ -743,7 +743,11 @@ PetscErrorCode SVPHView(SVPH svph, PetscViewer viewer)
   if (svph->kernel) PetscCall(PetscViewerASCIIPrintf(viewer, "Kernel: %s (kappa %g), n_h %g, h in [%g, %g] (%" PetscInt_FMT " bound activations)\n", svph->kernel->type, (double)svph->kernel->kappa, (double)svph->nperh, (double)svph->hmin, (double)svph->hmax, svph->hclamp));
   if (svph->eos && svph->eos->ops.view) PetscCall(svph->eos->ops.view(svph->eos, viewer));
   if (svph->visc && svph->visc->ops.view) PetscCall(svph->visc->ops.view(svph->visc, viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Time step: cfl %g, growth %g, initial cap %g; compatible energy %s\n", (double)svph->cfl, (double)svph->dt_growth, (double)svph->dt_initial, PetscBools[svph->compatible]));
+  if (svph->method) {
+    char scale[160];
+    PetscCall(SVPHDtLengthDescribe(svph, scale, sizeof(scale)));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Time step: cfl %g, length scale %s, growth %g, initial cap %g; compatible energy %s\n", (double)svph->cfl, scale, (double)svph->dt_growth, (double)svph->dt_initial, PetscBools[svph->compatible]));
+  }
   if (svph->vtu_prefix[0]) {
     PetscMPIInt size;
     PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));

@@ -395,7 +395,8 @@ PetscErrorCode SVPHEvaluateRates(SVPH svph, PetscReal t, Vec X, PetscReal tau, V
 }
 
 /*@C
-   SVPHComputeTimeStep - the CFL vote dt = cfl * min_i (candidates of method.md 7.1), reduced over ranks
+   SVPHComputeTimeStep - the CFL vote dt = cfl * min_i (candidates of method.md 7.1), reduced over ranks;
+   counts the candidate that set it (svph->dt_limited, the report's dt_limiters)
 
    Collective
 
@@ -403,13 +404,23 @@ PetscErrorCode SVPHEvaluateRates(SVPH svph, PetscReal t, Vec X, PetscReal tau, V
 @*/
 PetscErrorCode SVPHComputeTimeStep(SVPH svph, PetscReal *dt)
 {
-  PetscReal dl, dg;
+  struct {
+    double v;
+    int    k;
+  } in, out;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Timestep, 0, 0, 0, 0));
-  PetscCall(svph->method->ops.timestep(svph, &dl));
-  PetscCall(MPIU_Allreduce(&dl, &dg, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)svph)));
-  *dt = svph->cfl * dg;
+  {
+    PetscReal dl;
+    PetscCall(svph->method->ops.timestep(svph, &dl));
+    in.v = (double)dl;
+    in.k = svph->dtlim.i >= 0 ? (int)svph->dtlim.which : SVPH_DT_NCAND;
+  }
+  /* the smallest vote and the candidate that set it (MINLOC: the smaller candidate index on a tie) */
+  PetscCallMPI(MPIU_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MINLOC, PetscObjectComm((PetscObject)svph)));
+  if (out.k >= 0 && out.k < SVPH_DT_NCAND) svph->dt_limited[out.k]++;
+  *dt = svph->cfl * (PetscReal)out.v;
   PetscCall(PetscLogEventEnd(SVPH_Timestep, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

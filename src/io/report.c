@@ -170,6 +170,13 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     rate = svph->wall > 0 ? (PetscReal)ng * svph->steps / svph->wall : 0.0;
     PetscCall(Append(&buf, &len, &cap, "{\"problem\": \"%s\", \"method\": \"%s\", \"kernel\": \"%s\", \"viscosity\": \"%s\", \"ts_type\": \"%s\", \"dim\": %" PetscInt_FMT ", \"n_particles\": %" PetscInt_FMT ", \"n_ranks\": %d, \"steps\": %" PetscInt_FMT ", \"t_final\": %.10g, \"wall_s\": %.6g, \"particle_steps_per_s\": %.6g", svph->problem->type, svph->method->type, svph->kernel->type, svph->visc->type, tstype, dim, ng, (int)size, svph->steps, (double)t, svph->wall, (double)rate));
   }
+  {
+    char scale[160];
+    PetscCall(SVPHDtLengthDescribe(svph, scale, sizeof(scale)));
+    PetscCall(Append(&buf, &len, &cap, ", \"time_step\": {\"cfl\": %.10g, \"length\": \"%s\", \"limited_by\": {", (double)svph->cfl, scale));
+    for (PetscInt k = 0; k < SVPH_DT_NCAND; k++) PetscCall(Append(&buf, &len, &cap, "%s\"%s\": %" PetscInt_FMT, k ? ", " : "", SVPHDtCandidateNames[k], svph->dt_limited[k]));
+    PetscCall(Append(&buf, &len, &cap, "}}"));
+  }
   PetscCall(Append(&buf, &len, &cap, ", \"errors\": {"));
   for (PetscInt k = 0; k < 4; k++) {
     if (have_exact) {
@@ -330,6 +337,14 @@ PetscErrorCode SVPHReportView(SVPH svph, PetscViewer viewer)
     for (PetscInt k = 0; k < 4; k++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s %s %.3e %.3e %.3e", k ? ";" : "", names[k], (double)svph->err[k][0], (double)svph->err[k][1], (double)svph->err[k][2]));
     PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "  errors vs exact: none (the problem has no exact solution)\n"));
+  {
+    char scale[160];
+    PetscCall(SVPHDtLengthDescribe(svph, scale, sizeof(scale)));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "  time step: cfl %g, length scale %s; votes set by", (double)svph->cfl, scale));
+    for (PetscInt k = 0; k < SVPH_DT_NCAND; k++)
+      if (svph->dt_limited[k]) PetscCall(PetscViewerASCIIPrintf(viewer, " %s %" PetscInt_FMT, SVPHDtCandidateNames[k], svph->dt_limited[k]));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
+  }
   PetscCall(PetscViewerASCIIPrintf(viewer, "  drift: mass %.3e (rel), momentum %.3e (abs, wall impulse booked), energy %.3e (rel, boundary work %.3e booked)\n", (double)(PetscAbsReal(M - svph->M0) / svph->M0), (double)PetscSqrtReal(dP), (double)(PetscAbsReal(E - svph->E0 - Wb) / PetscAbsReal(svph->E0)), (double)Wb));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -300,7 +300,7 @@ static PetscErrorCode SVPHMethodTimestep_SPH(SVPH svph, PetscReal *dt)
       for (PetscInt d = 0; d < dim; d++) big = PetscMax(big, lam[d]);
       l = 1.0 / big;
     }
-    m = SVPHDtVote(dim, i, l, p->cs[i], svph->qmax[i], p->rho[i], &svph->G[i * dd], &svph->a[i * dim], m, lim);
+    m = SVPHDtVote(dim, i, l, p->cs[i], svph->qmax[i], p->rho[i], &svph->G[i * dd], &svph->a[i * dim], PETSC_MAX_REAL, m, lim);
   }
   *dt = m;
   PetscFunctionReturn(PETSC_SUCCESS);

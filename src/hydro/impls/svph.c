@@ -434,20 +434,108 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* CFL candidates of method.md 7.1 with l_i = V_i^{1/nu}/2; the particle with the smallest one is kept
-   in svph->dtlim (the stall guard names it) */
-static PetscErrorCode SVPHMethodTimestep_SVPH(SVPH svph, PetscReal *dt)
+const char *const SVPHDtLengths[]        = {"spheral", "volume", "face", "inradius", "h", "signal", "SVPHDtLength", "SVPH_DT_LENGTH_", NULL};
+const char *const SVPHDtLengthFormulas[] = {"V^{1/nu}/2", "V^{1/nu}", "2 min_f d_f", "2 nu V / sum_f |A_f|", "min(h, n_h 2 min_f d_f)", "2 min_f d_f, and the face signal candidate"};
+
+/* The face measures of the time-step length scales (docs/timestep.md), per generator over the faces of
+   its cell: dmin = min_f d_f, d_f = |(x_f - x_i).n_f| the distance from the generator to the plane of face
+   f (on a Voronoi face r_ab / 2); S = sum_f |A_f|; sig (if not NULL) = min_f 2 r_ab / v_f with the signal
+   speed v_f = c_a + c_b - min(0, (v_b - v_a).n_f) (n_f from a to b). A face without a generator beyond it
+   (clipped or open) takes the mirror image of a: r_ab = 2 d_f, c_b = c_a, (v_b - v_a).n_f = -2 v_a.n_f.
+   Each face is stored once: both of its particles take it (remote ones through the halo reduction). */
+static PetscErrorCode DtFaceMeasures(SVPH svph, PetscReal dmin[], PetscReal S[], PetscReal sig[])
 {
-  SVPHParticles  p   = svph->p;
-  const PetscInt dim = svph->dim, dd = dim * dim;
-  SVPHDtLimiter *lim = &svph->dtlim;
-  PetscReal      m   = PETSC_MAX_REAL;
+  SVPHParticles   p   = svph->p;
+  const SVPHTess *t   = &svph->tess;
+  const PetscInt  dim = svph->dim, n = p->nlocal + p->nghost;
+  const PetscReal tiny = 1.17549435e-38; /* FLT_MIN, as the candidates (method.md 7.1) */
 
   PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < n; i++) {
+    dmin[i] = PETSC_MAX_REAL;
+    S[i]    = 0.0;
+    if (sig) sig[i] = PETSC_MAX_REAL;
+  }
+  for (PetscInt f = 0; f < t->nface; f++) {
+    const PetscInt   a = t->fa[f], b = t->fb[f], q = SVPHPartner(p, b);
+    const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], *xa = &p->x[a * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
+    PetscReal        da = 0.0, db = 0.0, r2 = 0.0, w = 0.0, ts;
+    if (!(Amag > 0.0)) continue; /* a collapsed edge has no plane */
+    for (PetscInt d = 0; d < dim; d++) da += (xf[d] - xa[d]) * A[d] / Amag;
+    da = PetscAbsReal(da);
+    dmin[a] = PetscMin(dmin[a], da);
+    S[a] += Amag;
+    if (b >= 0) { /* the generator beyond the face: local, ghost, image or halo copy */
+      const PetscReal *xb = &p->x[b * dim], *va = &p->v[a * dim], *vb = &p->v[b * dim];
+      for (PetscInt d = 0; d < dim; d++) {
+        db += (xf[d] - xb[d]) * A[d] / Amag;
+        r2 += (xb[d] - xa[d]) * (xb[d] - xa[d]);
+        w += (vb[d] - va[d]) * A[d] / Amag;
+      }
+      ts = 2.0 * PetscSqrtReal(r2) / (p->cs[a] + p->cs[b] - PetscMin(0.0, w) + tiny);
+    } else {
+      for (PetscInt d = 0; d < dim; d++) w += p->v[a * dim + d] * A[d] / Amag;
+      ts = 2.0 * da / (p->cs[a] + PetscMax(0.0, w) + tiny);
+    }
+    if (sig) sig[a] = PetscMin(sig[a], ts);
+    if (q >= 0) {
+      dmin[q] = PetscMin(dmin[q], PetscAbsReal(db));
+      S[q] += Amag;
+      if (sig) sig[q] = PetscMin(sig[q], ts);
+    }
+  }
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_MIN, dmin));
+  PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, S));
+  if (sig) PetscCall(SVPHGhostsReduce(p, 1, MPI_MIN, sig));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*
+   SVPHMethodTimestep_SVPH - the CFL candidates of method.md 7.1 with the length scale l_i of
+   -svph_dt_length (docs/timestep.md): spheral l = V^{1/nu}/2 ([S13] SVPHFacetedHydroBase::dt, method.md
+   7.1); volume l = V^{1/nu}; face l = 2 min_f d_f (twice the distance from the generator to its nearest
+   face plane: the cell's narrowest width about its generator); inradius l = 2 nu V / sum_f |A_f| (twice
+   the inradius of a cell with an inscribed sphere); h l = min(h_i, n_h 2 min_f d_f); signal: l of face
+   and the face signal candidate min_f 2 r_ab / (c_a + c_b - min(0, (v_b - v_a).n_f)) (DtFaceMeasures()).
+   On a square lattice every l but spheral (dx/2) and h (n_h dx) is dx. The particle with the smallest
+   candidate is kept in svph->dtlim (the stall guard names it).
+*/
+static PetscErrorCode SVPHMethodTimestep_SVPH(SVPH svph, PetscReal *dt)
+{
+  SVPHParticles      p   = svph->p;
+  const PetscInt     dim = svph->dim, dd = dim * dim, n = p->nlocal + p->nghost;
+  const SVPHDtLength kind = svph->dt_length;
+  SVPHDtLimiter     *lim = &svph->dtlim;
+  PetscReal          m   = PETSC_MAX_REAL, *dmin = NULL, *S = NULL, *sig = NULL;
+
+  PetscFunctionBeginUser;
+  if (kind != SVPH_DT_LENGTH_SPHERAL && kind != SVPH_DT_LENGTH_VOLUME) { /* the face measures, in the scratch (3 n reals) */
+    dmin = svph->work;
+    S    = svph->work + n;
+    if (kind == SVPH_DT_LENGTH_SIGNAL) sig = svph->work + 2 * n;
+    PetscCall(DtFaceMeasures(svph, dmin, S, sig));
+  }
   lim->i = -1;
   for (PetscInt i = 0; i < p->nlocal; i++) {
-    const PetscReal l = 0.5 * (dim == 1 ? p->vol[i] : PetscPowReal(p->vol[i], 1.0 / dim));
-    m                 = SVPHDtVote(dim, i, l, p->cs[i], svph->qmax[i], p->rho[i], &svph->G[i * dd], &svph->a[i * dim], m, lim);
+    PetscReal l;
+    switch (kind) {
+    case SVPH_DT_LENGTH_SPHERAL:
+      l = 0.5 * (dim == 1 ? p->vol[i] : PetscPowReal(p->vol[i], 1.0 / dim));
+      break;
+    case SVPH_DT_LENGTH_VOLUME:
+      l = dim == 1 ? p->vol[i] : PetscPowReal(p->vol[i], 1.0 / dim);
+      break;
+    case SVPH_DT_LENGTH_INRADIUS:
+      l = 2.0 * dim * p->vol[i] / S[i];
+      break;
+    case SVPH_DT_LENGTH_H:
+      l = PetscMin(p->h[i], svph->nperh * 2.0 * dmin[i]);
+      break;
+    default: /* face, signal */
+      l = 2.0 * dmin[i];
+    }
+    PetscCheck(l > 0.0 && l < PETSC_MAX_REAL, PETSC_COMM_SELF, PETSC_ERR_PLIB, "-svph_dt_length %s: particle %" PetscInt_FMT " has the length scale %g (V = %g)", SVPHDtLengths[kind], p->id[i], (double)l, (double)p->vol[i]);
+    m = SVPHDtVote(dim, i, l, p->cs[i], svph->qmax[i], p->rho[i], &svph->G[i * dd], &svph->a[i * dim], sig ? sig[i] : PETSC_MAX_REAL, m, lim);
   }
   *dt = m;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -473,6 +561,9 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
     PetscOptionsHeadEnd();
     svph->svph_htensor = (PetscBool)(hu == 1);
   }
+  PetscOptionsHeadBegin(PetscOptionsObject, "SVPH time step");
+  PetscCall(PetscOptionsEnum("-svph_dt_length", "Length scale l of the time-step candidates (docs/timestep.md): spheral (V^{1/nu}/2, method.md 7.1), volume (V^{1/nu}), face (twice the distance from the generator to its nearest face), inradius (2 nu V / sum_f |A_f|), h (min(h, n_h face)) or signal (face, and the per-face signal speed c_a + c_b - min(0, (v_b - v_a).n))", "SVPHMETHODSVPH", SVPHDtLengths, (PetscEnum)svph->dt_length, (PetscEnum *)&svph->dt_length, NULL));
+  PetscOptionsHeadEnd();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -507,7 +598,9 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
    [max(h_min, hminratio min(h_max, lambda_max)), h_max]; p->h = the largest, so the face stencils stay supersets
--  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales (tensor)
+.  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales (tensor)
+-  -svph_dt_length <spheral> - length scale of the time-step candidates (SVPHMethodTimestep_SVPH(), docs/timestep.md):
+   spheral, volume, face, inradius, h or signal
 
    Level: beginner
 M*/

@@ -333,23 +333,31 @@ static inline PetscReal SVPHDot(PetscInt dim, const PetscReal a[], const PetscRe
 
 /* ------------------------------------------------------------------ time-step candidates (method.md 7.1)
    Per particle, with length scale l: sound speed l/c, viscosity l/sqrt(q_max/rho), divergence 1/|tr G|,
-   acceleration sqrt(l/|a|) (each denominator guarded by FLT_MIN). The methods' timestep ops vote with
-   SVPHDtCandidates() and keep the particle with the smallest candidate in svph->dtlim, which the stall
-   guard (SVPHStallCheck(), src/interface/stall.c) names. */
-typedef enum { SVPH_DT_SOUND, SVPH_DT_VISCOSITY, SVPH_DT_DIVERGENCE, SVPH_DT_ACCELERATION, SVPH_DT_NCAND } SVPHDtCandidate;
+   acceleration sqrt(l/|a|) (each denominator guarded by FLT_MIN), and with -svph_dt_length signal the
+   face signal min_f 2 r_ab / (c_a + c_b - min(0, (v_b - v_a).n_f)) over the particle's faces. The
+   methods' timestep ops vote with SVPHDtCandidates() and keep the particle with the smallest candidate in
+   svph->dtlim, which the stall guard (SVPHStallCheck(), src/interface/stall.c) names. */
+typedef enum { SVPH_DT_SOUND, SVPH_DT_VISCOSITY, SVPH_DT_DIVERGENCE, SVPH_DT_ACCELERATION, SVPH_DT_SIGNAL, SVPH_DT_NCAND } SVPHDtCandidate;
 PETSC_EXTERN const char *const SVPHDtCandidateNames[];
+/* The SVPH time-step length scale l_i (-svph_dt_length; docs/timestep.md): spheral V^{1/nu}/2 (method.md
+   7.1), volume V^{1/nu}, face 2 min_f d_f (d_f the distance from the generator to the plane of its face
+   f), inradius 2 nu V / sum_f |A_f|, h min(h, n_h 2 min_f d_f), signal: face plus the face signal candidate */
+typedef enum { SVPH_DT_LENGTH_SPHERAL, SVPH_DT_LENGTH_VOLUME, SVPH_DT_LENGTH_FACE, SVPH_DT_LENGTH_INRADIUS, SVPH_DT_LENGTH_H, SVPH_DT_LENGTH_SIGNAL } SVPHDtLength;
+PETSC_EXTERN const char *const SVPHDtLengths[];
+PETSC_EXTERN const char *const SVPHDtLengthFormulas[];
 typedef struct {
   PetscInt  i;                    /* local particle with the smallest candidate (-1: no particle) */
   PetscInt  which;                /* its smallest candidate (SVPHDtCandidate) */
   PetscReal l;                    /* its length scale */
-  PetscReal cand[SVPH_DT_NCAND];  /* all its candidates, before the cfl factor */
+  PetscReal cand[SVPH_DT_NCAND];  /* all its candidates, before the cfl factor (SVPH_DT_SIGNAL: PETSC_MAX_REAL when off) */
   PetscReal qmax, divv, anorm;    /* the rates they came from */
   /* the particle's state at the vote (SVPHStallCheck()) */
   PetscInt  id;
   PetscReal x[SVPH_MAX_DIM], v[SVPH_MAX_DIM], rho, P, eps, cs, h, V;
 } SVPHDtLimiter;
-/* The candidates of one particle (length scale l, rates of the last evaluation); returns the smallest */
-static inline PetscReal SVPHDtCandidates(PetscInt dim, PetscReal l, PetscReal cs, PetscReal qmax, PetscReal rho, const PetscReal G[], const PetscReal a[], PetscReal cand[], PetscReal *divv, PetscReal *anorm, PetscInt *which)
+/* The candidates of one particle (length scale l, rates of the last evaluation, face signal candidate sig
+   or PETSC_MAX_REAL); returns the smallest */
+static inline PetscReal SVPHDtCandidates(PetscInt dim, PetscReal l, PetscReal cs, PetscReal qmax, PetscReal rho, const PetscReal G[], const PetscReal a[], PetscReal sig, PetscReal cand[], PetscReal *divv, PetscReal *anorm, PetscInt *which)
 {
   const PetscReal tiny = 1.17549435e-38; /* FLT_MIN (method.md 7.1) */
   PetscReal       dv = 0.0, an = PetscSqrtReal(SVPHDot(dim, a, a)), m;
@@ -358,6 +366,7 @@ static inline PetscReal SVPHDtCandidates(PetscInt dim, PetscReal l, PetscReal cs
   cand[SVPH_DT_VISCOSITY]    = l / (PetscSqrtReal(qmax / rho) + tiny);
   cand[SVPH_DT_DIVERGENCE]   = 1.0 / (PetscAbsReal(dv) + tiny);
   cand[SVPH_DT_ACCELERATION] = PetscSqrtReal(l / (an + tiny));
+  cand[SVPH_DT_SIGNAL]       = sig;
   m                          = cand[0];
   *which                     = 0;
   for (PetscInt k = 1; k < SVPH_DT_NCAND; k++)
@@ -371,11 +380,11 @@ static inline PetscReal SVPHDtCandidates(PetscInt dim, PetscReal l, PetscReal cs
 }
 /* One particle's vote (SVPHDtCandidates()) against the smallest so far, m: the smaller of the two,
    and the particle recorded in lim when its candidate is the new smallest */
-static inline PetscReal SVPHDtVote(PetscInt dim, PetscInt i, PetscReal l, PetscReal cs, PetscReal qmax, PetscReal rho, const PetscReal G[], const PetscReal a[], PetscReal m, SVPHDtLimiter *lim)
+static inline PetscReal SVPHDtVote(PetscInt dim, PetscInt i, PetscReal l, PetscReal cs, PetscReal qmax, PetscReal rho, const PetscReal G[], const PetscReal a[], PetscReal sig, PetscReal m, SVPHDtLimiter *lim)
 {
   PetscReal cand[SVPH_DT_NCAND], divv, an, c;
   PetscInt  which;
-  c = SVPHDtCandidates(dim, l, cs, qmax, rho, G, a, cand, &divv, &an, &which);
+  c = SVPHDtCandidates(dim, l, cs, qmax, rho, G, a, sig, cand, &divv, &an, &which);
   if (!(c < m)) return m;
   lim->i     = i;
   lim->which = which;
@@ -486,6 +495,8 @@ struct _p_SVPH {
   PetscInt       nempty;          /* SVPH faces that no support covered (h bounded by -svph_hmax): the face's two particles served */
   /* the stall guard (src/interface/stall.c) */
   SVPHDtLimiter  dtlim;            /* the particle that set the last CFL vote (the methods' timestep ops) */
+  SVPHDtLength   dt_length;        /* -svph_dt_length: the SVPH time-step length scale (docs/timestep.md) */
+  PetscInt       dt_limited[SVPH_DT_NCAND]; /* votes of this run that each candidate set (the report's dt_limiters) */
   PetscReal      dt_stall_factor;  /* -svph_dt_stall_factor: stop when a step falls this factor below the first step */
   PetscReal      stall_steps;      /* -svph_stall_steps: stop when the rate of progress projects more steps than this */
   PetscReal      dt_ref;           /* the first step of the run (0: not taken yet) */
@@ -605,6 +616,7 @@ PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHStallCheck(SVPH, PetscBool, PetscReal, PetscReal, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHDomainMessage(SVPH, char[], size_t);
+PETSC_EXTERN PetscErrorCode SVPHDtLengthDescribe(SVPH, char[], size_t);
 PETSC_EXTERN PetscErrorCode SVPHTotals(SVPH, PetscReal *, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHBoundaryTotals(SVPH, PetscReal *, PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHCheckState(SVPH, PetscBool *);
