@@ -563,6 +563,7 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
   }
   PetscOptionsHeadBegin(PetscOptionsObject, "SVPH time step");
   PetscCall(PetscOptionsEnum("-svph_dt_length", "Length scale l of the time-step candidates (docs/timestep.md): spheral (V^{1/nu}/2, method.md 7.1), volume (V^{1/nu}), face (twice the distance from the generator to its nearest face), inradius (2 nu V / sum_f |A_f|), h (min(h, n_h face)) or signal (face, and the per-face signal speed c_a + c_b - min(0, (v_b - v_a).n))", "SVPHMETHODSVPH", SVPHDtLengths, (PetscEnum)svph->dt_length, (PetscEnum *)&svph->dt_length, NULL));
+  m->cheap_predictor = (PetscBool)(svph->dt_length == SVPH_DT_LENGTH_SPHERAL); /* docs/timestep.md: the cheap predictor is stable at Courant <= 0.3 only, Spheral's l */
   PetscOptionsHeadEnd();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -599,8 +600,9 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
    [max(h_min, hminratio min(h_max, lambda_max)), h_max]; p->h = the largest, so the face stencils stay supersets
 .  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales (tensor)
--  -svph_dt_length <spheral> - length scale of the time-step candidates (SVPHMethodTimestep_SVPH(), docs/timestep.md):
-   spheral, volume, face, inradius, h or signal
+-  -svph_dt_length <face> - length scale of the time-step candidates (SVPHMethodTimestep_SVPH(), docs/timestep.md):
+   spheral, volume, face, inradius, h or signal; TS svph's default predictor is the cheap one with spheral (Spheral's
+   pairing) and the midpoint one with the others (the cheap predictor breaks planar Noh at Courant 0.35)
 
    Level: beginner
 M*/
