@@ -39,7 +39,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->dt_growth      = 2.0;
   s->dt_stall_factor = 1.0e4;
   s->stall_steps     = 1.0e7;
-  s->dt_length       = SVPH_DT_LENGTH_FACE; /* docs/timestep.md */
+  s->dt_length       = SVPH_DT_LENGTH_VOLUME; /* docs/timestep.md */
   s->density        = SVPH_DENSITY_FACESUM;
   s->sph_density    = SVPH_DENSITY_SPHSUM;
   s->xsvph          = PETSC_FALSE;

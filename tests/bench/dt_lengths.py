@@ -31,7 +31,7 @@ DEFAULT_VARIANTS = ["spheral:0.5", "volume:0.5", "face:0.5", "inradius:0.5", "h:
                     "face:0.5:midpoint", "face:0.75:midpoint", "sph:0.5"]
 # the scene's figures of merit, printed in the table when the report has them
 DIAG = ["shock_position", "plateau_mean", "plateau_std_over_mean", "shock_radius", "shock_radius_sector_spread",
-        "peak_radius", "L1_vphi", "x_contact"]
+        "peak_radius", "L1_vphi", "x_contact", "shock_x_top", "shock_x_bottom"]
 
 
 def variant_args(v):
@@ -45,7 +45,7 @@ def variant_args(v):
 
 
 def one(scene, v, timeout):
-    opts, extra = SCENES[scene]
+    opts, extra = SCENES.get(scene, (f"{scene}.opts", ()))  # any options/<scene>.opts (the stiff battery)
     r = run(*extra, *variant_args(v), options_file=opts, check=False, timeout=timeout, tag="dt")
     row = {"scene": scene, "variant": v}
     if r.returncode == 0 and r.report:
@@ -80,7 +80,7 @@ def table(rows):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scenes", nargs="*", default=list(SCENES))
+    ap.add_argument("--scenes", nargs="*", default=list(SCENES), help="names of SCENES or of any options/NAME.opts")
     ap.add_argument("--variants", nargs="*", default=DEFAULT_VARIANTS)
     ap.add_argument("--out", default=None, help="append one JSON line per run to this file")
     ap.add_argument("--table", default=None, help="print the table of a run file and stop")

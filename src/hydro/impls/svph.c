@@ -600,7 +600,7 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
    [max(h_min, hminratio min(h_max, lambda_max)), h_max]; p->h = the largest, so the face stencils stay supersets
 .  -svph_hminratio <0.1> - smallest ratio of the principal smoothing scales (tensor)
--  -svph_dt_length <face> - length scale of the time-step candidates (SVPHMethodTimestep_SVPH(), docs/timestep.md):
+-  -svph_dt_length <volume> - length scale of the time-step candidates (SVPHMethodTimestep_SVPH(), docs/timestep.md):
    spheral, volume, face, inradius, h or signal; TS svph's default predictor is the cheap one with spheral (Spheral's
    pairing) and the midpoint one with the others (the cheap predictor breaks planar Noh at Courant 0.35)
 
