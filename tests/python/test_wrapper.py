@@ -257,7 +257,9 @@ def test_each_solve_reports_its_own_timings():
             s.solve()
             reps.append(s.report())
     first, later = reps[0], reps[1:]
-    assert first["event_counts"]["SVPHForce"] == first["steps"] + 2  # 341 for 339 steps (cheap predictor)
+    # 345 for 172 steps: the midpoint predictor of the default -svph_dt_length (rates at t^n and mid-step),
+    # and the rates of the first vote (docs/timestep.md)
+    assert first["event_counts"]["SVPHForce"] == 2 * first["steps"] + 1
     for r in [first] + later:
         assert r["event_counts"] == first["event_counts"]
         # each run's state updates fit in its own solve (plus set-up and scoring): an accumulated report

@@ -9,6 +9,9 @@ import pytest
 import svph
 
 BASE = ("-svph_problem_type", "points", "-svph_problem_n", 400, "-svph_points_distribution", "random")
+# the step history the error-path tests measured: Spheral's time step (l = V^{1/nu}/2, cheap predictor;
+# docs/timestep.md); with the default step the violent start fails otherwise
+SPHERAL = ("-svph_dt_length", "spheral")
 
 
 @pytest.mark.parametrize("rk", [True, False], ids=["rk", "no-rk"])
@@ -79,12 +82,13 @@ def test_wall_crossing_is_named(run_svph):
     the defaults of docs/stiff.md the run stops at step 27 (t = 0.08238): the retries cut dt to 2.6e-7,
     1.4e4 below the first step 3.5e-3; the message names the step's limiting particle (227) and the
     last domain error, particle 331 past y = 0. Without the guard (-svph_dt_stall_factor 0
-    -svph_stall_steps 0) dt falls below -svph_dt_min at step 36 (step 31 before docs/stiff.md)."""
-    r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10, check=False)
+    -svph_stall_steps 0) dt falls below -svph_dt_min at step 36 (step 31 before docs/stiff.md). All with
+    Spheral's time step (-svph_dt_length spheral), the history these numbers were measured on."""
+    r = run_svph(None, *BASE, *SPHERAL, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10, check=False)
     assert r.returncode != 0 and r.report is None, r
     assert "SVPH stall guard: the time step fell to" in r.stderr and "at step 27" in r.stderr, r
     assert "last domain error: rank 0: particle 331 has crossed a wall: coordinate 1 = -" in r.stderr, r
-    r = run_svph(None, *BASE, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10,
+    r = run_svph(None, *BASE, *SPHERAL, "-svph_points_bc", "wall", "-ts_max_steps", 40, "-ts_max_time", 10,
                  "-svph_dt_stall_factor", 0, "-svph_stall_steps", 0, check=False)
     assert r.returncode != 0 and r.report is None, r
     # (the step of the collapse follows the round-off of the cells: 36 before the circumcentre of a face

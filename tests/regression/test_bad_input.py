@@ -139,6 +139,7 @@ def test_files_before_an_error_stay_valid(tmp_path):
     collection lists them."""
     meshio = pytest.importorskip("meshio")
     r = runner.run("-svph_problem_type", "points", "-svph_problem_n", 400, "-svph_points_bc", "open", "-ts_max_steps", 40,
+                   "-svph_dt_length", "spheral",  # Spheral's step: the particle leaves at step 2 (docs/timestep.md)
                    "-svph_voronoi_vtu", tmp_path / "v", "-svph_voronoi_vtu_interval", 1, cwd=tmp_path, check=False, timeout=120)
     assert 0 < r.returncode < 128 and r.report is None
     assert re.search(r"Particle \d+ at \(", r.stderr) and "lies outside the domain" in r.stderr, r.stderr[-2000:]

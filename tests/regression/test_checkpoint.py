@@ -312,11 +312,11 @@ def test_free_options_at_restart(good):
 
 def test_problem_state_restored(run_svph, tmp_path):
     """What a problem records during the run is in the checkpoint: the triple point's diagnostics snapshot
-    (-svph_triplepoint_snapshot_time 0.3, taken at step 22) survives a restart from step 25, so the
+    (-svph_triplepoint_snapshot_time 0.3, taken at step 16 of 19) survives a restart from step 17, so the
     restarted run reports the uninterrupted run's snapshot, not one of its own restart state."""
     tp = ("triple-point-2d.opts", "-svph_triplepoint_refine", 0.5, "-ts_max_time", 0.45, "-svph_triplepoint_snapshot_time", 0.3)
-    a = run_svph(*tp, "-svph_checkpoint", tmp_path / "tp", "-svph_checkpoint_interval", 25, csv=True)
+    a = run_svph(*tp, "-svph_checkpoint", tmp_path / "tp", "-svph_checkpoint_interval", 17, csv=True)
     snap = a.report["diagnostics"]["snapshot"]
-    assert snap["step"] < 25 < a.report["steps"]
-    b = run_svph(*tp, "-svph_restart", tmp_path / "tp_000025.h5", csv=True)
+    assert snap["step"] < 17 < a.report["steps"]
+    b = run_svph(*tp, "-svph_restart", tmp_path / "tp_000017.h5", csv=True)
     assert b.report["diagnostics"] == a.report["diagnostics"] and b.csv.read_text() == a.csv.read_text()

@@ -55,7 +55,7 @@ def test_default_length_is_reported(run_svph):
     """The default scale is the one docs/timestep.md chose; every vote is counted once."""
     rep = run_svph("sod-1d.opts", "-svph_problem_n", 100).report
     ts = rep["time_step"]
-    assert ts["length"].startswith("face:"), ts
+    assert ts["length"].startswith("volume:"), ts
     assert sum(ts["limited_by"].values()) == rep["steps"], (ts, rep["steps"])
 
 

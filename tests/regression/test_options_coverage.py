@@ -150,12 +150,13 @@ RATES_PER_STEP = {"euler": 1, "ssp": 5, "rk": 4}  # PETSc defaults: euler, SSP R
 
 
 @pytest.mark.parametrize("method,ts,l1_max,erel", [
-    ("svph", "euler", 8.1e-3, (2.8e-4, 4.7e-4)), ("svph", "ssp", 9.6e-3, (6.5e-4, 1.1e-3)),
+    ("svph", "euler", 8.1e-3, (1.35e-4, 2.3e-4)), ("svph", "ssp", 9.6e-3, (6.5e-4, 1.1e-3)),
     ("sph", "euler", None, (0.9, None)), ("sph", "ssp", 6.7e-3, (1.5e-6, 2.5e-6)), ("sph", "rk", 6.6e-3, (3.3e-6, 5.6e-6))])
 def test_petsc_ts_types(module_runs, method, ts, l1_max, erel):
     """-ts_type euler / ssp / rk drive the same rates (one, five, four evaluations per step), conserve
     energy only to truncation error (energy_exact false). Sod 200, measured L1(rho) / energy drift:
-    svph euler 6.26e-3 / 3.6e-4, ssp 7.42e-3 / 8.5e-4; sph ssp 5.17e-3 / 1.9e-6, rk 5.10e-3 / 4.3e-6;
+    svph euler 6.26e-3 / 3.6e-4 with Spheral's step, 1.76e-4 drift with the default -svph_dt_length volume
+    (docs/timestep.md), ssp 7.42e-3 / 8.5e-4; sph ssp 5.17e-3 / 1.9e-6, rk 5.10e-3 / 4.3e-6;
     sph euler blows up the energy (1.22, L1 0.113): forward Euler is unstable for SPH's step."""
     r = sod(module_runs, "-svph_method_type", method, "-ts_type", ts).report
     assert r["ts_type"] == ts and r["conservation"]["energy_exact"] is False
@@ -179,15 +180,19 @@ def test_momentum_booked_without_compatible_update(module_runs, args):
 @pytest.mark.parametrize("method", ["svph", "sph"])
 def test_svph_predictor(module_runs, method):
     """-ts_svph_predictor: cheap reuses the previous mid-step rates (one evaluation per step), midpoint
-    evaluates fresh rates at t^n (two). The default is the method's: cheap for svph, midpoint for sph
-    (bitwise the explicit choice). Sod 200: svph cheap 341 / midpoint 679 force evaluations for 339
-    steps; sph L1(rho) cheap 7.65e-3 vs midpoint 5.96e-3 (the cheap predictor is worse for SPH)."""
+    evaluates fresh rates at t^n (two). The default is the method's: midpoint for sph, and for svph cheap
+    with -svph_dt_length spheral (Spheral's pairing) and midpoint with the other lengths, the default volume
+    among them (docs/timestep.md: the cheap predictor breaks planar Noh at Courant 0.35); bitwise the
+    explicit choice. Sod 200, 172 steps: svph cheap 174 / midpoint 345 force evaluations; sph L1(rho)
+    cheap 7.65e-3 vs midpoint 5.96e-3 (the cheap predictor is worse for SPH)."""
     default = sod(module_runs, "-svph_method_type", method).report
     cheap, mid = (sod(module_runs, "-svph_method_type", method, "-ts_svph_predictor", p).report for p in ("cheap", "midpoint"))
     per_step = {k: r["event_counts"]["SVPHForce"] / r["steps"] for k, r in (("cheap", cheap), ("mid", mid))}
     assert 0.99 < per_step["cheap"] < 1.05 and 1.95 < per_step["mid"] < 2.05, per_step
-    same = cheap if method == "svph" else mid
-    assert default["errors"] == same["errors"] and default["event_counts"]["SVPHForce"] == same["event_counts"]["SVPHForce"]
+    assert default["errors"] == mid["errors"] and default["event_counts"]["SVPHForce"] == mid["event_counts"]["SVPHForce"]
+    if method == "svph":  # Spheral's length scale takes the cheap predictor by default
+        sdef, scheap = (sod(module_runs, "-svph_dt_length", "spheral", *p).report for p in ((), ("-ts_svph_predictor", "cheap")))
+        assert sdef["errors"] == scheap["errors"] and sdef["event_counts"]["SVPHForce"] == scheap["steps"] + 2
     assert cheap["errors"]["rho"]["L1"] != mid["errors"]["rho"]["L1"]
     if method == "sph":
         assert cheap["errors"]["rho"]["L1"] > 1.15 * mid["errors"]["rho"]["L1"]
@@ -271,9 +276,9 @@ def test_h_bounds_counted(module_runs, method):
 # ------------------------------------------------------------------ time-step controls
 def test_dt_initial_and_growth(module_runs):
     """-ts_monitor on Sod 200: the first step is -svph_dt_initial (the file's 1e-4; 1e-6 given), then each
-    step at most -svph_dt_growth times the previous (2: 1e-4, 2e-4, 4e-4; 1.05: ratio <= 1.05 and 357
-    steps instead of 339; 1: every step 1e-4, 2000 steps). dt_initial 0 leaves the first step to the
-    CFL vote (5.9e-4)."""
+    step at most -svph_dt_growth times the previous (2: 1e-4, 2e-4, 4e-4; 1.05: ratio <= 1.05 and 201
+    steps instead of 172; 1: every step 1e-4, 2000 steps). dt_initial 0 leaves the first step to the
+    CFL vote (1.19e-3 with the default -svph_dt_length volume; 5.9e-4 with spheral)."""
     def steps(*a):
         r = sod(module_runs, "-ts_monitor", *a)
         rows = monitor_steps(r.stdout)
@@ -286,7 +291,7 @@ def test_dt_initial_and_growth(module_runs):
     _, dt6 = steps("-svph_dt_initial", 1e-6)
     assert dt6[:4] == pytest.approx([1e-6, 2e-6, 4e-6, 8e-6], rel=1e-5)
     _, dt0 = steps("-svph_dt_initial", 0)
-    assert 4e-4 < dt0[0] < 8e-4
+    assert 8e-4 < dt0[0] < 1.6e-3
     r105, dt105 = steps("-svph_dt_growth", 1.05)
     assert np.max(dt105[1:-1] / dt105[:-2]) <= 1.05 * (1 + 2e-5) and r105["steps"] > rep["steps"] + 10
     r1, dt1 = steps("-svph_dt_growth", 1.0)
@@ -403,13 +408,13 @@ def test_triplepoint_front_band(module_runs):
 
 def test_triplepoint_snapshot(module_runs):
     """snapshot_time 0.3 (in the ratio-5 run: the diagnostics parameters do not touch the flow): the
-    diagnostics at the first step end t >= 0.3 (step 22, t = 0.3113), equal to those of a run stopped
+    diagnostics at the first step end t >= 0.3 (step 16, t = 0.3369), equal to those of a run stopped
     after that many steps; without the option there is no snapshot, past the end it is null."""
     assert "snapshot" not in _tp(module_runs)["diagnostics"]
     assert _tp(module_runs, "-svph_triplepoint_front_band", 1.5, "-svph_triplepoint_snapshot_time", 5)["diagnostics"]["snapshot"] is None
     r5 = ("-svph_triplepoint_shock_ratio", 5)
     s = _tp(module_runs, *r5, "-svph_triplepoint_snapshot_time", 0.3)["diagnostics"]["snapshot"]
-    assert 0.3 <= s["t"] < 0.33 and s["step"] == 22
+    assert 0.3 <= s["t"] < 0.34 and s["step"] == 16
     stop = module_runs(*TP_QUICK, *r5, "-ts_max_steps", s["step"], options_file=TRIPLE).report
     assert stop["steps"] == s["step"] and stop["t_final"] == pytest.approx(s["t"], rel=1e-9)
     d = stop["diagnostics"]

@@ -18,7 +18,8 @@ LEBLANC = ("-svph_riemann_preset", "custom", "-svph_riemann_rho_l", 1, "-svph_ri
            "-svph_riemann_rho_r", 1e-3, "-svph_riemann_p_r", 6.666666666666667e-11, "-svph_riemann_xmin", 0,
            "-svph_riemann_xmax", 9, "-svph_riemann_x0", 3, "-svph_eos_gamma", 1.6666666666666667,
            "-ts_max_time", 6, "-svph_riemann_equal_mass", 0)
-OLD = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1)  # the method as it was (docs/stiff.md)
+# the method as it was (docs/stiff.md), with its time step (Spheral's l = V^{1/nu}/2 and cheap predictor, docs/timestep.md)
+OLD = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1, "-svph_dt_length", "spheral")
 
 
 def test_leblanc_unlimited_stops_on_progress(run_svph):
@@ -57,8 +58,8 @@ def test_planted_stall_on_the_fixed_run(run_svph):
 
 
 def test_sod_planted_step_bound(run_svph):
-    """Sod takes 675 steps: a bound of 500 stops it at step 128 (projected 551 more)."""
-    r = run_svph("sod-1d.opts", "-svph_stall_steps", 500, check=False, timeout=60)
+    """Sod takes 339 steps (675 with Spheral's step, docs/timestep.md): a bound of 250 stops it at step 128."""
+    r = run_svph("sod-1d.opts", "-svph_stall_steps", 250, check=False, timeout=60)
     assert r.returncode != 0 and "the run crawls at step 128" in r.error_message, r.error_message
 
 

@@ -51,8 +51,10 @@ def test_point_spike_sedov_2d(run_svph):
 
 
 def test_adiabatic_split_leblanc(run_svph):
-    """-svph_energy_split adiabatic on LeBlanc: 3587 steps, L1(rho) 2.93e-3 (measured), below SPH's 3.44e-3."""
-    r = run_svph("leblanc-1d.opts", "-svph_energy_split", "adiabatic", timeout=300)
+    """-svph_energy_split adiabatic on LeBlanc with Spheral's time step (-svph_dt_length spheral, the step of
+    docs/stiff.md): 3587 steps, L1(rho) 2.93e-3 (measured), below SPH's 3.44e-3. With the default step
+    (volume, midpoint predictor; docs/timestep.md) the split gains nothing: 5.12e-3, as the owen split's 5.13e-3."""
+    r = run_svph("leblanc-1d.opts", "-svph_energy_split", "adiabatic", "-svph_dt_length", "spheral", timeout=300)
     assert r.report["conservation"]["energy_rel"] <= 1e-12
     assert _l1(r) < 3.44e-3, _l1(r)
 

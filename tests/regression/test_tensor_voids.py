@@ -29,9 +29,14 @@ def test_tensor_fslice_range(run_svph):
 def test_tensor_uniform_flow_is_inviscid():
     """A uniform state (masses rho0 V_i) translating through a periodic box: every v_j - v_f and v_a - v_b
     is zero up to the round-off of the at-rest accelerations (1e-15), so Q_f is too and the run matches
-    the inviscid one to 1e-13 (a spurious Q from the gradient, the slice or the regulariser would show)."""
+    the inviscid one to 1e-13 (a spurious Q from the gradient, the slice or the regulariser would show).
+    With Spheral's time step (8 steps to t = 0.028): the uniform translation on random points amplifies
+    round-off in both runs (docs/timestep.md: |v - v0| 1e-15 at t = 0.028, 9e-11 at 0.1, 0.16 at 0.3 with
+    Spheral's step; faster with the default volume step, 2e-11 at the 8th step), which would swamp the
+    comparison."""
     base = {"svph_problem_type": "points", "svph_problem_n": 400, "svph_points_distribution": "random",
-            "svph_points_bc": "periodic", "svph_points_v0": "3,1", "svph_mass_from_volume": 1, "ts_max_steps": 8}
+            "svph_points_bc": "periodic", "svph_points_v0": "3,1", "svph_mass_from_volume": 1, "ts_max_steps": 8,
+            "svph_dt_length": "spheral"}
     out = {}
     for visc in ("none", "tensor"):
         with svph.Solver(dict(base, svph_visc_type=visc)) as s:
@@ -55,10 +60,13 @@ def test_tensor_noh_planar_1d(run_svph, fslice):
 
 
 def test_tensor_fslice_matters(run_svph):
-    """The slice blend f_s of the tensor viscosity (method.md 6.3) on planar Noh: measured L1(rho) 0.0524 (f_s 0),
-    0.0579 (0.5, the default), 0.228 (1: the gradient taken entirely along the line of centres over-damps
-    the approach; plateau 4.37 vs 3.995, an overshoot of 9 %)."""
-    r = {f: run_svph("noh-planar-1d.opts", "-svph_visc_type", "tensor", "-svph_visc_fslice", f).report for f in (0.0, 0.5, 1.0)}
+    """The slice blend f_s of the tensor viscosity (method.md 6.3) on planar Noh with Spheral's time step
+    (-svph_dt_length spheral): measured L1(rho) 0.0524 (f_s 0), 0.0579 (0.5, the default), 0.228 (1: the
+    gradient taken entirely along the line of centres over-damps the approach; plateau 4.37 vs 3.995, an
+    overshoot of 9 %). With the default step (docs/timestep.md) f_s 1 over-damps less: 0.0525 / 0.0579 /
+    0.0716, plateau 4.016."""
+    r = {f: run_svph("noh-planar-1d.opts", "-svph_visc_type", "tensor", "-svph_visc_fslice", f, "-svph_dt_length", "spheral").report
+         for f in (0.0, 0.5, 1.0)}
     e = {f: x["errors"]["rho"]["L1"] for f, x in r.items()}
     assert e[0.5] < 1.3 * 0.0579 and e[0.0] < 1.3 * 0.0524, e
     assert e[1.0] > 3.0 * e[0.0] and e[1.0] > 3.0 * e[0.5], e

@@ -94,7 +94,7 @@ def test_1d_uniform_translation_periodic(run_svph):
                    "-svph_points_distribution", "lattice", "-svph_points_bc", "periodic",
                    "-svph_points_v0", 0.7, "-svph_points_rho0", 2.0, "-svph_points_p0", 0.5,
                    "-svph_eos_gamma", 5.0 / 3.0, "-svph_points_lo", -1.0, "-svph_points_hi", 2.0,
-                   "-ts_max_time", 0.1).report
+                   "-ts_max_time", 0.2).report
     assert rep["steps"] >= 3
     assert max_error(rep) <= 1e-12, rep["errors"]
     pp = rep["problem_params"]
