@@ -51,8 +51,8 @@ def test_open_face_cold_noh_planar(module_runs):
 @pytest.mark.parametrize("args", [("-svph_open_face", "spheral"), ("-svph_open_pressure", 0.1)], ids=["spheral", "p_ext"])
 def test_open_face_warm_noh_planar(module_runs, args):
     """Planar Noh with P0 = 0.1 (-svph_noh_p0). Free rule at P_ext = 0: the open end expands (measured:
-    last particle v -0.163, rho 0.089; W_b = 0; the expanding gas hits h_max 0.1: 1447 bound
-    activations). The spheral rule, or free with -svph_open_pressure 0.1 = P0, hold the end: it stays
+    last particle v -0.163, rho 0.089; W_b = 0; the expanding gas hits h_max 0.1: 963 bound
+    activations, counted per state update: 1447 with Spheral's time step, which takes twice the steps). The spheral rule, or free with -svph_open_pressure 0.1 = P0, hold the end: it stays
     uniform (v -1, rho 1, P 0.1), and the external pressure does the work P0 v0 t = 0.06 on the gas,
     booked in the report (measured 0.06000000012 / 0.05999999997), energy conserved to round-off."""
     warm = ("-svph_noh_p0", 0.1)
@@ -61,7 +61,7 @@ def test_open_face_warm_noh_planar(module_runs, args):
     pf, ph = free.particles(), held.particles()
     assert pf["vx"][-1] > -0.25 and pf["rho"][-1] < 0.12, (pf["vx"][-1], pf["rho"][-1])
     assert abs(free.report["conservation"]["boundary_work"]) < 1e-15
-    assert free.report["h_bound_activations"] > 1000
+    assert free.report["h_bound_activations"] > 740
     np.testing.assert_allclose(ph["vx"][-5:], -1.0, atol=1.3e-5)  # measured 1.0e-5 (free: 0.84)
     np.testing.assert_allclose(ph["rho"][-5:], 1.0, atol=4e-5)  # 2.9e-5 (free: 0.91)
     np.testing.assert_allclose(ph["P"][-5:], 0.1, atol=5e-6)  # 3.6e-6
