@@ -52,7 +52,7 @@ def test_chunks_by_steps_are_bitwise_the_uninterrupted_run(method):
     assert rep["errors"] == rref["errors"] and rep["steps"] == rref["steps"]
     # the timings are the run's (all chunks), not the last chunk's: the same force evaluations
     assert rep["event_counts"]["SVPHForce"] == rref["event_counts"]["SVPHForce"]
-    assert rref["event_counts"]["SVPHForce"] == (rref["steps"] + 2 if method == "svph" else 2 * rref["steps"] + 1)  # cheap predictor / midpoint
+    assert rref["event_counts"]["SVPHForce"] == 2 * rref["steps"] + 1  # midpoint predictor (both methods' default)
     assert rep["wall_s"] > 0
 
 

@@ -99,8 +99,10 @@ def test_point_spike_sedov_2d(run_svph):
 
 
 def test_adiabatic_split_leblanc(run_svph):
-    """-svph_energy_split adiabatic on LeBlanc: 3587 steps, L1(rho) 2.93e-3 (measured), below SPH's 3.44e-3."""
-    r = run_svph("leblanc-1d.opts", "-svph_energy_split", "adiabatic", timeout=300)
+    """-svph_energy_split adiabatic on LeBlanc with Spheral's time step (-svph_dt_length spheral, the step of
+    docs/stiff.md): 3587 steps, L1(rho) 2.93e-3 (measured), below SPH's 3.44e-3. With the default step
+    (volume, midpoint predictor; docs/timestep.md) the split gains nothing: 5.12e-3, as the owen split's 5.13e-3."""
+    r = run_svph("leblanc-1d.opts", "-svph_energy_split", "adiabatic", "-svph_dt_length", "spheral", timeout=300)
     assert r.report["conservation"]["energy_rel"] <= 1e-12
     assert _l1(r) < 3.44e-3, _l1(r)
 
@@ -124,14 +126,15 @@ def test_third_state_checked(run_svph):
 def test_stencil_reach_on_toro1(run_svph):
     """-svph_stencil_reach 1 (an option, docs/stiff.md 3.9): no face-stencil member reaches farther than the
     larger support of the face's two particles, so the wide cells of the light side no longer carry its pressure
-    into the dense gas. Measured on Toro 1: L1(rho) 3.902e-3 -> 3.674e-3 (SPH 3.102e-3: the gap narrows, it stays);
-    off by default: the default run is the scatter stencil (method.md 4.1), 3.9015e-3."""
+    into the dense gas. Measured on Toro 1: L1(rho) 3.895e-3 -> 3.668e-3 (SPH 3.102e-3: the gap narrows, it stays);
+    off by default: the default run is the scatter stencil (method.md 4.1), 3.8951e-3 (3.9015e-3 with Spheral's
+    time step, -svph_dt_length spheral)."""
     off = run_svph("toro1-1d.opts")
     on = run_svph("toro1-1d.opts", "-svph_stencil_reach", 1)
     for r in (off, on):
         assert r.report["conservation"]["energy_rel"] <= 1e-12 and r.report["conservation"]["mass_rel"] <= 1e-14
-    assert _l1(off) == pytest.approx(3.9015e-3, rel=1e-4), _l1(off)
-    assert _l1(on) < 0.96 * _l1(off) and _l1(on) < 1.02 * 3.674e-3, (_l1(on), _l1(off))
+    assert _l1(off) == pytest.approx(3.8951e-3, rel=1e-4), _l1(off)
+    assert _l1(on) < 0.96 * _l1(off) and _l1(on) < 1.02 * 3.668e-3, (_l1(on), _l1(off))
 
 
 def test_stencil_reach_uniform_state(run_svph):
