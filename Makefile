@@ -42,7 +42,7 @@ RUN_PREFIX  := $(if $(strip $(NP)),$(OMPI_ENV) $(MPIEXEC) -n $(NP) $(MPIEXEC_ARG
 # Keep the nested (cmake-driven) make output free of "Entering directory" noise.
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all help deps build reconfigure run test test-all bench bench-tess bench-2d bench-mpi studies clean
+.PHONY: all help deps build reconfigure run test test-all bench bench-tess bench-2d bench-mpi studies headline clean
 
 all: build
 
@@ -59,6 +59,7 @@ help:
 	@echo "  bench-2d    $(PYTHON) tests/bench/bench_noh2d.py --full (2D Noh: svph/sph/asph rates, shares; BENCH_ARGS=...)"
 	@echo "  bench-mpi   $(PYTHON) tests/bench/bench_mpi.py (2D Noh strong scaling 1 -> 2 ranks, svph/sph; BENCH_ARGS=...)"
 	@echo "  studies     $(PYTHON) tests/bench/studies.py (the measured studies of docs/studies.md into out/studies, plots to docs/; STUDIES=\"sod-1d gresho-2d\")"
+	@echo "  headline    $(PYTHON) tests/bench/headline.py (the runs behind README's headline table; HEADLINE=\"sod-1d gresho-2d\")"
 	@echo "  clean       rm -rf $(BUILD_DIR)"
 	@echo "variables: PYTHON=$(PYTHON) BUILD_DIR=$(BUILD_DIR) BUILD_TYPE=$(BUILD_TYPE) JOBS=$(JOBS)"
 	@echo "           MPICC=$(MPICC) MPICXX=$(MPICXX) CMAKE_ARGS=... OPTS_FILE=... RUN_OPTS=... NP=..."
@@ -109,6 +110,9 @@ bench-mpi: build
 
 studies: build
 	$(PYTEST_ENV) $(PYTHON) tests/bench/studies.py $(STUDIES)
+
+headline: build
+	$(PYTEST_ENV) $(PYTHON) tests/bench/headline.py $(HEADLINE)
 
 clean:
 	rm -rf $(BUILD_DIR)

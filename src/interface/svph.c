@@ -30,6 +30,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->rebalance_threshold = 0.1;
   s->migrate_fraction    = 0.005;
   s->halo_skin           = 0.25;
+  s->state_reuse         = PETSC_TRUE;
   s->nperh          = 2.01;
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
@@ -207,6 +208,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
     svph->progress_set = PETSC_TRUE;
   }
   PetscCall(PetscOptionsBool("-svph_progress", "Keep one line on stderr updated with t / t_final, step, dt, particle-steps/s and the time left (default: on when stderr is a terminal)", "SVPHProgress", svph->progress, &svph->progress, NULL));
+  PetscCall(PetscOptionsBool("-svph_state_reuse", "Rates asked at the state the last state update ended on (the midpoint predictor's t^n, after the end-of-step update) skip the update: no second tessellation of the same positions (results unchanged; off: always update)", "SVPHEvaluateRates", svph->state_reuse, &svph->state_reuse, NULL));
   PetscCall(PetscOptionsReal("-svph_halo_skin", "N ranks, sph/asph: build the ghost list with (1 + skin) times the ghost reach and keep it while no particle moved skin/2 of it (0: rebuild at every state update)", "SVPHStateUpdate", svph->halo_skin, &svph->halo_skin, NULL));
   PetscCheck(svph->halo_skin >= 0.0 && svph->halo_skin <= 4.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_halo_skin %g must be in [0, 4]", (double)svph->halo_skin);
   PetscCall(PetscOptionsEnum("-svph_partition", "How N ranks share the particles: morton (contiguous ranges of the space-filling curve) or random (a test of every halo path: particles scattered over the ranks)", "SVPHPartitionInitial", SVPHPartitionTypes, (PetscEnum)svph->partition, (PetscEnum *)&svph->partition, NULL));

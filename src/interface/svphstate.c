@@ -278,6 +278,57 @@ static PetscErrorCode NeighborsUpdate(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The derived quantities are now those of X as it is: remember X and its object state (PETSc counts
+   every write access to a Vec), so that a rate evaluation at the same, unwritten X can skip the update. */
+static PetscErrorCode StateRecord(SVPH svph, Vec X)
+{
+  PetscFunctionBeginUser;
+  svph->state_X = X;
+  PetscCall(PetscObjectStateGet((PetscObject)X, &svph->state_Xstate));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHStateCurrent - whether the derived quantities are those of X: the last state update (or end-of-step
+   update) was on this vector and nothing has written to it since; always false with -svph_state_reuse 0
+
+   Not Collective
+
+   Level: developer
+
+.seealso: `SVPHStateInvalidate()`, `SVPHEvaluateRates()`
+@*/
+PetscErrorCode SVPHStateCurrent(SVPH svph, Vec X, PetscBool *current)
+{
+  PetscObjectState st;
+
+  PetscFunctionBeginUser;
+  *current = PETSC_FALSE;
+  if (!svph->state_reuse || X != svph->state_X) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscObjectStateGet((PetscObject)X, &st));
+  *current = (PetscBool)(st == svph->state_Xstate);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHStateInvalidate - forgets which state the derived quantities belong to: the next rate evaluation
+   runs the full state update. Called where the particles change outside the packed state (a migration,
+   a checkpoint's reload, a chunk's restart of the swarm).
+
+   Not Collective
+
+   Level: developer
+
+.seealso: `SVPHEvaluateRates()`, `SVPHStateUpdate()`
+@*/
+PetscErrorCode SVPHStateInvalidate(SVPH svph)
+{
+  PetscFunctionBeginUser;
+  svph->state_X      = NULL;
+  svph->state_Xstate = 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHStateUpdate - makes every derived quantity consistent with the packed state X: ghost images,
    tessellation (if the method uses it), smoothing scales, EOS, neighbour bins (method.md 3.4, 7.5)
@@ -289,11 +340,12 @@ static PetscErrorCode NeighborsUpdate(SVPH svph)
 PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
 {
   PetscMPIInt     size;
-  const PetscBool keepH = (PetscBool)(svph->method->needs_tess && svph->voids && svph->dim == 2);
+  const PetscBool keepH = SVPHVoidsReadSmoothing(svph);
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_StateUpdate, 0, 0, 0, 0));
   PetscCall(SVPHStateLoad(svph, X));
+  svph->hsave_restored = PETSC_FALSE; /* a restart's tensors (SVPHCheckpointRestore()) are in p->H now */
   PetscCall(GhostReachInitial(svph));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   if (keepH) PetscCall(SmoothingSave(svph, PETSC_TRUE));
@@ -322,6 +374,7 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
   PetscCall(EOSUpdate(svph));
   PetscCall(SVPHGhostsRefresh(svph));
   PetscCall(NeighborsUpdate(svph));
+  PetscCall(StateRecord(svph, X));
   PetscCall(PetscLogEventEnd(SVPH_StateUpdate, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -351,6 +404,7 @@ PetscErrorCode SVPHStateFinish(SVPH svph, Vec X)
     PetscCall(EOSUpdate(svph));
     PetscCall(SVPHGhostsRefresh(svph));
     PetscCall(NeighborsUpdate(svph));
+    PetscCall(StateRecord(svph, X)); /* the density written into X is the one the derived quantities hold */
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -358,6 +412,13 @@ PetscErrorCode SVPHStateFinish(SVPH svph, Vec X)
 /*@C
    SVPHEvaluateRates - the right-hand side at state X: F = (dx/dt, dv/dt, du/dt (pdV), drho/dt) per particle;
    keeps the interactions (face forces) for the compatible energy update
+
+   Notes:
+   The state update (ghosts, tessellation, smoothing, EOS, bins) is skipped when the derived quantities
+   already belong to X (-svph_state_reuse, SVPHStateCurrent()): the midpoint predictor asks for the rates
+   at t^n on the state the end-of-step update of the previous step has just made consistent (method.md
+   7.5 step 6), which would otherwise tessellate the same positions twice. The update is idempotent there
+   (the ideal H does not commit outside the end-of-step update, method.md 8.3), so the skip changes no bit.
 
    Collective
 
@@ -377,9 +438,12 @@ PetscErrorCode SVPHEvaluateRates(SVPH svph, PetscReal t, Vec X, PetscReal tau, V
   SVPHParticles  p   = svph->p;
   const PetscInt dim = svph->dim, bs = 2 * dim + 2;
   PetscScalar   *f;
+  PetscBool      current;
 
   PetscFunctionBeginUser;
-  PetscCall(SVPHStateUpdate(svph, X));
+  PetscCall(SVPHStateCurrent(svph, X, &current));
+  if (current) svph->state_reuses++; /* e.g. the midpoint predictor's rates at t^n, on the end-of-step state */
+  else PetscCall(SVPHStateUpdate(svph, X));
   PetscCall(svph->method->ops.rhs(svph, tau > 0 ? tau : 1.0));
   PetscCall(VecGetArrayWrite(F, &f));
   for (PetscInt i = 0; i < p->nlocal; i++) {

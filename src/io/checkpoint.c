@@ -1061,6 +1061,7 @@ PetscErrorCode SVPHCheckpointRestore(SVPH svph)
       for (PetscInt c = 0; c < fbs[k]; c++) ((PetscReal *)a)[i * fbs[k] + c] = ck->field[k][row[i] * fbs[k] + c];
   }
   PetscCall(SVPHStatePack(svph, svph->X));
+  PetscCall(SVPHStateInvalidate(svph));
   /* the scalars: the reaches first (the ideal H commit is in step with the ghost reach) */
   if (same) {
     svph->ghost_reach = ck->ghost_reach;
@@ -1121,6 +1122,22 @@ PetscErrorCode SVPHCheckpointRestore(SVPH svph)
       svph->vtu_time[k] = ck->vtu_time[k];
       svph->vtu_step[k] = (PetscInt)ck->vtu_step[k];
     }
+  }
+  if (svph->hsave_restored) {
+    /* 2D SVPH with voids: the state the step left behind is the end-of-step update, whose voids were placed
+       with the tensors it started from (checkpointed with the history); redo that update here, so that the
+       next rates are evaluated on the same cells as in the uninterrupted run (SVPHEvaluateRates() reuses it).
+       A re-derivation, not a step: the counters stay the checkpoint's. */
+    const PetscInt dd = dim * dim, nlr = svph->p->nlocal;
+    const PetscInt keep[3] = {svph->hclamp, svph->ghost_builds, svph->ghost_reuses};
+    for (PetscInt i = 0; i < nlr; i++) {
+      PetscCall(PetscArraycpy(&svph->p->H[i * dd], &svph->hsave[i * dd], dd));
+      svph->p->h[i] = svph->hsave[nlr * dd + i];
+    }
+    PetscCall(SVPHStateUpdate(svph, svph->X));
+    svph->hclamp       = keep[0];
+    svph->ghost_builds = keep[1];
+    svph->ghost_reuses = keep[2];
   }
   PetscCall(PetscInfo(svph, "Restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks\n", ck->file, ck->step, (double)ck->time, ck->nranks));
   PetscCall(CheckpointFree(&svph->restart));

@@ -207,7 +207,7 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   {
     PetscInt cl[3] = {svph->hclamp, svph->nreflect, svph->nempty}, cg[3];
     PetscCall(MPIU_Allreduce(cl, cg, 3, MPIU_INT, MPI_SUM, comm));
-    PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT ", \"empty_face_stencils\": %" PetscInt_FMT, cg[0], svph->retries, cg[1], cg[2]));
+    PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT ", \"empty_face_stencils\": %" PetscInt_FMT ", \"state_reuses\": %" PetscInt_FMT, cg[0], svph->retries, cg[1], cg[2], svph->state_reuses));
   }
   {
     char  *frag;

@@ -129,6 +129,7 @@ PetscErrorCode SVPHPartitionInitial(SVPH svph)
    SVPHHistoryRecordSize - reals per particle of the state a particle carries beyond the table's fields,
    on any number of ranks: the previous mid-step rates of TS svph (2 dim + 2), the last rates that the
    next CFL vote reads (acceleration dim, velocity gradient dim^2, largest viscous pressure 1), and the
+   smoothing tensors the current voids were placed with (2D SVPH with -svph_voids: H and h, dim^2 + 1), and the
    method's own history (SVPHMethodOps history). A migration carries it in the "history" swarm field
    (SVPHHistorySize()), a checkpoint writes it (src/io/checkpoint.c).
 
@@ -145,7 +146,7 @@ PetscErrorCode SVPHHistoryRecordSize(SVPH svph, PetscInt *n)
 
   PetscFunctionBeginUser;
   if (svph->method->ops.history) PetscCall(svph->method->ops.history(svph, PETSC_TRUE, 0, NULL, &nm));
-  *n = (2 * dim + 2) + dim + dim * dim + 1 + nm;
+  *n = (2 * dim + 2) + dim + dim * dim + 1 + (SVPHVoidsReadSmoothing(svph) ? dim * dim + 1 : 0) + nm;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -171,7 +172,7 @@ PetscErrorCode SVPHHistorySize(SVPH svph, PetscInt *n)
 
 /* the offsets of the parts of a history record */
 typedef struct {
-  PetscInt dprev, a, G, qmax, method;
+  PetscInt dprev, a, G, qmax, voidH, method;
 } HistoryLayout;
 
 static void HistoryLayoutGet(SVPH svph, HistoryLayout *l)
@@ -181,7 +182,8 @@ static void HistoryLayoutGet(SVPH svph, HistoryLayout *l)
   l->a               = l->dprev + 2 * dim + 2;
   l->G               = l->a + dim;
   l->qmax            = l->G + dim * dim;
-  l->method          = l->qmax + 1;
+  l->voidH           = l->qmax + 1;
+  l->method          = l->voidH + (SVPHVoidsReadSmoothing(svph) ? dim * dim + 1 : 0);
 }
 
 /*@C
@@ -222,6 +224,11 @@ PetscErrorCode SVPHHistoryPack(SVPH svph, PetscInt stride, PetscReal hist[], Pet
     PetscCall(PetscArraycpy(&hist[i * stride + L.G], &svph->G[i * dd], dd));
     hist[i * stride + L.qmax] = svph->qmax[i];
   }
+  if (SVPHVoidsReadSmoothing(svph)) /* the tensors the current voids were placed with (SVPHStateUpdate()) */
+    for (PetscInt i = 0; i < nl; i++) {
+      PetscCall(PetscArraycpy(&hist[i * stride + L.voidH], &svph->hsave[i * dd], dd));
+      hist[i * stride + L.voidH + dd] = svph->hsave[nl * dd + i];
+    }
   if (svph->method->ops.history) PetscCall(svph->method->ops.history(svph, PETSC_TRUE, stride, hist + L.method, &nm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -252,6 +259,18 @@ PetscErrorCode SVPHHistoryUnpack(SVPH svph, PetscInt stride, const PetscReal his
     PetscCall(PetscArraycpy(&svph->a[i * dim], &hist[i * stride + L.a], dim));
     PetscCall(PetscArraycpy(&svph->G[i * dd], &hist[i * stride + L.G], dd));
     svph->qmax[i] = hist[i * stride + L.qmax];
+  }
+  if (SVPHVoidsReadSmoothing(svph)) { /* kept for the first state update after a restart (SVPHCheckpointRestore()) */
+    if (nl * (dd + 1) > svph->hsave_alloc) {
+      PetscCall(PetscFree(svph->hsave));
+      svph->hsave_alloc = nl * (dd + 1) + nl / 4 + 16;
+      PetscCall(PetscMalloc1(svph->hsave_alloc, &svph->hsave));
+    }
+    for (PetscInt i = 0; i < nl; i++) {
+      PetscCall(PetscArraycpy(&svph->hsave[i * dd], &hist[i * stride + L.voidH], dd));
+      svph->hsave[nl * dd + i] = hist[i * stride + L.voidH + dd];
+    }
+    svph->hsave_restored = PETSC_TRUE;
   }
   if (svph->method->ops.history) PetscCall(svph->method->ops.history(svph, PETSC_FALSE, stride, (PetscReal *)hist + L.method, &nm));
   if (have) {
@@ -406,6 +425,7 @@ PetscErrorCode SVPHMigrateStep(SVPH svph, Vec X)
   if (size == 1 || svph->partition == SVPH_PARTITION_RANDOM) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscLogEventBegin(SVPH_Migrate, 0, 0, 0, 0));
+  PetscCall(SVPHStateInvalidate(svph)); /* the particles (and X) may change hands */
   PetscCall(VecGetSize(X, &N));
   N /= 2 * svph->dim + 2;
   PetscCall(SVPHStateLoad(svph, X)); /* the fields hold the state after the step */

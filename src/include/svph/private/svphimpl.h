@@ -501,6 +501,10 @@ struct _p_SVPH {
   PetscInt        *nbr;                                  /* neighbour buffer */
   PetscInt         nbr_alloc;
   PetscBool        rates_valid;
+  PetscBool        state_reuse;   /* -svph_state_reuse: rates asked at the state the last update ended on skip the update */
+  Vec              state_X;       /* the state vector the derived quantities were last made consistent with (not referenced) */
+  PetscObjectState state_Xstate;  /* its object state then: any write to it since invalidates (SVPHStateCurrent()) */
+  PetscInt         state_reuses;  /* rate evaluations that skipped the state update */
   PetscReal        ghost_reach;
   PetscReal       *preach;       /* [nlocal] N ranks: the halo reach each local particle needs (SVPHHaloBuild()) */
   PetscInt         preach_alloc;
@@ -516,6 +520,7 @@ struct _p_SVPH {
   PetscReal        progress_t0;
   PetscInt         progress_step0;
   PetscReal       *hsave;        /* [nlocal (dim^2 + 1)] H and h at the start of a state update (the void rule) */
+  PetscBool        hsave_restored; /* a checkpoint gave hsave: the restart's first update places the voids with it */
   PetscInt         hsave_alloc;
 
   /* diagnostics */
@@ -571,6 +576,13 @@ struct _p_SVPH {
   int                       interrupted;                      /* the signal that stopped the run (0: none) */
   PetscBool      setupcalled;
 };
+
+/* 2D SVPH with void generators: the void rule reads the smoothing tensors the state update started
+   with (SVPHStateUpdate()), so those are part of the state a step leaves behind (SVPHHistoryPack()) */
+static inline PetscBool SVPHVoidsReadSmoothing(SVPH svph)
+{
+  return (PetscBool)(svph->method->needs_tess && svph->voids && svph->dim == 2);
+}
 
 /* ------------------------------------------------------------------ internal API */
 PETSC_EXTERN PetscErrorCode SVPHKernelSetType(SVPHKernel, const char[]);
@@ -655,6 +667,8 @@ PETSC_EXTERN PetscErrorCode SVPHStateUpdate(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHStateFinish(SVPH, Vec);
 PETSC_EXTERN PetscErrorCode SVPHEvaluateRates(SVPH, PetscReal, Vec, PetscReal, Vec);
 PETSC_EXTERN PetscErrorCode SVPHComputeTimeStep(SVPH, PetscReal *);
+PETSC_EXTERN PetscErrorCode SVPHStateInvalidate(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHStateCurrent(SVPH, Vec, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHCheckTimeStep(SVPH, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHStallCheck(SVPH, PetscBool, PetscReal, PetscReal, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHDomainMessage(SVPH, char[], size_t, PetscInt *);
