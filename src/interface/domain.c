@@ -21,7 +21,48 @@ struct _n_SVPHDomain {
   PetscReal      *clip; /* [2 nclip] vertices */
   SVPHDomainSide *side; /* [nclip] half-spaces */
   PetscReal       tol;  /* 64 eps times the diameter of the clip region; 0 in 1D */
+  SVPHDomainClipGrid grid; /* 2D: lower bounds of the distance to the clip boundary (SVPHDomainGetClipGrid()) */
+  PetscInt           grid_alloc;
 };
+
+/* Nodes per axis of the clip grid (over the longer side of the clip polygon's bounding box): 128^2
+   nodes cost nclip side distances each, once per change of the domain */
+#define SVPH_CLIP_GRID_N 128
+
+/* The clip grid: on a uniform grid over the bounding box of the clip polygon, D(g) = min_s d_s(g), the
+   signed distance (SVPHDomainSideDistance(), positive inside) to the nearest side line. For a convex
+   polygon D is the distance to the boundary inside it, and as a minimum of 1-Lipschitz functions it
+   is 1-Lipschitz: D(x) >= D(g) - |x - g| for any node g (SVPHDomainClipGridBound()). */
+static PetscErrorCode DomainSetClipGrid(SVPHDomain dom, const PetscReal lo[], const PetscReal hi[])
+{
+  SVPHDomainClipGrid *g = &dom->grid;
+  const PetscReal     ext = PetscMax(hi[0] - lo[0], hi[1] - lo[1]);
+  PetscInt            nn;
+
+  PetscFunctionBeginUser;
+  g->n[0] = g->n[1] = 0;
+  if (!(ext > 0.0)) PetscFunctionReturn(PETSC_SUCCESS);
+  for (PetscInt d = 0; d < 2; d++) {
+    g->n[d]  = PetscMax(2, (PetscInt)PetscCeilReal(SVPH_CLIP_GRID_N * (hi[d] - lo[d]) / ext) + 1);
+    g->lo[d] = lo[d];
+    g->h[d]  = (hi[d] - lo[d]) / (g->n[d] - 1);
+    g->ih[d] = g->h[d] > 0.0 ? 1.0 / g->h[d] : 0.0;
+  }
+  nn = g->n[0] * g->n[1];
+  if (nn > dom->grid_alloc) {
+    PetscCall(PetscFree(g->d));
+    PetscCall(PetscMalloc1(nn, &g->d));
+    dom->grid_alloc = nn;
+  }
+  for (PetscInt j = 0; j < g->n[1]; j++)
+    for (PetscInt i = 0; i < g->n[0]; i++) {
+      const PetscReal x[2] = {g->lo[0] + i * g->h[0], g->lo[1] + j * g->h[1]};
+      PetscReal       D    = PETSC_MAX_REAL;
+      for (PetscInt s = 0; s < dom->nclip; s++) D = PetscMin(D, SVPHDomainSideDistance(&dom->side[s], x));
+      g->d[j * g->n[0] + i] = D;
+    }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 /* The clip region and its half-spaces, from the polygon or the tessellation box */
 static PetscErrorCode DomainSetClip(SVPHDomain dom)
@@ -33,6 +74,7 @@ static PetscErrorCode DomainSetClip(SVPHDomain dom)
   PetscFunctionBeginUser;
   dom->nclip = 0;
   dom->tol   = 0.0;
+  dom->grid.n[0] = dom->grid.n[1] = 0;
   if (dom->dim != 2) PetscFunctionReturn(PETSC_SUCCESS);
   if (dom->npoly) {
     n  = dom->npoly;
@@ -69,6 +111,7 @@ static PetscErrorCode DomainSetClip(SVPHDomain dom)
       hi[d] = PetscMax(hi[d], dom->clip[2 * k + d]);
     }
   dom->tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(PetscSqr(hi[0] - lo[0]) + PetscSqr(hi[1] - lo[1]));
+  PetscCall(DomainSetClipGrid(dom, lo, hi));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -129,6 +172,7 @@ PetscErrorCode SVPHDomainDestroy(SVPHDomain *dom)
   if (!dom || !*dom) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscFree((*dom)->poly));
   PetscCall(PetscFree2((*dom)->clip, (*dom)->side));
+  PetscCall(PetscFree((*dom)->grid.d));
   PetscCall(PetscFree(*dom));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -542,6 +586,36 @@ PetscErrorCode SVPHDomainGetClipSides(SVPHDomain dom, PetscInt *n, const PetscRe
   if (n) *n = dom->nclip;
   if (xy) *xy = dom->clip;
   if (side) *side = dom->side;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetClipGrid - lower bounds of the distance from a point to the boundary of the 2D clip
+   polygon, for the tessellator's fast tests
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameter:
+.  grid - the grid (owned by the domain, valid until the domain changes); its n[0] is 0 unless 2D
+
+   Notes:
+   SVPHDomainClipGridBound(grid, x) <= min_s SVPHDomainSideDistance(side s, x) up to a few rounding
+   errors of size eps times the polygon's diameter (far below SVPHDomainGetTolerance()): a point
+   whose bound exceeds a margin of the tolerance lies inside every side by that much, and the
+   side-by-side tests of the clipping and of the inside check can be skipped, with the same outcome.
+
+   Level: developer
+
+.seealso: `SVPHDomainGetClipSides()`, `SVPHDomainGetTolerance()`
+@*/
+PetscErrorCode SVPHDomainGetClipGrid(SVPHDomain dom, const SVPHDomainClipGrid **grid)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  *grid = &dom->grid;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <array>
 #include <exception>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -40,9 +41,15 @@
 
 namespace {
 
+/* a face's number in the current compute; -1 in a face created since (a face CGAL changes in place
+   keeps its old number, but not its old vertices: FaceVerts tells them apart) */
+struct FaceInfo {
+  PetscInt k = -1;
+};
+
 typedef CGAL::Exact_predicates_inexact_constructions_kernel        K;
 typedef CGAL::Triangulation_vertex_base_with_info_2<PetscInt, K>   Vb;
-typedef CGAL::Triangulation_face_base_with_info_2<PetscInt, K>     Fb;
+typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>     Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb>               Tds;
 typedef CGAL::Delaunay_triangulation_2<K, Tds>                     DT;
 typedef K::Point_2                                                 Point;
@@ -95,7 +102,12 @@ struct Vor2D {
   DT                                     dt;
   std::vector<std::pair<Point, PetscInt>> pts;
   std::vector<DT::Face_handle>           faces;
-  std::vector<Pt>                        cc;      /* per face: circumcentre, then the merged-group point */
+  std::vector<Pt>                        cc;      /* per face: circumcentre, then the merged-group point (NaN: no local generator) */
+  std::vector<std::array<PetscInt, 3>>   fverts;  /* per face: its generators (vertex infos), in CGAL's order */
+  std::vector<Pt>                        cc0;     /* the circumcentres of the previous compute, */
+  std::vector<std::array<PetscInt, 3>>   fverts0; /* and its faces' generators (the append reuses them) */
+  std::vector<std::pair<PetscInt, Pt>>   ccraw;   /* the circumcentres that merged-group points replaced in cc */
+  PetscInt                               nlcc = -1; /* the local generators of the compute that set cc */
   std::vector<PetscInt>                  parent;  /* union-find over faces */
   std::vector<PetscInt>                  vid;     /* per merged face: vertex id, or -1 */
   std::vector<PV>                        poly, tmp;
@@ -162,7 +174,7 @@ inline bool Beyond(const SVPHDomainSide *side, PetscInt s, const Pt &p, double t
 }
 
 /* Clip the cell polygon V.poly (generator i) by the convex polygon, side by side. */
-void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide *side, PetscInt nclip, double tol, const PetscReal *x)
+void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide *side, PetscInt nclip, const SVPHDomainClipGrid *grid, double tol, const PetscReal *x)
 {
   const PetscReal *xi = &x[2 * i];
   /* the crossing of side s by the edge A -> B, which separates i from generator j >= 0 */
@@ -170,9 +182,13 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide 
     return j >= 0 ? BisectorClipPoint(side, s, Pt{xi[0], xi[1]}, Pt{x[2 * j], x[2 * j + 1]}, A.p, B.p) : ClipPoint(side, s, A.p, B.p);
   };
   const double band = 0.5 * tol; /* tol = 64 eps diam: far wider than the two roundings can differ near a side */
-  double       R    = 0.0;     /* the cell lies in the disk of radius R about its generator */
-  for (const PV &v : V.poly) R = std::max(R, std::hypot(v.p.x - xi[0], v.p.y - xi[1]));
-  R *= 1.0 + 1e-12;
+  double       R2   = 0.0, R;  /* the cell lies in the disk of radius R about its generator */
+  for (const PV &v : V.poly) R2 = std::max(R2, (v.p.x - xi[0]) * (v.p.x - xi[0]) + (v.p.y - xi[1]) * (v.p.y - xi[1]));
+  R = std::sqrt(R2) * (1.0 + 1e-12); /* a bound: the relative rounding of the root is ~1e-16 */
+  /* every side passes the disk test below if the disk lies inside the clip polygon by more than the
+     rounding of the fast distances (a few eps diam, far below tol): the cells away from the clip
+     boundary skip the side loop (the domain's clip grid, a Lipschitz lower bound of the distance) */
+  if (SVPHDomainClipGridBound(grid, xi) - R > 2.0 * tol) return;
   for (PetscInt s = 0; s < nclip; s++) {
     const size_t n   = V.poly.size();
     bool         any = false;
@@ -261,10 +277,12 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
 {
   const PetscReal      *clip;
   const SVPHDomainSide *side;
+  const SVPHDomainClipGrid *grid;
   PetscInt              nclip;
 
   PetscFunctionBeginUser;
   PetscCall(SVPHDomainGetClipSides(dom, &nclip, &clip, &side));
+  PetscCall(SVPHDomainGetClipGrid(dom, &grid));
   PetscCheck(nclip >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "The 2D tessellation needs a 2D domain (its clip polygon)");
   /* 1. triangulate generators + frame (or insert the generators after the first nkeep into the last triangulation) */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
@@ -288,21 +306,44 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
         SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "Particle %" PetscInt_FMT " at (%.17g, %.17g) coincides with the tessellation frame (domain far too large?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
       }
   }
-  /* 2. faces and circumcentres */
+  /* 2. faces and circumcentres. Only the faces with a local generator have a use for theirs (the
+     cells and the degeneracy rule see no other). Appending, a face whose generators are those of face
+     k0 of the previous compute (the same three, so none of them new) has its circumcentre, bit for
+     bit: it is taken over (a face CGAL created or changed since holds a new generator). */
   const PetscInt nf = (PetscInt)V.dt.number_of_faces();
+  for (const auto &kv : V.ccraw) V.cc[kv.first] = kv.second; /* the faces' own circumcentres again */
+  V.ccraw.clear();
+  if (nkeep > 0 && V.nlcc == nl) {
+    V.cc0.swap(V.cc);
+    V.fverts0.swap(V.fverts);
+  } else {
+    V.cc0.clear();
+    V.fverts0.clear();
+  }
   V.faces.resize(nf);
   V.cc.resize(nf);
+  V.fverts.resize(nf);
   V.parent.resize(nf);
   {
-    PetscInt k = 0;
+    const PetscInt nf0 = (PetscInt)V.cc0.size();
+    const double   nan = std::numeric_limits<double>::quiet_NaN();
+    PetscInt       k   = 0;
     for (auto f = V.dt.finite_faces_begin(); f != V.dt.finite_faces_end(); ++f, ++k) {
-      f->info()   = k;
+      const PetscInt                k0 = f->info().k;
+      const std::array<PetscInt, 3> g{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
+      f->info().k = k;
       V.faces[k]  = f;
       V.parent[k] = k;
-      const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
-      V.cc[k]        = Circumcentre(Pt{a.x(), a.y()}, Pt{b.x(), b.y()}, Pt{c.x(), c.y()});
+      V.fverts[k] = g;
+      if (!((g[0] >= 0 && g[0] < nl) || (g[1] >= 0 && g[1] < nl) || (g[2] >= 0 && g[2] < nl))) V.cc[k] = Pt{nan, nan};
+      else if (k0 >= 0 && k0 < nf0 && V.fverts0[k0] == g && !std::isnan(V.cc0[k0].x)) V.cc[k] = V.cc0[k0];
+      else {
+        const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+        V.cc[k]        = Circumcentre(Pt{a.x(), a.y()}, Pt{b.x(), b.y()}, Pt{c.x(), c.y()});
+      }
     }
   }
+  V.nlcc = nl;
   /* 3. degeneracy rule: collapse the short Voronoi edges around local generators */
   V.nmerged = 0;
   std::vector<PetscInt> merged; /* faces whose group has more than one member */
@@ -311,7 +352,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     for (int e = 0; e < 3; e++) {
       DT::Face_handle gh = fh->neighbor(e);
       if (V.dt.is_infinite(gh)) continue;
-      const PetscInt g = gh->info();
+      const PetscInt g = gh->info().k;
       if (g < f) continue;
       const PetscInt i = fh->vertex(DT::cw(e))->info(), j = fh->vertex(DT::ccw(e))->info();
       if (!((i >= 0 && i < nl) || (j >= 0 && j < nl))) continue;
@@ -339,6 +380,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       std::vector<Pt> &g = kv.second;
       std::sort(g.begin(), g.end(), LexLess);
       g.erase(std::unique(g.begin(), g.end(), [](const Pt &a, const Pt &b) { return a.x == b.x && a.y == b.y; }), g.end());
+      V.ccraw.emplace_back(kv.first, V.cc[kv.first]);
       V.cc[kv.first] = Circumcentre(g[0], g[1], g[2]);
     }
   }
@@ -380,13 +422,13 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       DT::Face_handle  f   = fc;
       const int        k   = f->index(vh);
       const PetscInt   nbr = f->vertex(DT::cw(k))->info(); /* shared with the next face counter-clockwise */
-      const PetscInt   r   = V.Find(f->info());
+      const PetscInt   r   = V.Find(f->info().k);
       if (!V.poly.empty() && V.poly.back().a == r) V.poly.back().label = nbr;
       else V.poly.push_back(PV{V.cc[r], 0, r, 0, 0, nbr});
     } while (++fc != done);
     while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
-    ClipCell(V, i, clip, side, nclip, tol, x);
+    ClipCell(V, i, clip, side, nclip, grid, tol, x);
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g): its Voronoi cell is empty after clipping to the domain (outside it?)", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
     /* start at the lexicographically smallest vertex */
     size_t s0 = 0;

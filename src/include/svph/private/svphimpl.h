@@ -224,6 +224,32 @@ static inline PetscReal SVPHDomainSideDistance(const SVPHDomainSide *s, const Pe
 }
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipSides(SVPHDomain, PetscInt *, const PetscReal **, const SVPHDomainSide **);
 
+/* The clip grid of a 2D domain (SVPHDomainGetClipGrid()): D at the nodes lo + (i h[0], j h[1]),
+   d[j n[0] + i], of the distance to the clip boundary (min over the sides of SVPHDomainSideDistance()) */
+typedef struct {
+  PetscInt   n[2];
+  PetscReal  lo[2], h[2], ih[2];
+  PetscReal *d;
+} SVPHDomainClipGrid;
+
+/* A lower bound of min_s SVPHDomainSideDistance(side s, x) (1-Lipschitz from the nearest node; valid
+   for any x, also outside the grid), up to rounding of size eps diam; NaN for a NaN x; -inf if no grid */
+static inline PetscReal SVPHDomainClipGridBound(const SVPHDomainClipGrid *g, const PetscReal x[])
+{
+  PetscReal f[2], r2 = 0.0;
+  PetscInt  c[2];
+  if (!g->n[0]) return PETSC_MIN_REAL;
+  for (PetscInt d = 0; d < 2; d++) {
+    f[d] = (x[d] - g->lo[d]) * g->ih[d] + 0.5;
+    if (!(f[d] > 0.0)) f[d] = 0.0;
+    if (!(f[d] < g->n[d] - 1)) f[d] = g->n[d] - 1;
+    c[d] = (PetscInt)f[d];
+    r2 += PetscSqr(x[d] - (g->lo[d] + c[d] * g->h[d]));
+  }
+  return g->d[c[1] * g->n[0] + c[0]] - PetscSqrtReal(r2);
+}
+PETSC_EXTERN PetscErrorCode SVPHDomainGetClipGrid(SVPHDomain, const SVPHDomainClipGrid **);
+
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
    Input: n generators x[2n], the first nl local; the domain, whose clip polygon (nclip vertices, CCW)
    and its sides as half-spaces (SVPHDomainGetClipSides()) the cells are clipped to.
