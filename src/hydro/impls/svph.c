@@ -11,7 +11,8 @@ typedef struct {
   PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f Q_f (dim x dim), sum A_f (v_f - v_i) */
   PetscReal      *w;                     /* stencil weights buffer */
   PetscInt       *j;                     /* stencil members buffer */
-  PetscInt        nalloc, walloc;
+  PetscReal      *hdiag;                 /* tensor viscosity: per generator the diagonal of H^-1 (h where H is singular) */
+  PetscInt        nalloc, walloc, halloc;
   PetscInt        f0, f1;                /* faces [f0, f1) of the current batched search, with */
   const PetscInt *boff, *bidx;           /* their candidate lists (SVPHNeighborsBatch) */
 } Method_SVPH;
@@ -223,6 +224,19 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   SVPHReactionsZero(p, dim, s->sumAdv);
   ia->n = 0;
   FaceStencilReset(s);
+  if (visc && svph->visc->ops.facetensor) { /* the H^-1 of h_f (below), once per generator rather than twice per face */
+    const PetscInt ng = nl + p->nghost;
+    if (ng * dim > s->halloc) {
+      PetscCall(PetscFree(s->hdiag));
+      s->halloc = 2 * ng * dim;
+      PetscCall(PetscMalloc1(s->halloc, &s->hdiag));
+    }
+    for (PetscInt i = 0; i < ng; i++) {
+      PetscReal Hi[SVPH_MAX_DIM * SVPH_MAX_DIM];
+      PetscBool ok = SVPHSmallInverse(dim, &p->H[i * dd], Hi);
+      for (PetscInt d = 0; d < dim; d++) s->hdiag[i * dim + d] = ok ? Hi[d * dim + d] : p->h[i];
+    }
+  }
   /* the face viscosity is timed inside SVPH_FacePressure (an event per face cost real time); SVPH_Viscosity
      is logged once (zero length) per evaluation that computes it, so its count still says it ran */
   if (visc) {
@@ -270,10 +284,8 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
         fs.cf     = 0.5 * (p->cs[a] + p->cs[o]);
         if (svph->visc->ops.facetensor) {
           /* h_f = tr((H_a^-1 + H_o^-1)/2)/nu (method.md 6.3 step 1) */
-          PetscReal Ha[SVPH_MAX_DIM * SVPH_MAX_DIM], Ho[SVPH_MAX_DIM * SVPH_MAX_DIM];
-          PetscBool oka = SVPHSmallInverse(dim, &p->H[a * dd], Ha), oko = SVPHSmallInverse(dim, &p->H[o * dd], Ho);
           fs.hf = 0.0;
-          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * ((oka ? Ha[d * dim + d] : p->h[a]) + (oko ? Ho[d * dim + d] : p->h[o])) / dim;
+          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * (s->hdiag[a * dim + d] + s->hdiag[o * dim + d]) / dim;
           svph->visc->ops.facetensor(svph->visc, &fs, p, n, idx, Q);
           SVPHMatVec(dim, Q, A, QA);
           tensor = PETSC_TRUE;
@@ -586,6 +598,7 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
   PetscFunctionBeginUser;
   PetscCall(PetscFree3(s->sumA, s->sumAQ, s->sumAdv));
   PetscCall(PetscFree2(s->w, s->j));
+  PetscCall(PetscFree(s->hdiag));
   PetscCall(PetscFree(m->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -33,11 +33,14 @@ static inline PetscReal ViscE(const SVPHViscosity visc, PetscReal c, PetscReal m
   return -visc->Cl * c * m + visc->Cq * m * m;
 }
 
+/* The face forms are called with a literal dim (FACE_DIM) so that their loops unroll; the arithmetic is
+   the same in every dimension. */
+#define FACE_DIM(F, fs, ...) ((fs)->dim == 2 ? F(2, fs, __VA_ARGS__) : (fs)->dim == 1 ? F(1, fs, __VA_ARGS__) : F(3, fs, __VA_ARGS__))
+
 /* Talk form (6.1): q_f = sum_j w_fj rho_f e_fj with the face values c_f, h_f and eta_f = (x_f - x_j)/h_f */
-static PetscReal SVPHViscosityFace_Talk(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
+static inline PetscReal FaceTalk(PetscInt dim, const SVPHFaceState *fs, SVPHViscosity visc, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
 {
-  const PetscInt dim = fs->dim;
-  PetscReal      q   = 0.0;
+  PetscReal q = 0.0;
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt j = idx[k];
     PetscReal      eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], mu;
@@ -51,11 +54,15 @@ static PetscReal SVPHViscosityFace_Talk(SVPHViscosity visc, const SVPHFaceState 
   return q;
 }
 
-/* Spheral 2013 form (6.2): each stencil member's own H_j, c_j, rho_j */
-static PetscReal SVPHViscosityFace_MG(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
+static PetscReal SVPHViscosityFace_Talk(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
 {
-  const PetscInt dim = fs->dim;
-  PetscReal      q   = 0.0;
+  return FACE_DIM(FaceTalk, fs, visc, p, n, idx, w);
+}
+
+/* Spheral 2013 form (6.2): each stencil member's own H_j, c_j, rho_j */
+static inline PetscReal FaceMG(PetscInt dim, const SVPHFaceState *fs, SVPHViscosity visc, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
+{
+  PetscReal q = 0.0;
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt j = idx[k];
     PetscReal      r[SVPH_MAX_DIM], eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], mu;
@@ -68,6 +75,11 @@ static PetscReal SVPHViscosityFace_MG(SVPHViscosity visc, const SVPHFaceState *f
     q += w[k] * p->rho[j] * ViscE(visc, p->cs[j], mu);
   }
   return q;
+}
+
+static PetscReal SVPHViscosityFace_MG(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], const PetscReal w[])
+{
+  return FACE_DIM(FaceMG, fs, visc, p, n, idx, w);
 }
 
 /* SPH pair, Monaghan-Gingold with each particle's own H, c, rho: Pi_i = e_i/rho_i (method.md 8.1) */

@@ -11,11 +11,12 @@ typedef struct {
   PetscBool clip;    /* keep only the compressive eigenvalues (the 2013-09-07 form); else the talk-era form */
 } Visc_Tensor;
 
-/* Q_f (method.md 6.3, steps 2-6) into Q[dim*dim]; see SVPHVISCTENSOR */
-static void SVPHViscosityFaceTensor_Tensor(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], PetscReal Q[])
+/* Q_f (method.md 6.3, steps 2-6) into Q[dim*dim]; see SVPHVISCTENSOR. Called with a literal dim (the
+   loops unroll; the arithmetic is that of every dimension). */
+static inline void FaceTensor(PetscInt dim, SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], PetscReal Q[])
 {
   const Visc_Tensor *vt  = (const Visc_Tensor *)visc->data;
-  const PetscInt     dim = fs->dim, dd = dim * dim;
+  const PetscInt     dd  = dim * dim;
   PetscReal          G[SVPH_MAX_DIM * SVPH_MAX_DIM] = {0}, S[SVPH_MAX_DIM * SVPH_MAX_DIM], M[SVPH_MAX_DIM * SVPH_MAX_DIM] = {0};
   PetscReal          lam[SVPH_MAX_DIM], E[SVPH_MAX_DIM * SVPH_MAX_DIM], den = 1e-30, phi = 1.0, trM = 0.0;
 
@@ -80,6 +81,13 @@ static void SVPHViscosityFaceTensor_Tensor(SVPHViscosity visc, const SVPHFaceSta
       for (PetscInt k = 0; k < dim; k++) MM += M[d * dim + k] * M[k * dim + e];
       Q[d * dim + e] = phi * fs->rhof * (-visc->Cl * fs->cf * M[d * dim + e] + visc->Cq * MM);
     }
+}
+
+static void SVPHViscosityFaceTensor_Tensor(SVPHViscosity visc, const SVPHFaceState *fs, const struct _p_SVPHParticles *p, PetscInt n, const PetscInt idx[], PetscReal Q[])
+{
+  if (fs->dim == 2) FaceTensor(2, visc, fs, p, n, idx, Q);
+  else if (fs->dim == 1) FaceTensor(1, visc, fs, p, n, idx, Q);
+  else FaceTensor(3, visc, fs, p, n, idx, Q);
 }
 
 static PetscErrorCode SVPHViscositySetFromOptions_Tensor(SVPHViscosity visc, PetscOptionItems *PetscOptionsObject)
