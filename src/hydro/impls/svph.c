@@ -7,6 +7,24 @@
 /* faces per batched stencil search (one log event per batch; 64 and up measured alike) */
 #define SVPH_FACE_BATCH 64
 
+/* The face stencils (members j and weights psi_j = V_j W_j(x_f)) of the last density sum, kept for the
+   rates evaluated next at the same state (the first evaluation of the following step: the same generators,
+   smoothing scales, volumes and faces), which copy them instead of searching and weighing again. The
+   inputs of the stencils as recorded (positions, H, h, V of every generator; face points and particles)
+   are kept with them and compared bit for bit before any reuse, so a reused stencil is the one the
+   search would give. */
+typedef struct {
+  PetscBool  valid;
+  PetscInt   n, nface;   /* generators (locals + ghosts) and faces of the recording */
+  PetscInt  *off, *j;    /* the stencil of face f: j[off[f] .. off[f + 1]) */
+  PetscReal *w;          /* its psi_j */
+  PetscBool *empty;      /* the face had no support: the two-particle stencil (counted again when reused) */
+  PetscReal *state;      /* x, H, h, vol of the generators, then the face points */
+  PetscInt  *fab;        /* fa, fb of the faces */
+  PetscReal  reach;      /* -svph_stencil_reach of the recording */
+  PetscInt   off_alloc, j_alloc, state_alloc, fab_alloc;
+} StencilCache;
+
 typedef struct {
   PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f Q_f (dim x dim), sum A_f (v_f - v_i) */
   PetscReal      *w;                     /* stencil weights buffer */
@@ -15,6 +33,7 @@ typedef struct {
   PetscInt        nalloc, walloc, halloc;
   PetscInt        f0, f1;                /* faces [f0, f1) of the current batched search, with */
   const PetscInt *boff, *bidx;           /* their candidate lists (SVPHNeighborsBatch) */
+  StencilCache    cache;                 /* the density sum's stencils */
 } Method_SVPH;
 
 static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscInt nw)
@@ -104,6 +123,136 @@ static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscIn
     svph->nempty++;
   }
   *idx = s->j;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The stencil inputs of the current state, in the order StencilCache.state holds them: x, H, h, vol of
+   the n generators, then the face points (into st, if not NULL; the count in *nst) */
+static PetscErrorCode StencilInputs(SVPH svph, PetscReal *st, PetscInt *nst)
+{
+  SVPHParticles   p   = svph->p;
+  const SVPHTess *t   = &svph->tess;
+  const PetscInt  dim = svph->dim, n = p->nlocal + p->nghost;
+
+  PetscFunctionBeginUser;
+  *nst = n * (dim + dim * dim + 2) + t->nface * dim;
+  if (st) {
+    PetscCall(PetscArraycpy(st, p->x, n * dim));
+    st += n * dim;
+    PetscCall(PetscArraycpy(st, p->H, n * dim * dim));
+    st += n * dim * dim;
+    PetscCall(PetscArraycpy(st, p->h, n));
+    st += n;
+    PetscCall(PetscArraycpy(st, p->vol, n));
+    st += n;
+    PetscCall(PetscArraycpy(st, t->fx, t->nface * dim));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Does the cache hold the stencils of the current state (every input bit-equal)? */
+static PetscErrorCode StencilCacheMatch(SVPH svph, const StencilCache *c, PetscBool *match)
+{
+  SVPHParticles    p   = svph->p;
+  const SVPHTess  *t   = &svph->tess;
+  const PetscInt   dim = svph->dim, n = p->nlocal + p->nghost;
+  const PetscReal *st  = c->state;
+  PetscBool        eq  = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  *match = PETSC_FALSE;
+  if (!c->valid || c->n != n || c->nface != t->nface || c->reach != svph->stencil_reach) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(st, p->x, n * dim, &eq)); /* positions first: they differ at every other evaluation */
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n * dim;
+  PetscCall(PetscArraycmp(st, p->H, n * dim * dim, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n * dim * dim;
+  PetscCall(PetscArraycmp(st, p->h, n, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n;
+  PetscCall(PetscArraycmp(st, p->vol, n, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n;
+  PetscCall(PetscArraycmp(st, t->fx, t->nface * dim, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(c->fab, t->fa, t->nface, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(c->fab + t->nface, t->fb, t->nface, &eq));
+  *match = eq;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Start recording the stencils of the current state */
+static PetscErrorCode StencilCacheBegin(SVPH svph, StencilCache *c)
+{
+  const SVPHTess *t = &svph->tess;
+  PetscInt        nst;
+
+  PetscFunctionBeginUser;
+  c->valid = PETSC_FALSE;
+  PetscCall(StencilInputs(svph, NULL, &nst));
+  if (nst > c->state_alloc) {
+    PetscCall(PetscFree(c->state));
+    c->state_alloc = nst + nst / 4;
+    PetscCall(PetscMalloc1(c->state_alloc, &c->state));
+  }
+  if (t->nface + 1 > c->off_alloc) {
+    PetscCall(PetscFree2(c->off, c->empty));
+    c->off_alloc = t->nface + t->nface / 4 + 1;
+    PetscCall(PetscMalloc2(c->off_alloc, &c->off, c->off_alloc, &c->empty));
+  }
+  if (2 * t->nface > c->fab_alloc) {
+    PetscCall(PetscFree(c->fab));
+    c->fab_alloc = 2 * t->nface + t->nface / 2;
+    PetscCall(PetscMalloc1(c->fab_alloc, &c->fab));
+  }
+  PetscCall(StencilInputs(svph, c->state, &nst));
+  PetscCall(PetscArraycpy(c->fab, t->fa, t->nface));
+  PetscCall(PetscArraycpy(c->fab + t->nface, t->fb, t->nface));
+  c->n      = svph->p->nlocal + svph->p->nghost;
+  c->nface  = t->nface;
+  c->reach  = svph->stencil_reach;
+  c->off[0] = 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Record the stencil of face f (the faces in increasing order from 0) */
+static PetscErrorCode StencilCacheAdd(StencilCache *c, PetscInt f, PetscInt n, const PetscInt idx[], const PetscReal w[], PetscBool empty)
+{
+  const PetscInt o = c->off[f];
+
+  PetscFunctionBeginUser;
+  if (o + n > c->j_alloc) {
+    const PetscInt na = PetscMax(2 * c->j_alloc, o + n + 1024);
+    PetscInt      *j;
+    PetscReal     *ww;
+    PetscCall(PetscMalloc2(na, &j, na, &ww));
+    PetscCall(PetscArraycpy(j, c->j, o));
+    PetscCall(PetscArraycpy(ww, c->w, o));
+    PetscCall(PetscFree2(c->j, c->w));
+    c->j       = j;
+    c->w       = ww;
+    c->j_alloc = na;
+  }
+  PetscCall(PetscArraycpy(c->j + o, idx, n));
+  PetscCall(PetscArraycpy(c->w + o, w, n));
+  c->off[f + 1] = o + n;
+  c->empty[f]   = empty;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The recorded stencil of face f, as FaceStencil() gives it (the weights copied to the method's buffer) */
+static PetscErrorCode StencilCacheGet(SVPH svph, Method_SVPH *s, PetscInt f, PetscInt *n, PetscInt **idx)
+{
+  const StencilCache *c = &s->cache;
+
+  PetscFunctionBeginUser;
+  *n = c->off[f + 1] - c->off[f];
+  PetscCall(Reserve(s, 0, svph->dim, *n));
+  PetscCall(PetscArraycpy(s->w, c->w + c->off[f], *n));
+  *idx = c->j + c->off[f];
+  if (c->empty[f]) svph->nempty++;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -210,9 +359,11 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   const PetscInt   dim = svph->dim, nl = p->nlocal, dd = dim * dim;
   SVPHInteractions *ia = &svph->ia;
   const PetscBool  visc = svph->visc->active;
+  PetscBool        replay;
 
   PetscFunctionBeginUser;
   PetscCall(Reserve(s, nl + p->nghost, dim, 0));
+  PetscCall(StencilCacheMatch(svph, &s->cache, &replay)); /* the density sum just weighed these faces */
   PetscCall(SVPHInteractionsReserve(ia, dim, t->nface));
   PetscCall(PetscArrayzero(svph->G, nl * dd));
   PetscCall(PetscArrayzero(s->sumA, nl));
@@ -254,7 +405,8 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
     if (open && svph->open_face == SVPH_OPEN_FREE) Pf = svph->p_ext;
     else {
       PetscInt n, *idx;
-      PetscCall(FaceStencil(svph, s, f, &n, &idx));
+      if (replay) PetscCall(StencilCacheGet(svph, s, f, &n, &idx));
+      else PetscCall(FaceStencil(svph, s, f, &n, &idx));
       PetscCall(FaceWeights(svph, f, n, idx, s->w));
       Pf = 0.0;
       for (PetscInt k = 0; k < n; k++) Pf += s->w[k] * p->P[idx[k]];
@@ -420,12 +572,15 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
     SVPHReactionsZero(p, 1, num);
     SVPHReactionsZero(p, 1, den);
     FaceStencilReset(s);
+    PetscCall(StencilCacheBegin(svph, &s->cache));
     for (PetscInt f = 0; f < t->nface; f++) {
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
       PetscInt         n, *idx, side[2] = {a, q};
       PetscReal        Mf = 0.0, Vf = 0.0;
+      const PetscInt   nempty = svph->nempty;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
+      PetscCall(StencilCacheAdd(&s->cache, f, n, idx, s->w, (PetscBool)(svph->nempty > nempty)));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
         PetscReal      g, r[SVPH_MAX_DIM];
@@ -446,6 +601,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
         den[i] += g * Vf;
       }
     }
+    s->cache.valid = PETSC_TRUE;
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, num));
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, den));
     for (PetscInt i = 0; i < nl; i++) {
@@ -599,6 +755,10 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
   PetscCall(PetscFree3(s->sumA, s->sumAQ, s->sumAdv));
   PetscCall(PetscFree2(s->w, s->j));
   PetscCall(PetscFree(s->hdiag));
+  PetscCall(PetscFree2(s->cache.off, s->cache.empty));
+  PetscCall(PetscFree2(s->cache.j, s->cache.w));
+  PetscCall(PetscFree(s->cache.state));
+  PetscCall(PetscFree(s->cache.fab));
   PetscCall(PetscFree(m->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
