@@ -713,7 +713,9 @@ PetscErrorCode SVPHDomainLocate(SVPHDomain dom, SVPHDomainRegion region, const P
   PetscValidPointer(dom, 1);
   PetscCheck(region == SVPH_REGION_DOMAIN || region == SVPH_REGION_TESSELLATION, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Unknown domain region %d", (int)region);
   if (dom->dim == 2 && (dom->npoly || region == SVPH_REGION_TESSELLATION)) {
-    for (PetscInt k = 0; k < dom->nclip; k++) {
+    /* a point inside every side by more than the clip grid's rounding (and than -tol) passes every side test */
+    const PetscBool deep = (PetscBool)(SVPHDomainClipGridBound(&dom->grid, x) > PetscMax(0.0, -tol) + dom->tol);
+    for (PetscInt k = 0; k < dom->nclip && !deep; k++) {
       const SVPHDomainSide *sd = &dom->side[k];
       const PetscReal       cr = sd->e[0] * (x[1] - sd->a[1]) - sd->e[1] * (x[0] - sd->a[0]);
       PetscReal             d;

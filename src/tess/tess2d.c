@@ -321,18 +321,15 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   PetscInt              nclip;
   PetscReal             tol;
   SVPHVoronoi2DCells    vc;
-  const SVPHDomainClipGrid *grid;
 
   PetscFunctionBeginUser;
   PetscCall(SVPHDomainGetClipSides(svph->domain, &nclip, NULL, &side));
   PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
-  PetscCall(SVPHDomainGetClipGrid(svph->domain, &grid));
   for (PetscInt i = 0; i < nl; i++) { /* locals inside the clip polygon */
     const PetscReal *x = &p->x[2 * i];
     PetscBool        inside;
     PetscInt         s;
     PetscReal        dist;
-    if (SVPHDomainClipGridBound(grid, x) > tol) continue; /* inside every side by more than the bound's rounding */
     PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_TESSELLATION, x, tol, &inside, &s, &dist));
     PetscCheck(inside, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " at (%.17g, %.17g) lies outside the domain, %g beyond side %" PetscInt_FMT " [(%g, %g) -> (%g, %g)] of the clip polygon", p->id[i], (double)x[0], (double)x[1], (double)dist, s, (double)side[s].a[0], (double)side[s].a[1], (double)side[(s + 1) % nclip].a[0], (double)side[(s + 1) % nclip].a[1]);
   }
