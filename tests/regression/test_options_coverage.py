@@ -238,6 +238,25 @@ def test_svph_hupdate_tensor_keeps_planar_symmetry(module_runs):
     assert np.abs(te["vy"]).max() < 1e-5
 
 
+# ------------------------------------------------------------------ face-stencil cache (docs/performance-2d.md)
+def test_stencil_cache_sedov(module_runs):
+    """-svph_stencil_cache on Sedov 2D (50 x 50, 20 steps, no voids): the first rates of every step run on
+    the state of the previous step's density sum, and copy its stencils instead of searching. The
+    particles are bit-identical; the searches drop by a third (measured 4994 -> 3464 SVPHNeighbors
+    events); the heap holds the stencils (measured 2565 -> 3410 bytes per particle)."""
+    steps = ("-ts_max_steps", 20)
+    off = module_runs(*steps, options_file=SEDOV, csv=True)
+    on = module_runs(*steps, "-svph_stencil_cache", "true", options_file=SEDOV, csv=True)
+    po, pn = off.particles(), on.particles()
+    for k in ("id", "x", "y", "vx", "vy", "rho", "P", "eps"):
+        assert np.array_equal(po[k], pn[k]), k
+    assert on.report["errors"] == off.report["errors"] and on.report["diagnostics"] == off.report["diagnostics"]
+    no, nn = (r.report["event_counts"]["SVPHNeighbors"] for r in (off, on))
+    assert nn < 0.75 * no, (no, nn)
+    mo, mn = (r.report["memory"]["bytes_per_particle"] for r in (off, on))
+    assert mn > mo + 500, (mo, mn)
+
+
 # ------------------------------------------------------------------ Sedov planar
 def test_sedov_planar(module_runs):
     """-svph_sedov_geometry planar: the half line [0, 1] with E/2, 50 particles, to the default time of

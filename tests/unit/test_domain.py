@@ -49,6 +49,49 @@ def test_locate_polygon():
         assert d.locate([0.5, -0.1], "tessellation")[:2] == (False, 0)
 
 
+def _side_by_side(poly, x, tol):
+    """SVPHDomainLocate's polygon test written out: the first side s with (e x (x - a))/|e| < -tol."""
+    for s in range(len(poly)):
+        a, b = poly[s], poly[(s + 1) % len(poly)]
+        e0, e1 = b[0] - a[0], b[1] - a[1]
+        cr = e0 * (x[1] - a[1]) - e1 * (x[0] - a[0])
+        if cr >= 0.0 and tol >= 0.0:
+            continue
+        d = cr / np.sqrt(e0 * e0 + e1 * e1)
+        if not d >= -tol:
+            return False, s, -d
+    return True, -1, 0.0
+
+
+@pytest.mark.parametrize("nside", [3, 66])
+def test_locate_matches_the_side_by_side_test(nside):
+    """Locate answers points deep inside from the clip grid (a Lipschitz lower bound of the distance to
+    the boundary) and tests the others side by side: every answer must be the side-by-side one, for
+    points anywhere, a few tolerances either side of a side, and near the vertices."""
+    rng = np.random.default_rng(13)
+    if nside == 3:
+        poly = np.array([[0.1, 0.2], [3.0, 0.25], [0.3, 0.9]])  # thin and long: most points are near a side
+    else:  # the cylindrical Noh quarter disk: the axes and a 64-gon arc
+        t = np.linspace(0.0, 0.5 * np.pi, nside - 1)
+        poly = np.vstack([[0.0, 0.0], np.c_[np.cos(t), np.sin(t)]])
+    with svph.Domain(dim=2, polygon=poly) as d:
+        p, tol = d.polygon, d.tolerance
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        pts = [lo - 0.1 * (hi - lo) + rng.random(2) * 1.2 * (hi - lo) for _ in range(3000)]
+        for s in range(len(p)):
+            a, b = p[s], p[(s + 1) % len(p)]
+            nrm = np.array([b[1] - a[1], a[0] - b[0]]) / np.hypot(*(b - a))  # outward
+            for f in rng.random(8):
+                for k in (-3.0, -1.01, -0.99, -0.5, 0.0, 0.5, 0.99, 1.01, 3.0, 1e6):
+                    pts.append(a + f * (b - a) + k * tol * nrm)
+            pts.append(a.copy())
+        for x in pts:
+            for t in (tol, 0.0):
+                want = _side_by_side(p, x, t)
+                got = d.locate(x, tol=t)
+                assert got[:2] == want[:2] and got[2] == pytest.approx(want[2], rel=1e-15, abs=0), (x.tolist(), t, got, want)
+
+
 def test_locate_box_regions():
     """domain: the box at its wall sides only; tessellation: the tessellation box, every side."""
     with svph.Domain(dim=2, box=([0, 0], [1, 1]), tessellation_box=([-1, 0], [2, 1]),

@@ -14,6 +14,7 @@
    are kept with them and compared bit for bit before any reuse, so a reused stencil is the one the
    search would give. */
 typedef struct {
+  PetscBool  on;         /* -svph_stencil_cache */
   PetscBool  valid;
   PetscInt   n, nface;   /* generators (locals + ghosts) and faces of the recording */
   PetscInt  *off, *j;    /* the stencil of face f: j[off[f] .. off[f + 1]) */
@@ -572,7 +573,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
     SVPHReactionsZero(p, 1, num);
     SVPHReactionsZero(p, 1, den);
     FaceStencilReset(s);
-    PetscCall(StencilCacheBegin(svph, &s->cache));
+    if (s->cache.on) PetscCall(StencilCacheBegin(svph, &s->cache));
     for (PetscInt f = 0; f < t->nface; f++) {
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
@@ -580,7 +581,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
       PetscReal        Mf = 0.0, Vf = 0.0;
       const PetscInt   nempty = svph->nempty;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
-      PetscCall(StencilCacheAdd(&s->cache, f, n, idx, s->w, (PetscBool)(svph->nempty > nempty)));
+      if (s->cache.on) PetscCall(StencilCacheAdd(&s->cache, f, n, idx, s->w, (PetscBool)(svph->nempty > nempty)));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
         PetscReal      g, r[SVPH_MAX_DIM];
@@ -601,7 +602,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
         den[i] += g * Vf;
       }
     }
-    s->cache.valid = PETSC_TRUE;
+    s->cache.valid = s->cache.on;
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, num));
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, den));
     for (PetscInt i = 0; i < nl; i++) {
@@ -744,6 +745,13 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
   PetscCall(PetscOptionsEnum("-svph_dt_length", "Length scale l of the time-step candidates (docs/timestep.md): spheral (V^{1/nu}/2, method.md 7.1), volume (V^{1/nu}), face (twice the distance from the generator to its nearest face), inradius (2 nu V / sum_f |A_f|), h (min(h, n_h face)) or signal (face, and the per-face signal speed c_a + c_b - min(0, (v_b - v_a).n))", "SVPHMETHODSVPH", SVPHDtLengths, (PetscEnum)svph->dt_length, (PetscEnum *)&svph->dt_length, NULL));
   m->cheap_predictor = (PetscBool)(svph->dt_length == SVPH_DT_LENGTH_SPHERAL); /* docs/timestep.md: the cheap predictor is stable at Courant <= 0.3 only, Spheral's l */
   PetscOptionsHeadEnd();
+  {
+    Method_SVPH *s = (Method_SVPH *)m->data;
+    PetscOptionsHeadBegin(PetscOptionsObject, "SVPH face stencils");
+    PetscCall(PetscOptionsBool("-svph_stencil_cache", "Keep the face stencils of the density sum (members and weights, 12 bytes per member: ~0.9-1.3 kB per particle in 2D) for the next rate evaluation at the same state, which then skips the searches (docs/performance-2d.md)", "SVPHMETHODSVPH", s->cache.on, &s->cache.on, NULL));
+    PetscOptionsHeadEnd();
+    if (!s->cache.on) s->cache.valid = PETSC_FALSE;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -780,6 +788,9 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    particles (f_a(P_s) + f_b(P_s) = 0, Toro 4.6-4.8, the two states at rest; docs/stiff.md); 0: off
 .  -svph_stencil_reach <0> - a face-stencil member reaches no farther than c kappa max(h_a, h_b) of the face's
    two particles (its kernel shrunk to that scale; 0: off, the scatter stencil of 4.1; docs/stiff.md 3.9)
+.  -svph_stencil_cache <false> - keep the density sum's face stencils for the next rate evaluation at a bit-equal state
+   (it copies them instead of searching: a third fewer searches per step where the density sum is followed by
+   the rates of the next step on the same tessellation; ~0.9-1.3 kB more per particle in 2D)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
