@@ -88,6 +88,7 @@ int main(int argc, char **argv)
   }
   PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution %s -svph_points_bc open -svph_problem_n %" PetscInt_FMT, dist, n));
   PetscCall(PetscOptionsInsertString(NULL, opts));
+  PetscCall(PetscLogDefaultBegin()); /* the solver's report reads its log events (as build/svph starts them) */
   PetscCall(SVPHCreate(PETSC_COMM_WORLD, &svph));
   PetscCall(SVPHSetFromOptions(svph));
   PetscCall(SVPHSetUp(svph));
