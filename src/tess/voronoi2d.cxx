@@ -559,3 +559,24 @@ PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *ctx, PetscInt n, const PetscReal 
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
+
+/* For the tessellation benchmark (tests/bench/bench_tess.c -move): move every generator of the bare
+   triangulation of the last SVPHVoronoi2DDelaunayOnly() call on the same n points to x[] (CGAL's
+   Delaunay_triangulation_2::move(), which re-locates and flips where the displacement needs it), the
+   alternative to a rebuild when points only move a little. */
+PetscErrorCode SVPHVoronoi2DMoveOnly(void *ctx, PetscInt n, const PetscReal x[])
+{
+  Vor2D &V = *static_cast<Vor2D *>(ctx);
+
+  PetscFunctionBeginUser;
+  PetscCheck(V.ntri == -1 && (PetscInt)V.dt.number_of_vertices() == n + 4, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "SVPHVoronoi2DMoveOnly() moves the %" PetscInt_FMT " points of the last SVPHVoronoi2DDelaunayOnly()", n);
+  try {
+    std::vector<DT::Vertex_handle> vh(n);
+    for (auto v = V.dt.finite_vertices_begin(); v != V.dt.finite_vertices_end(); ++v)
+      if (v->info() >= 0) vh[v->info()] = v;
+    for (PetscInt i = 0; i < n; i++) V.dt.move(vh[i], Point(x[2 * i], x[2 * i + 1]));
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "Moving the Delaunay triangulation (CGAL) failed: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

@@ -269,6 +269,7 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi2DMoveOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ 3D Voronoi polyhedra from CGAL (src/tess/voronoi3d.cxx)
    Input: n generators x[3n], the first nl local; a convex clip polyhedron as nplane half-spaces
