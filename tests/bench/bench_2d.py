@@ -52,7 +52,7 @@ def run_once(exe, method, n, steps, extra, workdir):
     option); returns its report dict."""
     try:
         r = runner.run(*SCENE, "-svph_method_type", method, "-svph_problem_n", n, "-ts_max_steps", steps, *extra,
-                       cwd=workdir, tag="report", build=pathlib.Path(exe).parent, timeout=None)
+                       cwd=workdir, tag="report", build=pathlib.Path(exe).parent, timeout=None, env=build_env(exe))
     except runner.RunError as e:
         sys.stderr.write(f"bench_2d: {e}\n")
         raise SystemExit(1)
@@ -69,6 +69,15 @@ def shares(r):
     total = tess + search + visc + face + rest
     return {k: (v / total if total > 0 else 0.0) for k, v in
             {"tess": tess, "search": search, "face": face, "visc": visc, "rest": rest}.items()}
+
+
+def build_env(exe):
+    """The environment of a run of the build holding exe: its own directory first on LD_LIBRARY_PATH, so
+    that a saved copy of an older build (its ``svph`` and ``libsvph.so`` side by side, e.g.
+    ``cp build/svph build/libsvph.so /tmp/before/``) runs its own library rather than the one its
+    RUNPATH names (the build directory it was linked in)."""
+    d = str(pathlib.Path(exe).parent)
+    return {"LD_LIBRARY_PATH": os.pathsep.join([d] + [p for p in os.environ.get("LD_LIBRARY_PATH", "").split(os.pathsep) if p])}
 
 
 def parse_build(spec):

@@ -36,6 +36,13 @@ Usage::
     /usr/bin/python3 tests/bench/bench_noh2d.py [--nr 56 113 226] [--methods svph sph asph] [--steps 40]
                                                 [--repeat 3] [--scene lattice|paved] [--full]
                                                 [--build-dir [LABEL=]DIR ...] [--json FILE] [-- extra options]
+
+A DIR may be a saved copy of an older build (its ``svph`` and ``libsvph.so``): each run puts its own DIR
+first on LD_LIBRARY_PATH (``bench_2d.build_env``), e.g. before / after a change::
+
+    cp build/svph build/libsvph.so /tmp/before/    # before the change; then make build
+    /usr/bin/python3 tests/bench/bench_noh2d.py --nr 113 226 --methods svph sph --steps 30 \
+        --build-dir before=/tmp/before --build-dir after=build
 """
 import argparse
 import json
@@ -49,7 +56,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 sys.path.insert(0, str(ROOT / "python"))
 from svph import runner  # noqa: E402
-from bench_2d import parse_build, shares  # noqa: E402  (one definition of the time shares and of --build-dir)
+from bench_2d import build_env, parse_build, shares  # noqa: E402  (one definition of the time shares and of --build-dir)
 
 
 def run_once(exe, opts, method, nr, steps, extra, workdir, check=True):
@@ -60,7 +67,7 @@ def run_once(exe, opts, method, nr, steps, extra, workdir, check=True):
     if steps is not None:
         args += ["-ts_max_steps", steps]
     r = runner.run(*args, options_file=opts, cwd=workdir, tag="report", build=pathlib.Path(exe).parent, timeout=None,
-                   check=False)
+                   check=False, env=build_env(exe))
     try:
         runner.check_result(r)
     except runner.RunError as e:
