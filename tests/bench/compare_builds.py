@@ -37,7 +37,7 @@ CASES = [  # name, options file, extra options
     ("triple", "triple-point-2d.opts", ["-ts_max_steps", "20"]),
     ("kh", "kh-2d.opts", ["-ts_max_steps", "10"]),
     ("blast", "blast-2d.opts", ["-ts_max_steps", "20"]),
-    ("points", "points-2d.opts", ["-ts_max_steps", "10"]),
+    ("points", "points-2d.opts", []),  # the t = 0 set (the file does not step: its open sides let particles leave)
     ("sedov-cache", "sedov-cyl-2d.opts", ["-ts_max_steps", "40", "-svph_stencil_cache", "1"]),
     ("triple-cache", "triple-point-2d.opts", ["-ts_max_steps", "20", "-svph_stencil_cache", "1"]),
     ("noh-paved-cache", "noh-cyl-2d-paved.opts", ["-svph_noh_nr", "20", "-svph_stencil_cache", "1"]),
