@@ -197,12 +197,13 @@ def test_full_svph_rolls_up_further(runs):
 
 @pytest.mark.slow
 def test_full_svph_without_relaxation_stops_named(tmp_path):
-    """The README's relaxation experiment: without centroidal relaxation (f_c 0) SVPH stops at t = 4.631
-    (measured, step 449) with particle 1591 carried down the right wall onto it; the stop is a clear error
-    naming the particle and the wall, never a hang. (When a method change lets this run finish, the README
-    and this test change together.)"""
+    """The README's relaxation experiment: without centroidal relaxation (f_c 0) SVPH stops at t = 5.184
+    (measured, step 261; t = 4.631 with Spheral's time step, particle 1591 at the right wall) with particle 359
+    pushed through the top wall; the stop is a clear error naming the particle and the wall, never a hang, and
+    the report of the state reached is written (issue 10). (When a method change lets this run finish, the
+    README and this test change together.)"""
     r = runner.run("-svph_fcentroidal", 0, options_file=OPTS, cwd=tmp_path, timeout=7200, check=False)
-    assert r.returncode != 0 and r.report is None, r
-    assert "the time step collapsed" in r.stderr and "particle 1591 has crossed a wall: coordinate 0 = 7.0000" in r.stderr, r
+    assert r.returncode != 0 and r.report is not None and r.report["steps"] == 261, r
+    assert "SVPH stall guard" in r.stderr and "particle 359 has crossed a wall: coordinate 1 = 3.0000" in r.stderr, r
     t = float(r.stderr.split("at t = ")[-1].split()[0])
-    assert abs(t - 4.631) < 0.01, t
+    assert abs(t - 5.184) < 0.01, t

@@ -7,13 +7,34 @@
 /* faces per batched stencil search (one log event per batch; 64 and up measured alike) */
 #define SVPH_FACE_BATCH 64
 
+/* The face stencils (members j and weights psi_j = V_j W_j(x_f)) of the last density sum, kept for the
+   rates evaluated next at the same state (the first evaluation of the following step: the same generators,
+   smoothing scales, volumes and faces), which copy them instead of searching and weighing again. The
+   inputs of the stencils as recorded (positions, H, h, V of every generator; face points and particles)
+   are kept with them and compared bit for bit before any reuse, so a reused stencil is the one the
+   search would give. */
+typedef struct {
+  PetscBool  on;         /* -svph_stencil_cache */
+  PetscBool  valid;
+  PetscInt   n, nface;   /* generators (locals + ghosts) and faces of the recording */
+  PetscInt  *off, *j;    /* the stencil of face f: j[off[f] .. off[f + 1]) */
+  PetscReal *w;          /* its psi_j */
+  PetscBool *empty;      /* the face had no support: the two-particle stencil (counted again when reused) */
+  PetscReal *state;      /* x, H, h, vol of the generators, then the face points */
+  PetscInt  *fab;        /* fa, fb of the faces */
+  PetscReal  reach;      /* -svph_stencil_reach of the recording */
+  PetscInt   off_alloc, j_alloc, state_alloc, fab_alloc;
+} StencilCache;
+
 typedef struct {
   PetscReal      *sumA, *sumAQ, *sumAdv; /* per local cell: sum A_f, sum A_f Q_f (dim x dim), sum A_f (v_f - v_i) */
   PetscReal      *w;                     /* stencil weights buffer */
   PetscInt       *j;                     /* stencil members buffer */
-  PetscInt        nalloc, walloc;
+  PetscReal      *hdiag;                 /* tensor viscosity: per generator the diagonal of H^-1 (h where H is singular) */
+  PetscInt        nalloc, walloc, halloc;
   PetscInt        f0, f1;                /* faces [f0, f1) of the current batched search, with */
   const PetscInt *boff, *bidx;           /* their candidate lists (SVPHNeighborsBatch) */
+  StencilCache    cache;                 /* the density sum's stencils */
 } Method_SVPH;
 
 static PetscErrorCode Reserve(Method_SVPH *s, PetscInt nl, PetscInt dim, PetscInt nw)
@@ -103,6 +124,136 @@ static PetscErrorCode FaceStencil(SVPH svph, Method_SVPH *s, PetscInt f, PetscIn
     svph->nempty++;
   }
   *idx = s->j;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The stencil inputs of the current state, in the order StencilCache.state holds them: x, H, h, vol of
+   the n generators, then the face points (into st, if not NULL; the count in *nst) */
+static PetscErrorCode StencilInputs(SVPH svph, PetscReal *st, PetscInt *nst)
+{
+  SVPHParticles   p   = svph->p;
+  const SVPHTess *t   = &svph->tess;
+  const PetscInt  dim = svph->dim, n = p->nlocal + p->nghost;
+
+  PetscFunctionBeginUser;
+  *nst = n * (dim + dim * dim + 2) + t->nface * dim;
+  if (st) {
+    PetscCall(PetscArraycpy(st, p->x, n * dim));
+    st += n * dim;
+    PetscCall(PetscArraycpy(st, p->H, n * dim * dim));
+    st += n * dim * dim;
+    PetscCall(PetscArraycpy(st, p->h, n));
+    st += n;
+    PetscCall(PetscArraycpy(st, p->vol, n));
+    st += n;
+    PetscCall(PetscArraycpy(st, t->fx, t->nface * dim));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Does the cache hold the stencils of the current state (every input bit-equal)? */
+static PetscErrorCode StencilCacheMatch(SVPH svph, const StencilCache *c, PetscBool *match)
+{
+  SVPHParticles    p   = svph->p;
+  const SVPHTess  *t   = &svph->tess;
+  const PetscInt   dim = svph->dim, n = p->nlocal + p->nghost;
+  const PetscReal *st  = c->state;
+  PetscBool        eq  = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  *match = PETSC_FALSE;
+  if (!c->valid || c->n != n || c->nface != t->nface || c->reach != svph->stencil_reach) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(st, p->x, n * dim, &eq)); /* positions first: they differ at every other evaluation */
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n * dim;
+  PetscCall(PetscArraycmp(st, p->H, n * dim * dim, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n * dim * dim;
+  PetscCall(PetscArraycmp(st, p->h, n, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n;
+  PetscCall(PetscArraycmp(st, p->vol, n, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  st += n;
+  PetscCall(PetscArraycmp(st, t->fx, t->nface * dim, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(c->fab, t->fa, t->nface, &eq));
+  if (!eq) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscArraycmp(c->fab + t->nface, t->fb, t->nface, &eq));
+  *match = eq;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Start recording the stencils of the current state */
+static PetscErrorCode StencilCacheBegin(SVPH svph, StencilCache *c)
+{
+  const SVPHTess *t = &svph->tess;
+  PetscInt        nst;
+
+  PetscFunctionBeginUser;
+  c->valid = PETSC_FALSE;
+  PetscCall(StencilInputs(svph, NULL, &nst));
+  if (nst > c->state_alloc) {
+    PetscCall(PetscFree(c->state));
+    c->state_alloc = nst + nst / 4;
+    PetscCall(PetscMalloc1(c->state_alloc, &c->state));
+  }
+  if (t->nface + 1 > c->off_alloc) {
+    PetscCall(PetscFree2(c->off, c->empty));
+    c->off_alloc = t->nface + t->nface / 4 + 1;
+    PetscCall(PetscMalloc2(c->off_alloc, &c->off, c->off_alloc, &c->empty));
+  }
+  if (2 * t->nface > c->fab_alloc) {
+    PetscCall(PetscFree(c->fab));
+    c->fab_alloc = 2 * t->nface + t->nface / 2;
+    PetscCall(PetscMalloc1(c->fab_alloc, &c->fab));
+  }
+  PetscCall(StencilInputs(svph, c->state, &nst));
+  PetscCall(PetscArraycpy(c->fab, t->fa, t->nface));
+  PetscCall(PetscArraycpy(c->fab + t->nface, t->fb, t->nface));
+  c->n      = svph->p->nlocal + svph->p->nghost;
+  c->nface  = t->nface;
+  c->reach  = svph->stencil_reach;
+  c->off[0] = 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Record the stencil of face f (the faces in increasing order from 0) */
+static PetscErrorCode StencilCacheAdd(StencilCache *c, PetscInt f, PetscInt n, const PetscInt idx[], const PetscReal w[], PetscBool empty)
+{
+  const PetscInt o = c->off[f];
+
+  PetscFunctionBeginUser;
+  if (o + n > c->j_alloc) {
+    const PetscInt na = PetscMax(2 * c->j_alloc, o + n + 1024);
+    PetscInt      *j;
+    PetscReal     *ww;
+    PetscCall(PetscMalloc2(na, &j, na, &ww));
+    PetscCall(PetscArraycpy(j, c->j, o));
+    PetscCall(PetscArraycpy(ww, c->w, o));
+    PetscCall(PetscFree2(c->j, c->w));
+    c->j       = j;
+    c->w       = ww;
+    c->j_alloc = na;
+  }
+  PetscCall(PetscArraycpy(c->j + o, idx, n));
+  PetscCall(PetscArraycpy(c->w + o, w, n));
+  c->off[f + 1] = o + n;
+  c->empty[f]   = empty;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The recorded stencil of face f, as FaceStencil() gives it (the weights copied to the method's buffer) */
+static PetscErrorCode StencilCacheGet(SVPH svph, Method_SVPH *s, PetscInt f, PetscInt *n, PetscInt **idx)
+{
+  const StencilCache *c = &s->cache;
+
+  PetscFunctionBeginUser;
+  *n = c->off[f + 1] - c->off[f];
+  PetscCall(Reserve(s, 0, svph->dim, *n));
+  PetscCall(PetscArraycpy(s->w, c->w + c->off[f], *n));
+  *idx = c->j + c->off[f];
+  if (c->empty[f]) svph->nempty++;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -209,9 +360,11 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   const PetscInt   dim = svph->dim, nl = p->nlocal, dd = dim * dim;
   SVPHInteractions *ia = &svph->ia;
   const PetscBool  visc = svph->visc->active;
+  PetscBool        replay;
 
   PetscFunctionBeginUser;
   PetscCall(Reserve(s, nl + p->nghost, dim, 0));
+  PetscCall(StencilCacheMatch(svph, &s->cache, &replay)); /* the density sum just weighed these faces */
   PetscCall(SVPHInteractionsReserve(ia, dim, t->nface));
   PetscCall(PetscArrayzero(svph->G, nl * dd));
   PetscCall(PetscArrayzero(s->sumA, nl));
@@ -223,6 +376,19 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
   SVPHReactionsZero(p, dim, s->sumAdv);
   ia->n = 0;
   FaceStencilReset(s);
+  if (visc && svph->visc->ops.facetensor) { /* the H^-1 of h_f (below), once per generator rather than twice per face */
+    const PetscInt ng = nl + p->nghost;
+    if (ng * dim > s->halloc) {
+      PetscCall(PetscFree(s->hdiag));
+      s->halloc = 2 * ng * dim;
+      PetscCall(PetscMalloc1(s->halloc, &s->hdiag));
+    }
+    for (PetscInt i = 0; i < ng; i++) {
+      PetscReal Hi[SVPH_MAX_DIM * SVPH_MAX_DIM];
+      PetscBool ok = SVPHSmallInverse(dim, &p->H[i * dd], Hi);
+      for (PetscInt d = 0; d < dim; d++) s->hdiag[i * dim + d] = ok ? Hi[d * dim + d] : p->h[i];
+    }
+  }
   /* the face viscosity is timed inside SVPH_FacePressure (an event per face cost real time); SVPH_Viscosity
      is logged once (zero length) per evaluation that computes it, so its count still says it ran */
   if (visc) {
@@ -240,7 +406,8 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
     if (open && svph->open_face == SVPH_OPEN_FREE) Pf = svph->p_ext;
     else {
       PetscInt n, *idx;
-      PetscCall(FaceStencil(svph, s, f, &n, &idx));
+      if (replay) PetscCall(StencilCacheGet(svph, s, f, &n, &idx));
+      else PetscCall(FaceStencil(svph, s, f, &n, &idx));
       PetscCall(FaceWeights(svph, f, n, idx, s->w));
       Pf = 0.0;
       for (PetscInt k = 0; k < n; k++) Pf += s->w[k] * p->P[idx[k]];
@@ -270,10 +437,8 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
         fs.cf     = 0.5 * (p->cs[a] + p->cs[o]);
         if (svph->visc->ops.facetensor) {
           /* h_f = tr((H_a^-1 + H_o^-1)/2)/nu (method.md 6.3 step 1) */
-          PetscReal Ha[SVPH_MAX_DIM * SVPH_MAX_DIM], Ho[SVPH_MAX_DIM * SVPH_MAX_DIM];
-          PetscBool oka = SVPHSmallInverse(dim, &p->H[a * dd], Ha), oko = SVPHSmallInverse(dim, &p->H[o * dd], Ho);
           fs.hf = 0.0;
-          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * ((oka ? Ha[d * dim + d] : p->h[a]) + (oko ? Ho[d * dim + d] : p->h[o])) / dim;
+          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * (s->hdiag[a * dim + d] + s->hdiag[o * dim + d]) / dim;
           svph->visc->ops.facetensor(svph->visc, &fs, p, n, idx, Q);
           SVPHMatVec(dim, Q, A, QA);
           tensor = PETSC_TRUE;
@@ -408,12 +573,15 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
     SVPHReactionsZero(p, 1, num);
     SVPHReactionsZero(p, 1, den);
     FaceStencilReset(s);
+    if (s->cache.on) PetscCall(StencilCacheBegin(svph, &s->cache));
     for (PetscInt f = 0; f < t->nface; f++) {
       const PetscInt   a = t->fa[f], q = SVPHPartner(p, t->fb[f]);
       const PetscReal *A = &t->fA[f * dim], *xf = &t->fx[f * dim], Amag = PetscSqrtReal(SVPHDot(dim, A, A));
       PetscInt         n, *idx, side[2] = {a, q};
       PetscReal        Mf = 0.0, Vf = 0.0;
+      const PetscInt   nempty = svph->nempty;
       PetscCall(FaceStencil(svph, s, f, &n, &idx));
+      if (s->cache.on) PetscCall(StencilCacheAdd(&s->cache, f, n, idx, s->w, (PetscBool)(svph->nempty > nempty)));
       for (PetscInt sd = 0; sd < 2; sd++) {
         const PetscInt i = side[sd];
         PetscReal      g, r[SVPH_MAX_DIM];
@@ -434,6 +602,7 @@ static PetscErrorCode SVPHMethodDensity_SVPH(SVPH svph)
         den[i] += g * Vf;
       }
     }
+    s->cache.valid = s->cache.on;
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, num));
     PetscCall(SVPHGhostsReduce(p, 1, MPI_SUM, den));
     for (PetscInt i = 0; i < nl; i++) {
@@ -576,6 +745,13 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
   PetscCall(PetscOptionsEnum("-svph_dt_length", "Length scale l of the time-step candidates (docs/timestep.md): spheral (V^{1/nu}/2, method.md 7.1), volume (V^{1/nu}), face (twice the distance from the generator to its nearest face), inradius (2 nu V / sum_f |A_f|), h (min(h, n_h face)) or signal (face, and the per-face signal speed c_a + c_b - min(0, (v_b - v_a).n))", "SVPHMETHODSVPH", SVPHDtLengths, (PetscEnum)svph->dt_length, (PetscEnum *)&svph->dt_length, NULL));
   m->cheap_predictor = (PetscBool)(svph->dt_length == SVPH_DT_LENGTH_SPHERAL); /* docs/timestep.md: the cheap predictor is stable at Courant <= 0.3 only, Spheral's l */
   PetscOptionsHeadEnd();
+  {
+    Method_SVPH *s = (Method_SVPH *)m->data;
+    PetscOptionsHeadBegin(PetscOptionsObject, "SVPH face stencils");
+    PetscCall(PetscOptionsBool("-svph_stencil_cache", "Keep the face stencils of the density sum (members and weights, 12 bytes per member: ~0.9-1.3 kB per particle in 2D) for the next rate evaluation at the same state, which then skips the searches (docs/performance-2d.md)", "SVPHMETHODSVPH", s->cache.on, &s->cache.on, NULL));
+    PetscOptionsHeadEnd();
+    if (!s->cache.on) s->cache.valid = PETSC_FALSE;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -586,6 +762,11 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
   PetscFunctionBeginUser;
   PetscCall(PetscFree3(s->sumA, s->sumAQ, s->sumAdv));
   PetscCall(PetscFree2(s->w, s->j));
+  PetscCall(PetscFree(s->hdiag));
+  PetscCall(PetscFree2(s->cache.off, s->cache.empty));
+  PetscCall(PetscFree2(s->cache.j, s->cache.w));
+  PetscCall(PetscFree(s->cache.state));
+  PetscCall(PetscFree(s->cache.fab));
   PetscCall(PetscFree(m->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -607,6 +788,9 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    particles (f_a(P_s) + f_b(P_s) = 0, Toro 4.6-4.8, the two states at rest; docs/stiff.md); 0: off
 .  -svph_stencil_reach <0> - a face-stencil member reaches no farther than c kappa max(h_a, h_b) of the face's
    two particles (its kernel shrunk to that scale; 0: off, the scatter stencil of 4.1; docs/stiff.md 3.9)
+.  -svph_stencil_cache <false> - keep the density sum's face stencils for the next rate evaluation at a bit-equal state
+   (it copies them instead of searching: a third fewer searches per step where the density sum is followed by
+   the rates of the next step on the same tessellation; ~0.9-1.3 kB more per particle in 2D)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
