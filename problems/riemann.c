@@ -1,6 +1,6 @@
 /* riemann.c - the Riemann problem: any left/right state of an ideal gas, diaphragm, domain; presets
-   for classic Sod (Toro test 1) and the talk's Sod (method.md 9.1); 1D, or 2D as the planar tube of
-   method.md 9.2 (walls in x, periodic in y); scored against the exact 1D solution along x
+   for classic Sod (Toro test 1) and the talk's Sod (method.md 9.1); 1D, or 2D/3D as the planar tube of
+   method.md 9.2 (walls in x, periodic in y and z); scored against the exact 1D solution along x
    (Toro ch. 4, src/exact/riemannexact.c). */
 #include <svph/private/svphimpl.h>
 #include <svph/private/riemannexact.h>
@@ -13,25 +13,33 @@ typedef struct {
   PetscBool        equal_mass;
   SVPHBoundaryType bc;
   SVPHRiemannExact rs;
-  /* 2D: y in [0, ly], periodic; two cell-centred lattices nxl x nyl (left) and nxr x nyr (right) */
-  PetscInt  dim, nx, ny;        /* -svph_riemann_dim, _nx (columns, both sides), _ny (rows of the left lattice) */
-  PetscReal ly, ly_opt;         /* the height in use; -svph_riemann_ly (0: nyl left x-spacings) */
+  /* 2D/3D: y (and z) in [0, ly], periodic; two cell-centred lattices nxl x nyl^(dim-1) (left) and
+     nxr x nyr^(dim-1) (right) */
+  PetscInt  dim, nx, ny;        /* -svph_riemann_dim, _nx (columns, both sides), _ny (rows of the left lattice per transverse axis) */
+  PetscReal ly, ly_opt;         /* the height (and depth) in use; -svph_riemann_ly (0: nyl left x-spacings) */
   PetscInt  nxl, nxr, nyl, nyr; /* the two lattices */
 } Problem_Riemann;
 
-/* The 2D lattices. Equal spacing: nx columns split by length (the 1D rule), ny rows on both sides.
-   Equal mass: the right lattice has nyr = round(ny sqrt(rhoR/rhoL)) rows (the spacing ratio of equal
-   masses on square cells), and the nx columns are split so that nxl nyl / (nxr nyr) = ML / MR (the 1D
-   rule with the mass per column). The default height makes the left cells square. */
-static PetscErrorCode RiemannLattice2D(Problem_Riemann *r)
+/* The particles of one lattice column: ny rows on each of the dim - 1 transverse axes */
+static inline PetscInt RiemannColumn(PetscInt dim, PetscInt ny)
 {
-  const PetscReal LL = r->x0 - r->xmin, LR = r->xmax - r->x0;
+  return dim == 3 ? ny * ny : ny;
+}
+
+/* The 2D/3D lattices. Equal spacing: nx columns split by length (the 1D rule), ny rows per transverse
+   axis on both sides. Equal mass: the right lattice has nyr = round(ny (rhoR/rhoL)^(1/dim)) rows (the
+   spacing ratio of equal masses on square or cubic cells), and the nx columns are split so that
+   nxl nyl^(dim-1) / (nxr nyr^(dim-1)) = ML / MR (the 1D rule with the mass per column). The default
+   height makes the left cells square (cubic). */
+static PetscErrorCode RiemannLattice(Problem_Riemann *r)
+{
+  const PetscReal LL = r->x0 - r->xmin, LR = r->xmax - r->x0, q = r->rhoR / r->rhoL;
 
   PetscFunctionBeginUser;
   r->nyl = r->ny;
-  r->nyr = r->equal_mass ? PetscMax(1, (PetscInt)PetscFloorReal(0.5 + r->ny * PetscSqrtReal(r->rhoR / r->rhoL))) : r->ny;
+  r->nyr = r->equal_mass ? PetscMax(1, (PetscInt)PetscFloorReal(0.5 + r->ny * (r->dim == 2 ? PetscSqrtReal(q) : PetscPowReal(q, 1.0 / r->dim)))) : r->ny;
   if (r->equal_mass) {
-    const PetscReal wl = r->rhoL * LL / r->nyl, wr = r->rhoR * LR / r->nyr;
+    const PetscReal wl = r->rhoL * LL / RiemannColumn(r->dim, r->nyl), wr = r->rhoR * LR / RiemannColumn(r->dim, r->nyr);
     r->nxl = (PetscInt)PetscFloorReal(0.5 + r->nx * wl / (wl + wr));
   } else r->nxl = (PetscInt)PetscFloorReal(0.5 + r->nx * LL / (LL + LR));
   r->nxl = PetscMin(PetscMax(r->nxl, 1), r->nx - 1);
@@ -98,11 +106,11 @@ static PetscErrorCode SVPHProblemSetFromOptions_Riemann(SVPHProblem pr, SVPH svp
   PetscCall(PetscOptionsBool("-svph_riemann_equal_mass", "Equal-mass particles (else equal spacing)", "", r->equal_mass, &r->equal_mass, NULL));
   r->bc = (r->vL == 0.0 && r->vR == 0.0) ? SVPH_BC_WALL : SVPH_BC_OPEN;
   PetscCall(PetscOptionsEnum("-svph_riemann_bc", "Both ends: wall or open (default: walls if both sides are at rest)", "", SVPHBoundaryTypes, (PetscEnum)r->bc, (PetscEnum *)&r->bc, &bcset));
-  PetscCall(PetscOptionsInt("-svph_riemann_dim", "Space dimension: 1 (the tube) or 2 (the planar tube: y in [0, Ly], periodic, states along x)", "", r->dim, &r->dim, NULL));
-  if (r->dim == 2) {
-    PetscCall(PetscOptionsInt("-svph_riemann_nx", "2D: lattice columns along x, left + right (>= 2)", "", r->nx, &r->nx, NULL));
-    PetscCall(PetscOptionsInt("-svph_riemann_ny", "2D: lattice rows of the left side (equal mass: the right side has round(ny sqrt(rho_r/rho_l)))", "", r->ny, &r->ny, NULL));
-    PetscCall(PetscOptionsReal("-svph_riemann_ly", "2D: height Ly of the periodic strip (0: ny left x-spacings, square left cells)", "", r->ly_opt, &r->ly_opt, NULL));
+  PetscCall(PetscOptionsInt("-svph_riemann_dim", "Space dimension: 1 (the tube), 2 or 3 (the planar tube: y (and z) in [0, Ly], periodic, states along x)", "", r->dim, &r->dim, NULL));
+  if (r->dim >= 2) {
+    PetscCall(PetscOptionsInt("-svph_riemann_nx", "2D/3D: lattice columns along x, left + right (>= 2)", "", r->nx, &r->nx, NULL));
+    PetscCall(PetscOptionsInt("-svph_riemann_ny", "2D/3D: lattice rows of the left side per transverse axis (equal mass: the right side has round(ny (rho_r/rho_l)^(1/dim)))", "", r->ny, &r->ny, NULL));
+    PetscCall(PetscOptionsReal("-svph_riemann_ly", "2D/3D: height (and 3D depth) Ly of the periodic strip or slab (0: ny left x-spacings, square left cells)", "", r->ly_opt, &r->ly_opt, NULL));
   }
   PetscOptionsHeadEnd();
   PetscCheck(r->xmax > r->xmin, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_xmin %g must be below -svph_riemann_xmax %g", (double)r->xmin, (double)r->xmax);
@@ -110,16 +118,19 @@ static PetscErrorCode SVPHProblemSetFromOptions_Riemann(SVPHProblem pr, SVPH svp
   PetscCheck(r->rhoL > 0.0 && r->rhoR > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_rho_l %g and -svph_riemann_rho_r %g must be > 0", (double)r->rhoL, (double)r->rhoR);
   PetscCheck(r->PL >= 0.0 && r->PR >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_p_l %g and -svph_riemann_p_r %g must be >= 0", (double)r->PL, (double)r->PR);
   PetscCheck(r->bc != SVPH_BC_PERIODIC, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_bc periodic is not a Riemann problem (use wall or open)");
-  PetscCheck(r->dim == 1 || r->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_dim %" PetscInt_FMT ": the Riemann problem is 1D or 2D", r->dim);
+  PetscCheck(r->dim >= 1 && r->dim <= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_dim %" PetscInt_FMT ": the Riemann problem is 1D, 2D or 3D", r->dim);
   PetscCheck(!r->three || r->dim == 1, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_riemann_x1 (a third state) is 1D only");
-  if (r->dim == 2) {
-    PetscCheck(r->bc == SVPH_BC_WALL, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_riemann_bc %s%s with -svph_riemann_dim 2: open ends need void generators, which only the 1D tessellation has (the 2D cells are clipped at x = xmin, xmax); use -svph_riemann_bc wall", SVPHBoundaryTypes[r->bc], bcset ? "" : " (the default for moving states)");
+  if (r->dim >= 2) {
+    PetscCheck(r->bc == SVPH_BC_WALL, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_riemann_bc %s%s with -svph_riemann_dim %" PetscInt_FMT ": open ends need void generators, which only the 1D tessellation has (the %" PetscInt_FMT "D cells are clipped at x = xmin, xmax); use -svph_riemann_bc wall", SVPHBoundaryTypes[r->bc], bcset ? "" : " (the default for moving states)", r->dim, r->dim);
     PetscCheck(r->nx >= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_nx %" PetscInt_FMT " must be >= 2 (a column on each side)", r->nx);
     PetscCheck(r->ny >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_ny %" PetscInt_FMT " must be >= 1", r->ny);
     PetscCheck(r->ly_opt >= 0.0 && !PetscIsInfOrNanReal(r->ly_opt), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_riemann_ly %g must be > 0 (or 0 for the default)", (double)r->ly_opt);
-    PetscCall(RiemannLattice2D(r));
-    PetscCheck(!nset || svph->n_global == r->nxl * r->nyl + r->nxr * r->nyr, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts the 2D lattices (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ": %" PetscInt_FMT " x %" PetscInt_FMT " + %" PetscInt_FMT " x %" PetscInt_FMT " = %" PetscInt_FMT " particles); give the lattice only", svph->n_global, r->nx, r->ny, r->nxl, r->nyl, r->nxr, r->nyr, r->nxl * r->nyl + r->nxr * r->nyr);
-    svph->n_global = r->nxl * r->nyl + r->nxr * r->nyr;
+    PetscCall(RiemannLattice(r));
+    {
+      const PetscInt cl = RiemannColumn(r->dim, r->nyl), cr = RiemannColumn(r->dim, r->nyr);
+      PetscCheck(!nset || svph->n_global == r->nxl * cl + r->nxr * cr, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts the %" PetscInt_FMT "D lattices (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ": %" PetscInt_FMT " x %" PetscInt_FMT " + %" PetscInt_FMT " x %" PetscInt_FMT " = %" PetscInt_FMT " particles); give the lattice only", svph->n_global, r->dim, r->nx, r->ny, r->nxl, cl, r->nxr, cr, r->nxl * cl + r->nxr * cr);
+      svph->n_global = r->nxl * cl + r->nxr * cr;
+    }
   }
   PetscCall(SVPHEOSIdealSetGamma(svph->eos, gamma));
   svph->dim = r->dim;
@@ -138,12 +149,14 @@ static PetscErrorCode SVPHProblemSetUp_Riemann(SVPHProblem pr, SVPH svph)
     const PetscReal lo = r->xmin, hi = r->xmax, blo = r->bc == SVPH_BC_WALL ? r->xmin : r->xmin - 10.0 * L, bhi = r->bc == SVPH_BC_WALL ? r->xmax : r->xmax + 10.0 * L;
     PetscCall(SVPHDomainSetBox(dom, &lo, &hi));
     PetscCall(SVPHDomainSetTessellationBox(dom, &blo, &bhi));
-  } else { /* 2D: cells clipped at the walls x = xmin, xmax; periodic y: the box reaches one period beyond */
-    const PetscReal lo[2] = {r->xmin, 0.0}, hi[2] = {r->xmax, r->ly}, blo[2] = {r->xmin, -r->ly}, bhi[2] = {r->xmax, 2.0 * r->ly};
+  } else { /* 2D/3D: cells clipped at the walls x = xmin, xmax; periodic y (and z): the box reaches one period beyond */
+    const PetscReal lo[3] = {r->xmin, 0.0, 0.0}, hi[3] = {r->xmax, r->ly, r->ly}, blo[3] = {r->xmin, -r->ly, -r->ly}, bhi[3] = {r->xmax, 2.0 * r->ly, 2.0 * r->ly};
     PetscCall(SVPHDomainSetBox(dom, lo, hi));
     PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi));
-    PetscCall(SVPHDomainSetBoundary(dom, 1, 0, SVPH_BC_PERIODIC));
-    PetscCall(SVPHDomainSetBoundary(dom, 1, 1, SVPH_BC_PERIODIC));
+    for (PetscInt d = 1; d < r->dim; d++) {
+      PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_PERIODIC));
+      PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_PERIODIC));
+    }
   }
   PetscCall(SVPHDomainSetBoundary(dom, 0, 0, r->bc));
   PetscCall(SVPHDomainSetBoundary(dom, 0, 1, r->bc));
@@ -158,11 +171,12 @@ static PetscErrorCode SVPHProblemSetUp_Riemann(SVPHProblem pr, SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* 2D: the left lattice nxl x nyl on [xmin, x0] x [0, ly], the right one nxr x nyr on [x0, xmax] x [0, ly],
-   cell-centred (no particle on the diaphragm or on y = 0, ly), ordered by column (id grows with x) */
-static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
+/* 2D/3D: the left lattice nxl x nyl^(dim-1) on [xmin, x0] x [0, ly]^(dim-1), the right one
+   nxr x nyr^(dim-1) on [x0, xmax] x [0, ly]^(dim-1), cell-centred (no particle on the diaphragm or on a
+   periodic side), ordered by column (id grows with x; within a column y first, then z) */
+static PetscErrorCode RiemannParticlesLattice(Problem_Riemann *r, SVPH svph)
 {
-  const PetscInt n = r->nxl * r->nyl + r->nxr * r->nyr;
+  const PetscInt dim = r->dim, n = r->nxl * RiemannColumn(dim, r->nyl) + r->nxr * RiemannColumn(dim, r->nyr);
   PetscReal     *x, *v, *m, *u, *rho;
   PetscInt      *gid, *mat, c = 0;
 
@@ -170,20 +184,24 @@ static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
   PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt side = 0; side < 2; side++) {
-    const PetscInt  nxs = side ? r->nxr : r->nxl, nys = side ? r->nyr : r->nyl;
+    const PetscInt  nxs = side ? r->nxr : r->nxl, nys = side ? r->nyr : r->nyl, ncol = RiemannColumn(dim, nys);
     const PetscReal xs = side ? r->x0 : r->xmin, dx = (side ? r->xmax - r->x0 : r->x0 - r->xmin) / nxs, dy = r->ly / nys;
     const PetscReal rs = side ? r->rhoR : r->rhoL, vs = side ? r->vR : r->vL, us = svph->eos->ops.u_from_p(svph->eos, 0, rs, side ? r->PR : r->PL);
+    PetscReal       ms = rs * dx;
+    for (PetscInt d = 1; d < dim; d++) ms *= dy;
     for (PetscInt i = 0; i < nxs; i++)
-      for (PetscInt j = 0; j < nys; j++, c++) {
-        x[2 * c]     = xs + (i + 0.5) * dx;
-        x[2 * c + 1] = (j + 0.5) * dy;
-        v[2 * c]     = vs;
-        v[2 * c + 1] = 0.0;
-        rho[c]       = rs;
-        m[c]         = rs * dx * dy;
-        u[c]         = us;
-        gid[c]       = c;
-        mat[c]       = 0;
+      for (PetscInt j = 0; j < ncol; j++, c++) {
+        x[dim * c] = xs + (i + 0.5) * dx;
+        v[dim * c] = vs;
+        for (PetscInt d = 1, jj = j; d < dim; d++, jj /= nys) { /* transverse index j = j_y + nys j_z */
+          x[dim * c + d] = (jj % nys + 0.5) * dy;
+          v[dim * c + d] = 0.0;
+        }
+        rho[c] = rs;
+        m[c]   = ms;
+        u[c]   = us;
+        gid[c] = c;
+        mat[c] = 0;
       }
   }
   PetscCall(SVPHProblemRestoreFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
@@ -191,7 +209,7 @@ static PetscErrorCode RiemannParticles2D(Problem_Riemann *r, SVPH svph)
 }
 
 /* 1D: n particles, split between the sides by mass (equal mass) or by length (equal spacing), each at
-   the centre of its interval; 2D: the two lattices */
+   the centre of its interval; 2D/3D: the two lattices */
 static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
 {
   Problem_Riemann *r = (Problem_Riemann *)pr->data;
@@ -202,8 +220,8 @@ static PetscErrorCode SVPHProblemParticles_Riemann(SVPHProblem pr, SVPH svph)
   PetscInt        *gid, *mat;
 
   PetscFunctionBeginUser;
-  if (r->dim == 2) {
-    PetscCall(RiemannParticles2D(r, svph));
+  if (r->dim >= 2) {
+    PetscCall(RiemannParticlesLattice(r, svph));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   nL = (PetscInt)PetscFloorReal(0.5 + (r->equal_mass ? n * ML / (ML + MR) : n * (r->x0 - r->xmin) / (r->xmax - r->xmin)));
@@ -249,7 +267,7 @@ static PetscErrorCode SVPHProblemParams_Riemann(SVPHProblem pr, char *buf, size_
   char             d2[512] = "";
 
   PetscFunctionBeginUser;
-  if (r->dim == 2) PetscCall(PetscSNPrintf(d2, sizeof(d2), ", \"ly\": %.17g, \"nx\": %" PetscInt_FMT ", \"ny\": %" PetscInt_FMT ", \"nx_l\": %" PetscInt_FMT ", \"ny_l\": %" PetscInt_FMT ", \"nx_r\": %" PetscInt_FMT ", \"ny_r\": %" PetscInt_FMT ", \"equal_mass\": %s", (double)r->ly, r->nx, r->ny, r->nxl, r->nyl, r->nxr, r->nyr, r->equal_mass ? "true" : "false"));
+  if (r->dim >= 2) PetscCall(PetscSNPrintf(d2, sizeof(d2), ", \"ly\": %.17g, \"nx\": %" PetscInt_FMT ", \"ny\": %" PetscInt_FMT ", \"nx_l\": %" PetscInt_FMT ", \"ny_l\": %" PetscInt_FMT ", \"nx_r\": %" PetscInt_FMT ", \"ny_r\": %" PetscInt_FMT ", \"equal_mass\": %s", (double)r->ly, r->nx, r->ny, r->nxl, r->nyl, r->nxr, r->nyr, r->equal_mass ? "true" : "false"));
   PetscCall(PetscSNPrintf(buf, len, "\"dim\": %" PetscInt_FMT "%s, \"rho_l\": %.17g, \"v_l\": %.17g, \"p_l\": %.17g, \"rho_r\": %.17g, \"v_r\": %.17g, \"p_r\": %.17g, \"x0\": %.17g, \"xmin\": %.17g, \"xmax\": %.17g, \"bc\": \"%s\", \"pstar\": %.17g, \"vstar\": %.17g", r->dim, d2, (double)r->rhoL, (double)r->vL, (double)r->PL, (double)r->rhoR, (double)r->vR, (double)r->PR, (double)r->x0, (double)r->xmin, (double)r->xmax, SVPHBoundaryTypes[r->bc], (double)r->rs.pstar, (double)r->rs.vstar));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -297,6 +315,7 @@ static PetscErrorCode SVPHProblemView_Riemann(SVPHProblem pr, PetscViewer viewer
   PetscFunctionBeginUser;
   PetscCall(PetscViewerASCIIPrintf(viewer, "Riemann: left (rho %g, v %g, P %g), right (rho %g, v %g, P %g), diaphragm %g, %s particles, %s ends\n", (double)r->rhoL, (double)r->vL, (double)r->PL, (double)r->rhoR, (double)r->vR, (double)r->PR, (double)r->x0, r->equal_mass ? "equal-mass" : "equally spaced", SVPHBoundaryTypes[r->bc]));
   if (r->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, "  2D: y in [0, %g] periodic; left lattice %" PetscInt_FMT " x %" PetscInt_FMT ", right %" PetscInt_FMT " x %" PetscInt_FMT " (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ")\n", (double)r->ly, r->nxl, r->nyl, r->nxr, r->nyr, r->nx, r->ny));
+  if (r->dim == 3) PetscCall(PetscViewerASCIIPrintf(viewer, "  3D: y, z in [0, %g] periodic; left lattice %" PetscInt_FMT " x %" PetscInt_FMT "^2, right %" PetscInt_FMT " x %" PetscInt_FMT "^2 (-svph_riemann_nx %" PetscInt_FMT ", -svph_riemann_ny %" PetscInt_FMT ")\n", (double)r->ly, r->nxl, r->nyl, r->nxr, r->nyr, r->nx, r->ny));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

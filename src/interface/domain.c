@@ -21,7 +21,27 @@ struct _n_SVPHDomain {
   PetscReal      *clip; /* [2 nclip] vertices */
   SVPHDomainSide *side; /* [nclip] half-spaces */
   PetscReal       tol;  /* 64 eps times the diameter of the clip region; 0 in 1D */
+  /* 3D: the clip polyhedron of the tessellation, the tessellation box as six half-spaces n . x <= c */
+  PetscInt  nplane;
+  PetscReal plane[4 * 2 * SVPH_MAX_DIM];
 };
+
+/* 3D: the tessellation box as the half-spaces -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi side
+   of axis d, the side numbers of SVPHDomainLocate()), and the on-the-plane band 64 eps times its diagonal */
+static void DomainSetClipPlanes(SVPHDomain dom)
+{
+  PetscReal diag2 = 0.0;
+  dom->nplane     = 2 * dom->dim;
+  for (PetscInt k = 0; k < 4 * dom->nplane; k++) dom->plane[k] = 0.0;
+  for (PetscInt d = 0; d < dom->dim; d++) {
+    dom->plane[4 * (2 * d) + d]         = -1.0;
+    dom->plane[4 * (2 * d) + 3]         = -dom->box_lo[d];
+    dom->plane[4 * (2 * d + 1) + d]     = 1.0;
+    dom->plane[4 * (2 * d + 1) + 3]     = dom->box_hi[d];
+    diag2 += PetscSqr(dom->box_hi[d] - dom->box_lo[d]);
+  }
+  dom->tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(diag2);
+}
 
 /* The clip region and its half-spaces, from the polygon or the tessellation box */
 static PetscErrorCode DomainSetClip(SVPHDomain dom)
@@ -31,8 +51,10 @@ static PetscErrorCode DomainSetClip(SVPHDomain dom)
   PetscInt         n;
 
   PetscFunctionBeginUser;
-  dom->nclip = 0;
-  dom->tol   = 0.0;
+  dom->nclip  = 0;
+  dom->nplane = 0;
+  dom->tol    = 0.0;
+  if (dom->dim == 3) DomainSetClipPlanes(dom);
   if (dom->dim != 2) PetscFunctionReturn(PETSC_SUCCESS);
   if (dom->npoly) {
     n  = dom->npoly;
@@ -546,6 +568,37 @@ PetscErrorCode SVPHDomainGetClipSides(SVPHDomain dom, PetscInt *n, const PetscRe
 }
 
 /*@C
+   SVPHDomainGetClipPlanes - the convex polyhedron the 3D tessellation is clipped to, as half-spaces
+   n . x <= c: the tessellation box, planes -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi side of
+   axis d, as SVPHDomainLocate() numbers the sides)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  n - number of planes (0 unless 3D)
+-  plane - 4 n numbers (n_x, n_y, n_z, c) per plane, unit normals (owned by the domain; NULL if not wanted)
+
+   Notes:
+   Open faces on plane s carry the tag s (SVPHGetFaceTags()). A wall side clips the cells at the wall;
+   beyond a periodic side the box reaches one period, so the cells there are not clipped.
+
+   Level: developer
+
+.seealso: `SVPHDomainGetClipSides()`, `SVPHDomainSetTessellationBox()`, `SVPHDomainGetTolerance()`
+@*/
+PetscErrorCode SVPHDomainGetClipPlanes(SVPHDomain dom, PetscInt *n, const PetscReal **plane)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (n) *n = dom->nplane;
+  if (plane) *plane = dom->plane;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHDomainGetHalfSpace - side s of the 2D clip polygon as a half-space n . x <= c
 
    Not Collective
@@ -577,7 +630,7 @@ PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain dom, PetscInt s, PetscReal norm
 
 /*@C
    SVPHDomainGetTolerance - the distance within which a point counts as on a side: 64 machine
-   epsilons times the diameter of the 2D clip polygon; 0 in 1D (the 1D cells end exactly at the
+   epsilons times the diameter of the 2D clip polygon or of the 3D tessellation box; 0 in 1D (the 1D cells end exactly at the
    tessellation box)
 
    Not Collective

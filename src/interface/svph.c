@@ -641,6 +641,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   else PetscCall(SVPHPartitionInitial(svph)); /* N ranks: each keeps its share of the scene, by space */
   nl = svph->p->nlocal;
   PetscCall(SVPHStateCreate(svph, &svph->X));
+  PetscCheck(!(svph->voids && svph->method->needs_tess && svph->dim == 3), PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "-svph_voids: the void generators of free surfaces (method.md 3.2) are 1D and 2D only; this %s run is 3D (the cells reach the tessellation box)", svph->method->type);
   if (svph->voids && svph->method->needs_tess && svph->dim == 2) {
     /* the void rule reads the smoothing tensors: the first ones come from the cells without voids (on
        any number of ranks: SVPHStateUpdate() restores them if it tessellates twice) */

@@ -134,6 +134,184 @@ PetscErrorCode SVPHTessPlexFromCones(SVPH svph, PetscInt dim, PetscInt ncell, Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The vertices of the dual (nvert points) and the vertex lists of ncell cells (ncv entries in all) */
+PetscErrorCode SVPHTessReserveVertices(SVPHTess *t, PetscInt ncell, PetscInt nvert, PetscInt ncv)
+{
+  PetscFunctionBeginUser;
+  if (t->dim * nvert > t->vert_alloc) {
+    PetscCall(PetscFree(t->vx));
+    t->vert_alloc = 2 * t->dim * nvert;
+    PetscCall(PetscMalloc1(t->vert_alloc, &t->vx));
+  }
+  if (ncv + ncell + 1 > t->cvert_alloc) {
+    PetscCall(PetscFree(t->cvoff));
+    PetscCall(PetscFree(t->cvert));
+    t->cvert_alloc = 2 * (ncv + ncell + 1);
+    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvoff));
+    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvert));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Orientation scratch of a plex build: n ints, kept across steps. */
+PetscErrorCode SVPHTessReserveOrientations(SVPHTess *t, PetscInt n)
+{
+  PetscFunctionBeginUser;
+  if (n > t->oscratch_alloc) {
+    PetscCall(PetscFree(t->oscratch));
+    t->oscratch_alloc = 2 * n;
+    PetscCall(PetscMalloc1(t->oscratch_alloc, &t->oscratch));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Keep the face between local a and the periodic image b of a local particle? A periodic face appears
+   twice (once per cell, against the other's image); the copy kept is the one whose cell has the smaller
+   global id (method.md 3.5), and a cell against its own image keeps the face upward. */
+PetscBool SVPHTessPeriodicKeep(const struct _p_SVPHParticles *p, PetscInt a, PetscInt b)
+{
+  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->id[a], gb = p->id[b];
+  if (ga != gb) return (PetscBool)(ga < gb);
+  for (PetscInt d = 0; d < dim; d++)
+    if (p->off[k * dim + d] != 0.0) return (PetscBool)(p->off[k * dim + d] > 0.0);
+  return PETSC_TRUE;
+}
+
+/* The polytope type of a point of depth depth (1 edges, 2 polygons, 3 polyhedra) with a cone of k points */
+static DMPolytopeType StratumPolytope(PetscInt depth, PetscInt k)
+{
+  if (depth == 1) return DM_POLYTOPE_SEGMENT;
+  if (depth == 2) return k == 3 ? DM_POLYTOPE_TRIANGLE : (k == 4 ? DM_POLYTOPE_QUADRILATERAL : DM_POLYTOPE_UNKNOWN);
+  return DM_POLYTOPE_UNKNOWN; /* a Voronoi polyhedron: the geometry is ours (toolchain.md 3) */
+}
+
+/* The cone of point k of stratum s: its size and offset into s->cone */
+static inline PetscInt StratumCone(const SVPHTessStratum *s, PetscInt k, PetscInt *off)
+{
+  if (!s->start) {
+    *off = s->size * k;
+    return s->size;
+  }
+  {
+    const PetscInt q = s->slot ? s->slot[k] : k;
+    *off             = s->start[q];
+    return s->start[q + 1] - s->start[q];
+  }
+}
+
+/*
+   SVPHTessPlexFromStrata - the DMPlex of a dim-dimensional dual from its strata, built in bulk (cones
+   written straight into the plex's arrays, cell types set by hand in one stratum IS per type), or
+   reused when the topology equals the previous build's (only the vertices move)
+
+   Input Parameters:
++  svph - the solver (its tess.plex is replaced or reused)
+.  dim - the dimension of the cells (2 or 3)
+.  nv - number of vertices, coordinates vx[dim nv]
+-  s - dim strata from the top: s[0] the cells (cones into s[1]), ..., s[dim - 1] the edges (cones of
+       two vertices)
+
+   Notes:
+   Plex points: cells [0, nc), vertices [nc, nc + nv), then the edges, then (3D) the polygons, so that
+   stratum k >= 1 starts at nc + nv + (the sizes of the strata below it). The signature of a topology
+   (the counts, every cone and orientation) is kept in tess.cone for the reuse test.
+*/
+PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, const PetscReal vx[], const SVPHTessStratum s[])
+{
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nc = s[0].n;
+  PetscInt       base[SVPH_MAX_DIM], npt = nc + nv, nsig = 2 + dim, *sig;
+  PetscBool      reuse = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(SVPH_VorPlex, 0, 0, 0, 0));
+  base[0] = 0;
+  for (PetscInt k = dim - 1; k >= 1; k--) {
+    base[k] = npt;
+    npt += s[k].n;
+  }
+  for (PetscInt k = 0; k < dim; k++)
+    for (PetscInt j = 0, off; j < s[k].n; j++) nsig += 1 + 2 * StratumCone(&s[k], j, &off);
+  PetscCall(SVPHTessReserveScratch(t, nsig + npt, 0));
+  sig    = t->iscratch;
+  sig[0] = dim;
+  sig[1] = nv;
+  {
+    PetscInt o = 2 + dim;
+    for (PetscInt k = 0; k < dim; k++) {
+      sig[2 + k] = s[k].n;
+      for (PetscInt j = 0, off; j < s[k].n; j++) {
+        const PetscInt m = StratumCone(&s[k], j, &off);
+        sig[o++]         = m;
+        for (PetscInt q = 0; q < m; q++) sig[o++] = s[k].cone[off + q];
+        for (PetscInt q = 0; q < m; q++) sig[o++] = s[k].ornt ? s[k].ornt[off + q] : 0;
+      }
+    }
+  }
+  if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
+  if (!reuse) {
+    DM           dm;
+    PetscSection cs;
+    PetscInt    *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids = t->iscratch + nsig;
+    DMLabel      label;
+    PetscCall(DMDestroy(&t->plex));
+    PetscCall(DMPlexCreate(PETSC_COMM_SELF, &t->plex));
+    dm = t->plex;
+    PetscCall(PetscObjectSetName((PetscObject)dm, "Voronoi dual"));
+    PetscCall(PetscObjectSetOptionsPrefix((PetscObject)dm, "vor_"));
+    PetscCall(DMSetDimension(dm, dim));
+    PetscCall(DMPlexSetChart(dm, 0, npt));
+    for (PetscInt k = 0; k < dim; k++)
+      for (PetscInt j = 0, off; j < s[k].n; j++) PetscCall(DMPlexSetConeSize(dm, base[k] + j, StratumCone(&s[k], j, &off)));
+    PetscCall(DMSetUp(dm));
+    PetscCall(DMPlexGetConeSection(dm, &cs));
+    PetscCall(DMPlexGetCones(dm, &cones));
+    PetscCall(DMPlexGetConeOrientations(dm, &ornt));
+    for (PetscInt k = 0; k < dim; k++) {
+      const PetscInt below = k + 1 < dim ? base[k + 1] : nc; /* the stratum the cones point into */
+      for (PetscInt j = 0, off, po; j < s[k].n; j++) {
+        const PetscInt m = StratumCone(&s[k], j, &off);
+        PetscCall(PetscSectionGetOffset(cs, base[k] + j, &po));
+        for (PetscInt q = 0; q < m; q++) {
+          cones[po + q] = below + s[k].cone[off + q];
+          ornt[po + q]  = s[k].ornt ? s[k].ornt[off + q] : 0;
+        }
+      }
+    }
+    PetscCall(DMPlexSymmetrize(dm));
+    PetscCall(DMPlexStratify(dm));
+    PetscCall(DMCreateLabel(dm, "celltype")); /* first, so that no lazy computation runs (toolchain.md 3) */
+    PetscCall(DMPlexGetCellTypeLabel(dm, &label));
+    /* cell types in bulk: a counting sort of the points by type, one stratum IS per type */
+    cnt[DM_POLYTOPE_POINT] = nv;
+    for (PetscInt k = 0; k < dim; k++)
+      for (PetscInt j = 0, off; j < s[k].n; j++) cnt[StratumPolytope(dim - k, StratumCone(&s[k], j, &off))]++;
+    start[0] = 0;
+    for (PetscInt y = 0; y < DM_NUM_POLYTOPES; y++) start[y + 1] = start[y] + cnt[y];
+    for (PetscInt v = 0; v < nv; v++) ids[start[DM_POLYTOPE_POINT]++] = nc + v;
+    for (PetscInt k = 0; k < dim; k++)
+      for (PetscInt j = 0, off; j < s[k].n; j++) ids[start[StratumPolytope(dim - k, StratumCone(&s[k], j, &off))]++] = base[k] + j;
+    for (PetscInt y = 0, o = 0; y < DM_NUM_POLYTOPES; o += cnt[y], y++) {
+      IS is;
+      if (!cnt[y]) continue;
+      PetscCall(PetscSortInt(cnt[y], ids + o));
+      PetscCall(ISCreateGeneral(PETSC_COMM_SELF, cnt[y], ids + o, PETSC_USE_POINTER, &is));
+      PetscCall(DMLabelSetStratumIS(label, (PetscInt)y, is));
+      PetscCall(ISDestroy(&is));
+    }
+    if (nsig > t->cone_alloc) {
+      PetscCall(PetscFree(t->cone));
+      t->cone_alloc = 2 * nsig;
+      PetscCall(PetscMalloc1(t->cone_alloc, &t->cone));
+    }
+    PetscCall(PetscArraycpy(t->cone, sig, nsig));
+    t->ncone = nsig;
+  }
+  PetscCall(SVPHTessPlexSetCoordinates(t, dim, nc, nv, vx, reuse));
+  PetscCall(PetscLogEventEnd(SVPH_VorPlex, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHTessBuild - tessellates the current generators (local particles + ghosts): cell volumes and
    centroids of the local particles, the face list (each shared face once, with its area vector
@@ -159,8 +337,15 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
     SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The 2D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)");
 #endif
     break;
+  case 3:
+#if defined(SVPH_HAVE_CGAL)
+    PetscCall(SVPHTessBuild_3D(svph));
+#else
+    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The 3D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)");
+#endif
+    break;
   default:
-    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The %" PetscInt_FMT "D Voronoi tessellation is not available yet (1D and 2D in this build)", svph->dim);
+    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "No %" PetscInt_FMT "D Voronoi tessellation (1D, 2D and 3D)", svph->dim);
   }
   for (PetscInt c = 0; c < svph->tess.ncell; c++) svph->p->vol[c] = svph->tess.vol[c];
   PetscCall(PetscLogEventEnd(SVPH_VorBuild, 0, 0, 0, 0));
@@ -182,7 +367,9 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(PetscFree(t->cvert));
 #if defined(SVPH_HAVE_CGAL)
   if (t->vor) PetscCall(SVPHVoronoi2DDestroy(&t->vor));
+  if (t->vor3) PetscCall(SVPHVoronoi3DDestroy(&t->vor3));
 #endif
+  PetscCall(PetscFree(t->oscratch));
   PetscCall(PetscFree2(t->perm, t->key));
   PetscCall(PetscFree(t->iscratch));
   PetscCall(PetscFree(t->rscratch));
@@ -300,7 +487,7 @@ static PetscErrorCode GeometryVec(DM plex, PetscInt pStart, PetscInt pEnd, Petsc
 
    Output Parameters:
 +  cellgeom - per plex cell (local particle) its volume and centroid: 1 + dim values
--  facegeom - per face of SVPHGetFaces() (a plex vertex in 1D, a plex edge in 2D) its area vector
+-  facegeom - per face of SVPHGetFaces() (a plex vertex in 1D, a plex edge in 2D, a polygon in 3D) its area vector
               and face point: 2 dim values; plex faces that are periodic copies (not in the face
               list) hold their own geometry too
 
@@ -365,6 +552,12 @@ PetscErrorCode SVPHGetGeometry(SVPH svph, Vec *cellgeom, Vec *facegeom)
         a[(e - fStart) * 4 + 2] = 0.5 * (p0[0] + p1[0]);
         a[(e - fStart) * 4 + 3] = 0.5 * (p0[1] + p1[1]);
       }
+    } else if (dim == 3) { /* every plex polygon, periodic copies included: the tessellator's geometry, oriented from its fa */
+      for (PetscInt e = 0; e < fEnd - fStart; e++)
+        for (PetscInt d = 0; d < 3; d++) {
+          a[e * 6 + d]     = t->pfA[3 * e + d];
+          a[e * 6 + 3 + d] = t->pfx[3 * e + d];
+        }
     } else PetscCall(PetscArrayzero(a, 2 * dim * (fEnd - fStart)));
     for (PetscInt f = 0; f < t->nface; f++) { /* the face list's own numbers win (bit-identical) */
       const PetscInt o = (t->fpoint[f] - fStart) * 2 * dim;

@@ -12,131 +12,21 @@
    one whose cell has the smaller global id (method.md 3.5), as in 1D. */
 #include <svph/private/svphimpl.h>
 
-/* Keep the face between local a and the periodic image b of a local particle? */
-static PetscBool PeriodicKeep(SVPHParticles p, PetscInt a, PetscInt b)
-{
-  const PetscInt k = b - p->nlocal, dim = p->dim, ga = p->id[a], gb = p->id[b];
-  if (ga != gb) return (PetscBool)(ga < gb);
-  for (PetscInt d = 0; d < dim; d++) /* a cell against its own image: keep the one upward */
-    if (p->off[k * dim + d] != 0.0) return (PetscBool)(p->off[k * dim + d] > 0.0);
-  return PETSC_TRUE;
-}
-
-static PetscErrorCode Reserve2D(SVPHTess *t, PetscInt ncell, PetscInt nvert, PetscInt ncv)
-{
-  PetscFunctionBeginUser;
-  if (2 * nvert > t->vert_alloc) {
-    PetscCall(PetscFree(t->vx));
-    t->vert_alloc = 4 * nvert;
-    PetscCall(PetscMalloc1(t->vert_alloc, &t->vx));
-  }
-  if (ncv + ncell + 1 > t->cvert_alloc) {
-    PetscCall(PetscFree(t->cvoff));
-    PetscCall(PetscFree(t->cvert));
-    t->cvert_alloc = 2 * (ncv + ncell + 1);
-    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvoff));
-    PetscCall(PetscMalloc1(t->cvert_alloc, &t->cvert));
-  }
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/* The plex: points [0, nc) cells, [nc, nc + nv) vertices, [nc + nv, nc + nv + ne) edges. Cones are
-   written straight into the plex's cone arrays (one pass, no per-point calls); a topology equal to
-   the previous one (compared on the cell cycles and edges) reuses the plex and only moves vertices. */
+/* The plex (SVPHTessPlexFromStrata()): points [0, nc) cells, [nc, nc + nv) vertices, [nc + nv, nc + nv + ne)
+   edges; an edge runs backwards (orientation -1) in the cell that is not its ea. */
 static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
 {
-  SVPHTess      *t  = &svph->tess;
-  const PetscInt nc = vc->ncell, nv = vc->nvert, ne = vc->nedge, ncv = vc->cstart[nc];
-  const PetscInt nsig = 3 + (nc + 1) + nc + ncv + 3 * ne;
-  PetscInt      *sig;
-  PetscBool      reuse = PETSC_FALSE;
+  SVPHTess       *t  = &svph->tess;
+  const PetscInt  nc = vc->ncell;
+  SVPHTessStratum s[2];
 
   PetscFunctionBeginUser;
-  PetscCall(PetscLogEventBegin(SVPH_VorPlex, 0, 0, 0, 0));
-  PetscCall(SVPHTessReserveScratch(t, nsig + nc, 0));
-  sig    = t->iscratch;
-  sig[0] = nc;
-  sig[1] = nv;
-  sig[2] = ne;
-  PetscCall(PetscArraycpy(sig + 3, vc->cstart, nc + 1));
-  PetscCall(PetscArraycpy(sig + 4 + nc, vc->cslot, nc));
-  PetscCall(PetscArraycpy(sig + 4 + 2 * nc, vc->cedge, ncv));
-  PetscCall(PetscArraycpy(sig + 4 + 2 * nc + ncv, vc->ev, 2 * ne));
-  PetscCall(PetscArraycpy(sig + 4 + 2 * nc + ncv + 2 * ne, vc->ea, ne));
-  if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
-  if (!reuse) {
-    DM           dm;
-    PetscSection cs;
-    PetscInt    *cones, *ornt, off;
-    PetscCall(DMDestroy(&t->plex));
-    PetscCall(DMPlexCreate(PETSC_COMM_SELF, &t->plex));
-    dm = t->plex;
-    PetscCall(PetscObjectSetName((PetscObject)dm, "Voronoi dual"));
-    PetscCall(PetscObjectSetOptionsPrefix((PetscObject)dm, "vor_"));
-    PetscCall(DMSetDimension(dm, 2));
-    PetscCall(DMPlexSetChart(dm, 0, nc + nv + ne));
-    for (PetscInt c = 0; c < nc; c++) PetscCall(DMPlexSetConeSize(dm, c, vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]]));
-    for (PetscInt e = 0; e < ne; e++) PetscCall(DMPlexSetConeSize(dm, nc + nv + e, 2));
-    PetscCall(DMSetUp(dm));
-    PetscCall(DMPlexGetConeSection(dm, &cs));
-    PetscCall(DMPlexGetCones(dm, &cones));
-    PetscCall(DMPlexGetConeOrientations(dm, &ornt));
-    for (PetscInt c = 0; c < nc; c++) {
-      PetscCall(PetscSectionGetOffset(cs, c, &off));
-      for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++, off++) {
-        const PetscInt e = vc->cedge[q];
-        cones[off]       = nc + nv + e;
-        ornt[off]        = vc->ea[e] == c ? 0 : -1; /* the edge runs backwards in the other cell */
-      }
-    }
-    for (PetscInt e = 0; e < ne; e++) {
-      PetscCall(PetscSectionGetOffset(cs, nc + nv + e, &off));
-      cones[off]     = nc + vc->ev[2 * e];
-      cones[off + 1] = nc + vc->ev[2 * e + 1];
-      ornt[off] = ornt[off + 1] = 0;
-    }
-    PetscCall(DMPlexSymmetrize(dm));
-    PetscCall(DMPlexStratify(dm));
-    PetscCall(DMCreateLabel(dm, "celltype")); /* first, so that no lazy computation runs (toolchain.md 3) */
-    { /* cell types in bulk: one stratum per type (vertices and edges are contiguous ranges) */
-      DMLabel         label;
-      IS              is;
-      PetscInt       *ids = t->iscratch + nsig, cnt[3] = {0, 0, 0};
-      const PetscInt  types[3] = {DM_POLYTOPE_TRIANGLE, DM_POLYTOPE_QUADRILATERAL, DM_POLYTOPE_UNKNOWN};
-      PetscCall(DMPlexGetCellTypeLabel(dm, &label));
-      for (PetscInt c = 0; c < nc; c++) {
-        const PetscInt k = vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]];
-        cnt[k == 3 ? 0 : k == 4 ? 1 : 2]++;
-      }
-      for (PetscInt y = 0, o = 0; y < 3; y++) {
-        PetscInt m = 0;
-        for (PetscInt c = 0; c < nc && cnt[y]; c++) {
-          const PetscInt k = vc->cstart[vc->cslot[c] + 1] - vc->cstart[vc->cslot[c]];
-          if ((k == 3 ? 0 : k == 4 ? 1 : 2) == y) ids[o + m++] = c;
-        }
-        if (!m) continue;
-        PetscCall(ISCreateGeneral(PETSC_COMM_SELF, m, ids + o, PETSC_USE_POINTER, &is));
-        PetscCall(DMLabelSetStratumIS(label, types[y], is));
-        PetscCall(ISDestroy(&is));
-        o += m;
-      }
-      PetscCall(ISCreateStride(PETSC_COMM_SELF, nv, nc, 1, &is));
-      PetscCall(DMLabelSetStratumIS(label, DM_POLYTOPE_POINT, is));
-      PetscCall(ISDestroy(&is));
-      PetscCall(ISCreateStride(PETSC_COMM_SELF, ne, nc + nv, 1, &is));
-      PetscCall(DMLabelSetStratumIS(label, DM_POLYTOPE_SEGMENT, is));
-      PetscCall(ISDestroy(&is));
-    }
-    if (nsig > t->cone_alloc) {
-      PetscCall(PetscFree(t->cone));
-      t->cone_alloc = 2 * nsig;
-      PetscCall(PetscMalloc1(t->cone_alloc, &t->cone));
-    }
-    PetscCall(PetscArraycpy(t->cone, sig, nsig));
-    t->ncone = nsig;
-  }
-  PetscCall(SVPHTessPlexSetCoordinates(t, 2, nc, nv, vc->vx, reuse));
-  PetscCall(PetscLogEventEnd(SVPH_VorPlex, 0, 0, 0, 0));
+  PetscCall(SVPHTessReserveOrientations(t, vc->cstart[nc]));
+  for (PetscInt c = 0; c < nc; c++)
+    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) t->oscratch[q] = vc->ea[vc->cedge[q]] == c ? 0 : -1;
+  s[0] = (SVPHTessStratum){.n = nc, .start = vc->cstart, .slot = vc->cslot, .cone = vc->cedge, .ornt = t->oscratch};
+  s[1] = (SVPHTessStratum){.n = vc->nedge, .size = 2, .cone = vc->ev};
+  PetscCall(SVPHTessPlexFromStrata(svph, 2, vc->nvert, vc->vx, s));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -352,7 +242,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   t->nmerged = vc.nmerged;
   PetscCall(SVPHTessReserveCells(t, nl, n));
   PetscCall(SVPHTessReserveFaces(t, vc.nedge));
-  PetscCall(Reserve2D(t, nl, vc.nvert, vc.cstart[nl]));
+  PetscCall(SVPHTessReserveVertices(t, nl, vc.nvert, vc.cstart[nl]));
   t->nvert = vc.nvert;
   t->nedge = vc.nedge;
   PetscCall(PetscArraycpy(t->vx, vc.vx, 2 * vc.nvert));
@@ -361,7 +251,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   for (PetscInt e = 0; e < vc.nedge; e++) {
     const PetscInt   a = vc.ea[e], b = vc.eb[e], f = t->nface;
     const PetscReal *p0 = &vc.vx[2 * vc.ev[2 * e]], *p1 = &vc.vx[2 * vc.ev[2 * e + 1]];
-    if (b >= nl && b < n && p->periodic[b - nl] && !PeriodicKeep(p, a, b)) continue;
+    if (b >= nl && b < n && p->periodic[b - nl] && !SVPHTessPeriodicKeep(p, a, b)) continue;
     t->fa[f]           = a;
     t->fb[f]           = b >= 0 && b < n ? b : -1;
     t->ftag[f]         = b >= n ? nclip : (b >= 0 ? -1 : -1 - b); /* a face on a void cell: tag nclip */

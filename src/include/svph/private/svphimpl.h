@@ -189,7 +189,8 @@ typedef struct {
   PetscReal *key;                     /* scratch: sort keys */
   PetscInt  *iscratch, iscratch_alloc; /* scratch of a build (face ids, cones), kept across steps */
   PetscReal *rscratch, rscratch_alloc;
-  /* 2D: each local cell as a CCW cycle of vertices (the plex holds the same topology) */
+  /* 2D: each local cell as a CCW cycle of vertices (the plex holds the same topology); 3D: the vertices of
+     each local cell, in the order of its faces */
   PetscInt   nvert, vert_alloc;
   PetscReal *vx;                   /* [nvert*dim] vertex coordinates (the plex coordinates too) */
   PetscInt  *cvoff;                /* [ncell+1] offsets into cvert */
@@ -197,13 +198,30 @@ typedef struct {
   PetscInt   nedge;                /* plex edges (every edge of a local cell, periodic duplicates too) */
   void      *vor;                  /* the CGAL tessellator (src/tess/voronoi2d.cxx), kept across steps */
   PetscInt   nmerged;              /* Voronoi edges collapsed by the degeneracy rule in the last build */
-  /* 2D void generators (method.md 3.2): the generator set of the second pass, n + nvoid points */
+  /* 2D void generators (method.md 3.2): the generator set of the second pass, n + nvoid points;
+     3D: the generators within reach (xgen, ggen as ids), perm maps them to particles */
   PetscInt   nvoid, gen_alloc;
   PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
   PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
   PetscReal *r1;                   /* [nlocal] N ranks, 2D voids: the largest vertex distance of each first-pass cell */
   PetscInt   r1_alloc;
+  /* 3D: the tessellator (src/tess/voronoi3d.cxx), the cone orientations of a plex build, and the
+     geometry of every plex face (periodic copies too; owned by the tessellator, valid until the next build) */
+  void            *vor3;
+  PetscReal        talpha; /* 3D: a generator farther than talpha h_i / n_h from every local x_i shapes no local cell (0: unknown, take all) */
+  PetscInt         ntgen;  /* 3D: generators of the last build (locals, then the ghosts within treach) */
+  PetscInt        *oscratch, oscratch_alloc;
+  const PetscReal *pfA, *pfx;
 } SVPHTess;
+
+/* One stratum of the DMPlex of the dual below the vertices' parents (SVPHTessPlexFromStrata()): point k
+   of the stratum has the cone cone[start[slot[k]] .. start[slot[k] + 1]) (start NULL: cone[size k ..
+   size (k + 1)); slot NULL: the identity) of numbers in the stratum below it (the vertices for the last),
+   with the orientations ornt (parallel to cone; NULL: all 0). */
+typedef struct {
+  PetscInt        n, size;
+  const PetscInt *start, *slot, *cone, *ornt;
+} SVPHTessStratum;
 
 /* ------------------------------------------------------------------ the domain (src/interface/domain.c)
    Each side of the 2D clip polygon (the problem's polygon, else the tessellation box) as a half-space,
@@ -223,6 +241,7 @@ static inline PetscReal SVPHDomainSideDistance(const SVPHDomainSide *s, const Pe
   return (s->e[0] * (x[1] - s->a[1]) - s->e[1] * (x[0] - s->a[0])) / s->len;
 }
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipSides(SVPHDomain, PetscInt *, const PetscReal **, const SVPHDomainSide **);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetClipPlanes(SVPHDomain, PetscInt *, const PetscReal **);
 
 /* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
    Input: n generators x[2n], the first nl local; the domain, whose clip polygon (nclip vertices, CCW)
@@ -639,6 +658,11 @@ PETSC_EXTERN PetscErrorCode SVPHNeighborsLocalOrder(SVPH, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_2D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessBuild_3D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessPlexFromStrata(SVPH, PetscInt, PetscInt, const PetscReal[], const SVPHTessStratum[]);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveOrientations(SVPHTess *, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveVertices(SVPHTess *, PetscInt, PetscInt, PetscInt);
+PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);

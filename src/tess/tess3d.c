@@ -1,0 +1,235 @@
+/* tess3d.c - the 3D Voronoi dual (method.md 3.1-3.3, 3.5; toolchain.md 3): the clipped CGAL polyhedra
+   of src/tess/voronoi3d.cxx turned into the face list, the cell geometry and a DMPlex
+   (cells -> polygons -> edges -> vertices, built in bulk by SVPHTessPlexFromStrata(), cell types set by
+   hand).
+
+   The clip polyhedron is the domain's tessellation box as six half-spaces (SVPHDomainGetClipPlanes()):
+   a wall side clips the cells at the wall (the faces against the wall images lie on it), and beyond a
+   periodic side the box reaches one period, so that the periodic images (ghosts of
+   SVPHGhostsBuild()) close the cells there unclipped. The geometry is the tessellator's, computed
+   once per face in a canonical orientation (method.md 3.3):
+     S_f = 1/2 sum_k (p_k - q) x (p_{k+1} - q) (q the mean of the face's vertices), x_f its area centroid,
+     V_c = 1/3 sum_f S_f . (x_f - x_c), centroid x_c + sum_f V_f 3/4 (x_f - x_c) / V_c;
+   S_f points from a(f) to b(f) and is used with both signs. A periodic face appears twice (once per
+   cell, against the other's image); the copy kept is the one of the cell with the smaller global id
+   (method.md 3.5), as in 1D and 2D. */
+#include <svph/private/svphimpl.h>
+
+/* The plex: cells [0, nc), vertices [nc, nc + nv), edges [nc + nv, nc + nv + ne), polygons after them
+   (plex point of polygon f: nc + nv + ne + f). A polygon runs backwards (orientation -1) in the cell
+   that is not its fa; an edge runs backwards in a polygon whose loop walks it from ev[2e + 1]. */
+static PetscErrorCode Plex3D(SVPH svph, const SVPHVoronoi3DCells *vc)
+{
+  SVPHTess       *t  = &svph->tess;
+  const PetscInt  nc = vc->ncell, ncf = vc->cstart[nc], nfv = vc->fstart[vc->nface];
+  PetscInt       *oc, *of;
+  SVPHTessStratum s[3];
+
+  PetscFunctionBeginUser;
+  PetscCall(SVPHTessReserveOrientations(t, ncf + nfv));
+  oc = t->oscratch;
+  of = t->oscratch + ncf;
+  for (PetscInt c = 0; c < nc; c++)
+    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) oc[q] = vc->fa[vc->cface[q]] == c ? 0 : -1;
+  for (PetscInt q = 0; q < nfv; q++) of[q] = vc->ev[2 * vc->fedge[q]] == vc->fvert[q] ? 0 : -1;
+  s[0] = (SVPHTessStratum){.n = nc, .start = vc->cstart, .slot = vc->cslot, .cone = vc->cface, .ornt = oc};
+  s[1] = (SVPHTessStratum){.n = vc->nface, .start = vc->fstart, .cone = vc->fedge, .ornt = of};
+  s[2] = (SVPHTessStratum){.n = vc->nedge, .size = 2, .cone = vc->ev};
+  PetscCall(SVPHTessPlexFromStrata(svph, 3, vc->nvert, vc->vx, s));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The vertices of every local cell (each once, in the order of its faces' loops): the halo's
+   completeness test reads the largest vertex distance of each cell (svphstate.c) */
+static PetscErrorCode CellVertices3D(SVPHTess *t, const SVPHVoronoi3DCells *vc)
+{
+  const PetscInt nc = vc->ncell;
+  PetscInt       ncv = 0, *mark;
+
+  PetscFunctionBeginUser;
+  for (PetscInt c = 0; c < nc; c++) /* a bound: every loop vertex of every face of the cell */
+    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
+  PetscCall(SVPHTessReserveVertices(t, nc, vc->nvert, ncv));
+  PetscCall(SVPHTessReserveScratch(t, vc->nvert, 0));
+  mark = t->iscratch;
+  for (PetscInt v = 0; v < vc->nvert; v++) mark[v] = -1;
+  t->cvoff[0] = 0;
+  for (PetscInt c = 0, m = 0; c < nc; c++) {
+    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) {
+      const PetscInt f = vc->cface[q];
+      for (PetscInt k = vc->fstart[f]; k < vc->fstart[f + 1]; k++) {
+        const PetscInt v = vc->fvert[k];
+        if (mark[v] == c) continue;
+        mark[v]       = c;
+        t->cvert[m++] = v;
+      }
+    }
+    t->cvoff[c + 1] = m;
+  }
+  PetscCall(PetscArraycpy(t->vx, vc->vx, 3 * vc->nvert));
+  t->nvert = vc->nvert;
+  t->nedge = vc->nedge;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The reach R_i = alpha l_i of local i, l_i = h_i / n_h (about V_i^{1/3}; alpha from the last build) */
+static inline PetscReal GeneratorReach(SVPH svph, PetscInt i)
+{
+  return svph->tess.talpha * svph->p->h[i] / svph->nperh;
+}
+
+/* The generators that can shape a local cell: the locals and the ghosts within R_i of some local x_i
+   (all of them while alpha is 0), into t->xgen / t->ggen, with t->perm[k] the particle of generator k
+   (generators in particle order). A cell whose vertices lie within r_i of its generator is exact if
+   2 r_i <= R_i: a generator g left out lies farther than R_i >= 2 r_i from x_i, so for every point y of
+   the cell |y - g| > 2 r_i - r_i >= |y - x_i| and g cuts nothing (and leaving generators out only grows
+   a cell, so the test on the cell computed without them is sound). The search uses the solver's
+   neighbour bins, rebuilt here over the generators (NeighborsUpdate() rebuilds them after the
+   tessellation). */
+static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
+{
+  SVPHParticles  p  = svph->p;
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
+  PetscInt      *mark, k = 0;
+
+  PetscFunctionBeginUser;
+  if (3 * n > t->gen_alloc) {
+    PetscCall(PetscFree2(t->xgen, t->ggen));
+    t->gen_alloc = 3 * n + 3 * (n / 4) + 64;
+    PetscCall(PetscMalloc2(t->gen_alloc, &t->xgen, t->gen_alloc / 3, &t->ggen));
+  }
+  PetscCall(SVPHTessReserveScratch(t, n, 0));
+  mark = t->iscratch;
+  for (PetscInt i = 0; i < n; i++) mark[i] = i < nl || t->talpha == 0.0;
+  if (t->talpha > 0.0 && n > nl) {
+    PetscReal Rmax = 0.0;
+    for (PetscInt i = 0; i < nl; i++) Rmax = PetscMax(Rmax, GeneratorReach(svph, i));
+    PetscCall(SVPHCellListBuild(&svph->cl, 3, n, p->x, Rmax));
+    for (PetscInt i = 0; i < nl; i++) {
+      PetscInt  m, *idx;
+      PetscCall(SVPHNeighbors(svph, &p->x[3 * i], GeneratorReach(svph, i), &m, &idx));
+      for (PetscInt q = 0; q < m; q++) mark[idx[q]] = 1;
+    }
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    if (!mark[i]) continue;
+    for (PetscInt d = 0; d < 3; d++) t->xgen[3 * k + d] = p->x[3 * i + d];
+    t->ggen[k] = p->id[i];
+    t->perm[k] = i;
+    k++;
+  }
+  *ng = k;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The largest ratio r_i / l_i over the local cells of vc (r_i the largest vertex distance of cell i from
+   its generator, l_i = h_i / n_h), and whether every cell has 2 r_i <= R_i (alpha > 0) */
+static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *ratio, PetscBool *exact)
+{
+  const SVPHParticles p = svph->p;
+  *ratio                = 0.0;
+  *exact                = PETSC_TRUE;
+  for (PetscInt c = 0; c < vc->ncell; c++) {
+    const PetscReal *x  = &p->x[3 * c];
+    PetscReal        r2 = 0.0, r;
+    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) {
+      const PetscInt f = vc->cface[q];
+      for (PetscInt k = vc->fstart[f]; k < vc->fstart[f + 1]; k++) {
+        const PetscReal *w = &vc->vx[3 * vc->fvert[k]];
+        r2                 = PetscMax(r2, PetscSqr(w[0] - x[0]) + PetscSqr(w[1] - x[1]) + PetscSqr(w[2] - x[2]));
+      }
+    }
+    r      = PetscSqrtReal(r2);
+    *ratio = PetscMax(*ratio, r * svph->nperh / p->h[c]);
+    if (svph->tess.talpha > 0.0 && !(2.0 * r <= GeneratorReach(svph, c))) *exact = PETSC_FALSE;
+  }
+}
+
+/*@C
+   SVPHTessBuild_3D - the clipped 3D Voronoi cells of the local particles (CGAL), their faces,
+   volumes, centroids and the DMPlex dual
+
+   Notes:
+   The generators are the local particles and their ghosts (wall images, periodic images, halo copies);
+   the clip polyhedron is the tessellation box (SVPHDomainGetClipPlanes()), the on-the-plane band the
+   domain's tolerance. Every local particle must lie inside it; the tessellator's error names the
+   particle otherwise. A face between a local particle and a ghost has b = the ghost (a wall image: the
+   hydro books its force as a boundary term; a periodic image: the reaction goes to its source), a face
+   on a clip plane s (no generator beyond it) b = -1 and tag s. Free surfaces (void generators,
+   method.md 3.2) are 1D and 2D only: -svph_voids is refused in 3D (SVPHSetUp()).
+
+   Level: developer
+
+.seealso: `SVPHTessBuild()`, `SVPHTessBuild_2D()`, `SVPHDomainGetClipPlanes()`
+@*/
+PetscErrorCode SVPHTessBuild_3D(SVPH svph)
+{
+  SVPHParticles      p  = svph->p;
+  SVPHTess          *t  = &svph->tess;
+  const PetscInt     nl = p->nlocal, n = p->nlocal + p->nghost;
+  const PetscReal   *plane;
+  PetscInt           nplane;
+  PetscReal          tol;
+  SVPHVoronoi3DCells vc;
+
+  PetscFunctionBeginUser;
+  PetscCall(SVPHDomainGetClipPlanes(svph->domain, &nplane, &plane));
+  PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
+  PetscCheck(nplane >= 4, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The 3D tessellation needs the domain's clip planes (got %" PetscInt_FMT ")", nplane);
+  PetscCall(SVPHTessReserveCells(t, nl, n));
+#if defined(SVPH_HAVE_CGAL)
+  if (!t->vor3) PetscCall(SVPHVoronoi3DCreate(&t->vor3));
+  if (nl) { /* the generators within reach (alpha of the last build); all of them if a cell outgrew it */
+    for (PetscInt it = 0;; it++) {
+      PetscReal ratio;
+      PetscBool exact;
+      PetscCall(GeneratorsWithin(svph, &t->ntgen));
+      PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
+      CellReach3D(svph, &vc, &ratio, &exact);
+      PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " of %" PetscInt_FMT " generators (alpha %g), cells exact %d, largest r/l %g\n", t->ntgen, n, (double)t->talpha, (int)exact, (double)ratio));
+      t->talpha = 2.2 * ratio; /* 2 r with a margin for the motion of one stage */
+      if (exact) break;
+      if (it) t->talpha = 0.0; /* outgrown twice: every generator */
+    }
+  } else { /* a rank without particles (N ranks): no cells */
+    static const PetscInt zero = 0;
+    PetscCall(PetscMemzero(&vc, sizeof(vc)));
+    vc.cstart = &zero;
+    vc.fstart = &zero;
+  }
+#else
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 3D tessellation needs CGAL");
+#endif
+  t->nmerged = vc.nmerged;
+  t->nvoid   = 0;
+  t->pfA     = vc.fA;
+  t->pfx     = vc.fx;
+  PetscCall(SVPHTessReserveFaces(t, vc.nface));
+  /* faces: every face of the tessellator once, periodic copies once */
+  t->nface = 0;
+  for (PetscInt f = 0; f < vc.nface; f++) {
+    const PetscInt a = vc.fa[f], b = vc.fb[f] >= 0 ? t->perm[vc.fb[f]] : vc.fb[f], k = t->nface;
+    if (b >= nl && p->periodic[b - nl] && !SVPHTessPeriodicKeep(p, a, b)) continue;
+    t->fa[k]     = a;
+    t->fb[k]     = b >= 0 ? b : -1;
+    t->ftag[k]   = b >= 0 ? -1 : -1 - b;
+    t->fpoint[k] = nl + vc.nvert + vc.nedge + f; /* the plex polygon */
+    for (PetscInt d = 0; d < 3; d++) {
+      t->fA[3 * k + d] = vc.fA[3 * f + d];
+      t->fx[3 * k + d] = vc.fx[3 * f + d];
+    }
+    t->nface++;
+  }
+  /* cells, in particle order */
+  for (PetscInt c = 0; c < nl; c++) {
+    const PetscReal *xc = &p->x[3 * c];
+    PetscCheck(vc.vol[c] > 0.0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Particle %" PetscInt_FMT " at (%.17g, %.17g, %.17g) has a Voronoi cell of volume %g", p->id[c], (double)xc[0], (double)xc[1], (double)xc[2], (double)vc.vol[c]);
+    t->vol[c] = vc.vol[c];
+    for (PetscInt d = 0; d < 3; d++) t->cen[3 * c + d] = vc.cen[3 * c + d];
+    t->cellgen[c] = c;
+  }
+  PetscCall(CellVertices3D(t, &vc));
+  PetscCall(Plex3D(svph, &vc));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
