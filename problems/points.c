@@ -1,5 +1,5 @@
-/* points.c - a uniform ideal gas (rho0, v0, P0) on a chosen point set in 1D or 2D: a box, a convex
-   polygon or a disk (the regular K-gon inscribed in the circle); lattice, jittered, random or the
+/* points.c - a uniform ideal gas (rho0, v0, P0) on a chosen point set in 1D, 2D or 3D: a box (any
+   dimension), a convex polygon or a disk (2D) (the regular K-gon inscribed in the circle); lattice, jittered, random or the
    talk's quantised random points (method.md 10.1). The exact solution is the uniform state. It serves
    the tessellation and interpolation tests, benchmarks and "a uniform state at rest stays at rest". */
 #include <svph/private/svphimpl.h>
@@ -16,20 +16,20 @@ typedef struct {
   PetscInt           dim;
   PointsDomain       domain;
   PointsDistribution dist;
-  PetscReal          blo[2], bhi[2];    /* -svph_points_lo/hi */
-  PetscReal          lo[2], hi[2];      /* the box, or the bounding box of the polygon */
+  PetscReal          blo[SVPH_MAX_DIM], bhi[SVPH_MAX_DIM]; /* -svph_points_lo/hi */
+  PetscReal          lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM];   /* the box, or the bounding box of the polygon */
   PetscInt           nvert;             /* polygon and disk: the vertices, counter-clockwise */
   PetscBool          poly_user;         /* the vertices came from -svph_points_polygon */
   PetscReal         *poly;
   PetscReal          center[2], radius; /* disk */
   PetscInt           sides;
   PetscReal          area, area_err;    /* area (length in 1D); disk: (area - pi R^2) / (pi R^2) */
-  SVPHBoundaryType   bcall, bc[2];
-  const char        *bcopt[2];          /* the option that set bc[d], for the error messages */
-  PetscInt           nx, ny, n;         /* lattice size; number of points made */
+  SVPHBoundaryType   bcall, bc[SVPH_MAX_DIM];
+  const char        *bcopt[SVPH_MAX_DIM]; /* the option that set bc[d], for the error messages */
+  PetscInt           nx, ny, nz, n;       /* lattice size; number of points made */
   PetscReal          jitter;
   PetscInt           seed;
-  PetscReal          rho0, p0, v0[2], eps0;
+  PetscReal          rho0, p0, v0[SVPH_MAX_DIM], eps0;
 } Problem_Points;
 
 /* Signed distance from x to the polygon (> 0 inside), or to the box */
@@ -58,7 +58,7 @@ static PetscBool PointsInside(const Problem_Points *pt, const PetscReal x[])
 }
 
 /* A point that repeats the position of another among the n points x[n dim], or -1: sort by x, then
-   each run of equal x by y (O(n log n)) */
+   each run of equal x by y (O(n log n)); in 3D each run of equal x and y is compared pairwise in z */
 static PetscErrorCode PointsFindDuplicate(PetscInt dim, PetscInt n, const PetscReal x[], PetscInt *dup)
 {
   PetscInt  *perm, *idx;
@@ -84,11 +84,9 @@ static PetscErrorCode PointsFindDuplicate(PetscInt dim, PetscInt n, const PetscR
       y[k]   = x[perm[a + k] * dim + 1];
     }
     PetscCall(PetscSortRealWithPermutation(b - a, y, idx));
-    for (PetscInt k = 0; k + 1 < b - a; k++)
-      if (y[idx[k]] == y[idx[k + 1]]) {
-        *dup = perm[a + idx[k + 1]];
-        break;
-      }
+    for (PetscInt k = 0; k + 1 < b - a && *dup < 0; k++)
+      for (PetscInt l = k + 1; l < b - a && y[idx[l]] == y[idx[k]] && *dup < 0; l++)
+        if (dim == 2 || x[perm[a + idx[k]] * dim + 2] == x[perm[a + idx[l]] * dim + 2]) *dup = perm[a + idx[l]];
   }
   PetscCall(PetscFree4(perm, idx, key, y));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -97,22 +95,23 @@ static PetscErrorCode PointsFindDuplicate(PetscInt dim, PetscInt n, const PetscR
 static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph, PetscOptionItems *PetscOptionsObject)
 {
   Problem_Points *pt = (Problem_Points *)pr->data;
-  PetscInt        nlo = 2, nhi = 2, nv0 = 2, ncen = 2, npoly = 2 * POINTS_MAX_VERT;
-  PetscBool       loset = PETSC_FALSE, hiset = PETSC_FALSE, v0set = PETSC_FALSE, censet = PETSC_FALSE, polyset = PETSC_FALSE, nxset = PETSC_FALSE, nyset = PETSC_FALSE, nset = PETSC_FALSE, set;
-  PetscReal       polybuf[2 * POINTS_MAX_VERT], lo[2], hi[2], v0[2], cen[2]; /* on the stack: PetscOptionsHeadEnd() may return early */
+  PetscInt        nlo = SVPH_MAX_DIM, nhi = SVPH_MAX_DIM, nv0 = SVPH_MAX_DIM, ncen = 2, npoly = 2 * POINTS_MAX_VERT;
+  PetscBool       loset = PETSC_FALSE, hiset = PETSC_FALSE, v0set = PETSC_FALSE, censet = PETSC_FALSE, polyset = PETSC_FALSE, nxset = PETSC_FALSE, nyset = PETSC_FALSE, nzset = PETSC_FALSE, nset = PETSC_FALSE, set;
+  PetscReal       polybuf[2 * POINTS_MAX_VERT], lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], v0[SVPH_MAX_DIM], cen[2]; /* on the stack: PetscOptionsHeadEnd() may return early */
 
   PetscFunctionBeginUser;
   polybuf[0] = 0.0;
   for (PetscInt k = 0; k < 2 * pt->nvert && pt->poly_user; k++) polybuf[k] = pt->poly[k];
-  for (PetscInt d = 0; d < 2; d++) {
-    lo[d]  = pt->blo[d];
-    hi[d]  = pt->bhi[d];
-    v0[d]  = pt->v0[d];
-    cen[d] = pt->center[d];
+  for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) {
+    lo[d] = pt->blo[d];
+    hi[d] = pt->bhi[d];
+    v0[d] = pt->v0[d];
   }
+  cen[0] = pt->center[0];
+  cen[1] = pt->center[1];
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
   PetscOptionsHeadBegin(PetscOptionsObject, "Points: a uniform gas on a point set");
-  PetscCall(PetscOptionsInt("-svph_points_dim", "Space dimension: 1 or 2", "", pt->dim, &pt->dim, NULL));
+  PetscCall(PetscOptionsInt("-svph_points_dim", "Space dimension: 1, 2 or 3", "", pt->dim, &pt->dim, NULL));
   PetscCall(PetscOptionsEnum("-svph_points_domain", "Domain: box, polygon (convex, 2D) or disk (the regular K-gon inscribed in a circle, 2D)", "", PointsDomains, (PetscEnum)pt->domain, (PetscEnum *)&pt->domain, NULL));
   switch (pt->domain) {
   case POINTS_BOX:
@@ -129,18 +128,23 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
     break;
   }
   PetscCall(PetscOptionsEnum("-svph_points_bc", "Boundary of every side: open (cells clipped at the domain, no images), wall or periodic (box only)", "", SVPHBoundaryTypes, (PetscEnum)pt->bcall, (PetscEnum *)&pt->bcall, NULL));
-  pt->bc[0] = pt->bc[1] = pt->bcall;
-  pt->bcopt[0] = pt->bcopt[1] = "-svph_points_bc";
+  pt->bc[0] = pt->bc[1] = pt->bc[2] = pt->bcall;
+  pt->bcopt[0] = pt->bcopt[1] = pt->bcopt[2] = "-svph_points_bc";
   PetscCall(PetscOptionsEnum("-svph_points_bc_x", "Boundary of the two x sides (overrides -svph_points_bc)", "", SVPHBoundaryTypes, (PetscEnum)pt->bc[0], (PetscEnum *)&pt->bc[0], &set));
   if (set) pt->bcopt[0] = "-svph_points_bc_x";
-  if (pt->dim == 2) {
+  if (pt->dim >= 2) {
     PetscCall(PetscOptionsEnum("-svph_points_bc_y", "Boundary of the two y sides (overrides -svph_points_bc)", "", SVPHBoundaryTypes, (PetscEnum)pt->bc[1], (PetscEnum *)&pt->bc[1], &set));
     if (set) pt->bcopt[1] = "-svph_points_bc_y";
   }
-  PetscCall(PetscOptionsEnum("-svph_points_distribution", "Points: lattice (cell-centred), jittered lattice, random (uniform) or quantised (random on a 2^16 x 2^16 grid, method.md 10.1)", "", PointsDistributions, (PetscEnum)pt->dist, (PetscEnum *)&pt->dist, NULL));
-  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) {
-    PetscCall(PetscOptionsInt("-svph_points_nx", "Lattice points along x (default sqrt(-svph_problem_n) if that is given and a perfect square, else 20)", "", pt->nx, &pt->nx, &nxset));
+  if (pt->dim == 3) {
+    PetscCall(PetscOptionsEnum("-svph_points_bc_z", "Boundary of the two z sides (overrides -svph_points_bc)", "", SVPHBoundaryTypes, (PetscEnum)pt->bc[2], (PetscEnum *)&pt->bc[2], &set));
+    if (set) pt->bcopt[2] = "-svph_points_bc_z";
+  }
+  PetscCall(PetscOptionsEnum("-svph_points_distribution", "Points: lattice (cell-centred), jittered lattice, random (uniform) or quantised (1D/2D: random on a 2^16 x 2^16 grid, method.md 10.1)", "", PointsDistributions, (PetscEnum)pt->dist, (PetscEnum *)&pt->dist, NULL));
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim >= 2) {
+    PetscCall(PetscOptionsInt("-svph_points_nx", "Lattice points along x (default -svph_problem_n^(1/dim) if that is given and a perfect square (cube), else 20)", "", pt->nx, &pt->nx, &nxset));
     PetscCall(PetscOptionsInt("-svph_points_ny", "Lattice points along y (default as -svph_points_nx)", "", pt->ny, &pt->ny, &nyset));
+    if (pt->dim == 3) PetscCall(PetscOptionsInt("-svph_points_nz", "3D: lattice points along z (default as -svph_points_nx)", "", pt->nz, &pt->nz, &nzset));
   }
   if (pt->dist == POINTS_JITTERED) PetscCall(PetscOptionsReal("-svph_points_jitter", "Lattice displacement per axis: this fraction of the spacing times U(-1,1), in [0, 0.5)", "", pt->jitter, &pt->jitter, NULL));
   if (pt->dist != POINTS_LATTICE) PetscCall(PetscOptionsInt("-svph_points_seed", "Seed of the random points (PetscRandom rander48)", "", pt->seed, &pt->seed, NULL));
@@ -149,12 +153,13 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
   PetscCall(PetscOptionsRealArray("-svph_points_v0", "Velocity v0, dim values (default 0)", "", v0, &nv0, &v0set));
   PetscOptionsHeadEnd();
 
-  PetscCheck(pt->dim == 1 || pt->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_dim %" PetscInt_FMT ": the points problem is 1D or 2D", pt->dim);
+  PetscCheck(pt->dim >= 1 && pt->dim <= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_dim %" PetscInt_FMT ": the points problem is 1D, 2D or 3D", pt->dim);
+  PetscCheck(pt->dist != POINTS_QUANTISED || pt->dim <= 2, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_points_distribution quantised is 1D or 2D (the talk's grid); -svph_points_dim 3 has lattice, jittered and random");
   PetscCheck(pt->domain == POINTS_BOX || pt->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_points_domain %s needs -svph_points_dim 2 (got %" PetscInt_FMT ")", PointsDomains[pt->domain], pt->dim);
   PetscCheck(pt->rho0 > 0.0 && PetscIsNormalReal(pt->rho0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_rho0 %g must be > 0", (double)pt->rho0);
   PetscCheck(pt->p0 >= 0.0 && !PetscIsInfOrNanReal(pt->p0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_p0 %g must be >= 0", (double)pt->p0);
   PetscCheck(!v0set || nv0 == pt->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_v0 needs %" PetscInt_FMT " values (the dimension), got %" PetscInt_FMT, pt->dim, nv0);
-  for (PetscInt d = 0; d < 2; d++) pt->v0[d] = d < pt->dim ? v0[d] : 0.0;
+  for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) pt->v0[d] = d < pt->dim ? v0[d] : 0.0;
 
   switch (pt->domain) {
   case POINTS_BOX:
@@ -234,7 +239,18 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
     for (PetscInt d = 0; d < 2; d++) PetscCheck(pt->bc[d] == SVPH_BC_OPEN, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "%s %s: wall and periodic boundaries need -svph_points_domain box (not %s)", pt->bcopt[d], SVPHBoundaryTypes[pt->bc[d]], PointsDomains[pt->domain]);
   }
 
-  /* the lattice: -svph_points_nx/ny, else sqrt(-svph_problem_n) if given, else 20 x 20 */
+  /* the lattice: -svph_points_nx/ny(/nz), else -svph_problem_n^(1/dim) if given, else 20 per axis */
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 3) {
+    if (nxset || nyset || nzset) {
+      PetscCheck(pt->nx >= 1 && pt->ny >= 1 && pt->nz >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_nx %" PetscInt_FMT ", -svph_points_ny %" PetscInt_FMT " and -svph_points_nz %" PetscInt_FMT " must be >= 1", pt->nx, pt->ny, pt->nz);
+      PetscCheck(!nset || svph->n_global == pt->nx * pt->ny * pt->nz, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts the lattice -svph_points_nx %" PetscInt_FMT " x -svph_points_ny %" PetscInt_FMT " x -svph_points_nz %" PetscInt_FMT " (give one or the other)", svph->n_global, pt->nx, pt->ny, pt->nz);
+    } else if (nset) {
+      const PetscInt s = (PetscInt)PetscFloorReal(PetscPowReal((PetscReal)svph->n_global, 1.0 / 3.0) + 0.5);
+      PetscCheck(s * s * s == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " is not a perfect cube: give the lattice as -svph_points_nx, -svph_points_ny and -svph_points_nz", svph->n_global);
+      pt->nx = pt->ny = pt->nz = s;
+    }
+    PetscCheck(pt->nx * pt->ny * pt->nz >= 2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_nx %" PetscInt_FMT " x -svph_points_ny %" PetscInt_FMT " x -svph_points_nz %" PetscInt_FMT ": a scene needs at least 2 points", pt->nx, pt->ny, pt->nz);
+  }
   if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) {
     if (nxset || nyset) {
       PetscCheck(pt->nx >= 1 && pt->ny >= 1, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_nx %" PetscInt_FMT " and -svph_points_ny %" PetscInt_FMT " must be >= 1", pt->nx, pt->ny);
@@ -256,7 +272,7 @@ static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
 {
   Problem_Points *pt = (Problem_Points *)pr->data;
   SVPHDomain      dom;
-  PetscReal       blo[2], bhi[2];
+  PetscReal       blo[SVPH_MAX_DIM], bhi[SVPH_MAX_DIM];
 
   PetscFunctionBeginUser;
   PetscCall(SVPHGetDomain(svph, &dom));
@@ -274,23 +290,24 @@ static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The lattice centres of the box [lo, hi] (nx x ny in 2D, n in 1D) that are inside the domain */
+/* The lattice centres of the box [lo, hi] (nx x ny (x nz) in 2D (3D), n in 1D) that are inside the domain,
+   x fastest, then y, then z */
 static PetscErrorCode PointsLattice(Problem_Points *pt, PetscInt n1d, PetscInt *n, PetscReal **x, PetscReal dx[])
 {
-  const PetscInt nx = pt->dim == 1 ? n1d : pt->nx, ny = pt->dim == 1 ? 1 : pt->ny;
+  const PetscInt nk[SVPH_MAX_DIM] = {pt->dim == 1 ? n1d : pt->nx, pt->dim == 1 ? 1 : pt->ny, pt->dim == 3 ? pt->nz : 1};
   PetscInt       c = 0;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscMalloc1(nx * ny * pt->dim, x));
-  dx[0] = (pt->hi[0] - pt->lo[0]) / nx;
-  if (pt->dim == 2) dx[1] = (pt->hi[1] - pt->lo[1]) / ny;
-  for (PetscInt j = 0; j < ny; j++)
-    for (PetscInt i = 0; i < nx; i++) {
-      PetscReal *y = &(*x)[c * pt->dim];
-      y[0]         = pt->lo[0] + (i + 0.5) * dx[0];
-      if (pt->dim == 2) y[1] = pt->lo[1] + (j + 0.5) * dx[1];
-      if (PointsInside(pt, y)) c++;
-    }
+  PetscCall(PetscMalloc1(nk[0] * nk[1] * nk[2] * pt->dim, x));
+  for (PetscInt d = 0; d < pt->dim; d++) dx[d] = (pt->hi[d] - pt->lo[d]) / nk[d];
+  for (PetscInt k = 0; k < nk[2]; k++)
+    for (PetscInt j = 0; j < nk[1]; j++)
+      for (PetscInt i = 0; i < nk[0]; i++) {
+        const PetscInt ijk[SVPH_MAX_DIM] = {i, j, k};
+        PetscReal     *y                 = &(*x)[c * pt->dim];
+        for (PetscInt d = 0; d < pt->dim; d++) y[d] = pt->lo[d] + (ijk[d] + 0.5) * dx[d];
+        if (PointsInside(pt, y)) c++;
+      }
   *n = c;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -362,7 +379,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
   Problem_Points *pt  = (Problem_Points *)pr->data;
   const PetscInt  dim = pt->dim;
   PetscInt        n   = 0, dup;
-  PetscReal      *X = NULL, dx[2] = {0, 0};
+  PetscReal      *X = NULL, dx[SVPH_MAX_DIM] = {0, 0, 0};
   PetscRandom     rnd;
   PetscReal      *x, *v, *m, *u, *rho;
   PetscInt       *gid, *mat;
@@ -381,7 +398,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
       const PetscInt64 maxtry = 100000;
       PetscCall(PetscRandomSetInterval(rnd, -1.0, 1.0));
       for (PetscInt i = 0; i < n; i++) { /* reject and redraw a displacement that leaves the domain */
-        PetscReal  c[2], *y = &X[i * dim];
+        PetscReal  c[SVPH_MAX_DIM], *y = &X[i * dim];
         PetscInt64 tries = 0;
         for (PetscInt d = 0; d < dim; d++) c[d] = y[d];
         do {
@@ -405,7 +422,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
       if (dup < 0) break;
       PetscCall(PetscInfo(NULL, "points: redrawing particle %" PetscInt_FMT " (repeated position)\n", dup));
       {
-        PetscReal y[2];
+        PetscReal y[SVPH_MAX_DIM];
         for (PetscInt d = 0; d < dim; d++) y[d] = X[(n - 1) * dim + d];
         for (PetscInt d = 0; d < dim; d++) X[dup * dim + d] = y[d];
         PetscCall(PointsUniform(pt, rnd, n - 1, n, X, &tries));
@@ -422,7 +439,7 @@ static PetscErrorCode SVPHProblemParticles_Points(SVPHProblem pr, SVPH svph)
   /* the contract, whatever the distribution: distinct points strictly inside the domain */
   PetscCall(PointsFindDuplicate(dim, n, X, &dup));
   PetscCheck(dup < 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "points: particle %" PetscInt_FMT " repeats the position of another (%s distribution)", dup, PointsDistributions[pt->dist]);
-  for (PetscInt i = 0; i < n; i++) PetscCheck(PointsInside(pt, &X[i * dim]), PETSC_COMM_SELF, PETSC_ERR_PLIB, "points: particle %" PetscInt_FMT " at (%g, %g) is not strictly inside the domain", i, (double)X[i * dim], (double)(dim > 1 ? X[i * dim + 1] : 0.0));
+  for (PetscInt i = 0; i < n; i++) PetscCheck(PointsInside(pt, &X[i * dim]), PETSC_COMM_SELF, PETSC_ERR_PLIB, "points: particle %" PetscInt_FMT " at (%g, %g, %g) is not strictly inside the domain", i, (double)X[i * dim], (double)(dim > 1 ? X[i * dim + 1] : 0.0), (double)(dim > 2 ? X[i * dim + 2] : 0.0));
 
   pt->n          = n;
   svph->n_global = n;
@@ -467,7 +484,8 @@ static PetscErrorCode SVPHProblemParams_Points(SVPHProblem pr, char *buf, size_t
   switch (pt->domain) {
   case POINTS_BOX:
     if (pt->dim == 1) PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g], \"hi\": [%.17g]", (double)pt->lo[0], (double)pt->hi[0]));
-    else PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g, %.17g], \"hi\": [%.17g, %.17g]", (double)pt->lo[0], (double)pt->lo[1], (double)pt->hi[0], (double)pt->hi[1]));
+    else if (pt->dim == 2) PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g, %.17g], \"hi\": [%.17g, %.17g]", (double)pt->lo[0], (double)pt->lo[1], (double)pt->hi[0], (double)pt->hi[1]));
+    else PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"box\", \"lo\": [%.17g, %.17g, %.17g], \"hi\": [%.17g, %.17g, %.17g]", (double)pt->lo[0], (double)pt->lo[1], (double)pt->lo[2], (double)pt->hi[0], (double)pt->hi[1], (double)pt->hi[2]));
     break;
   case POINTS_POLYGON:
     PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"polygon\", \"polygon_nvert\": %" PetscInt_FMT ", \"polygon_area\": %.17g, \"bbox_lo\": [%.17g, %.17g], \"bbox_hi\": [%.17g, %.17g]", pt->nvert, (double)pt->area, (double)pt->lo[0], (double)pt->lo[1], (double)pt->hi[0], (double)pt->hi[1]));
@@ -487,7 +505,8 @@ static PetscErrorCode SVPHProblemParams_Points(SVPHProblem pr, char *buf, size_t
     PetscCall(PetscSNPrintf(dist, sizeof(dist), "\"distribution\": \"%s\", \"seed\": %" PetscInt_FMT, PointsDistributions[pt->dist], pt->seed));
   }
   if (pt->dim == 1) PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g], \"bc\": [\"%s\"]", (double)pt->v0[0], SVPHBoundaryTypes[pt->bc[0]]));
-  else PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g, %.17g], \"bc\": [\"%s\", \"%s\"]", (double)pt->v0[0], (double)pt->v0[1], SVPHBoundaryTypes[pt->bc[0]], SVPHBoundaryTypes[pt->bc[1]]));
+  else if (pt->dim == 2) PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g, %.17g], \"bc\": [\"%s\", \"%s\"]", (double)pt->v0[0], (double)pt->v0[1], SVPHBoundaryTypes[pt->bc[0]], SVPHBoundaryTypes[pt->bc[1]]));
+  else PetscCall(PetscSNPrintf(st, sizeof(st), "\"v0\": [%.17g, %.17g, %.17g], \"bc\": [\"%s\", \"%s\", \"%s\"], \"nz\": %" PetscInt_FMT, (double)pt->v0[0], (double)pt->v0[1], (double)pt->v0[2], SVPHBoundaryTypes[pt->bc[0]], SVPHBoundaryTypes[pt->bc[1]], SVPHBoundaryTypes[pt->bc[2]], pt->nz));
   PetscCall(PetscSNPrintf(buf, len, "\"dim\": %" PetscInt_FMT ", %s, \"domain_area\": %.17g, %s, \"n\": %" PetscInt_FMT ", \"rho0\": %.17g, \"p0\": %.17g, \"eps0\": %.17g, %s", pt->dim, dom, (double)pt->area, dist, pt->n, (double)pt->rho0, (double)pt->p0, (double)pt->eps0, st));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -509,7 +528,8 @@ static PetscErrorCode SVPHProblemView_Points(SVPHProblem pr, PetscViewer viewer)
   PetscCall(PetscViewerASCIIPrintf(viewer, "Points: %" PetscInt_FMT "D, uniform gas rho0 %g, P0 %g, ", pt->dim, (double)pt->rho0, (double)pt->p0));
   PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
   if (pt->dim == 1) PetscCall(PetscViewerASCIIPrintf(viewer, "v0 %g; ", (double)pt->v0[0]));
-  else PetscCall(PetscViewerASCIIPrintf(viewer, "v0 (%g, %g); ", (double)pt->v0[0], (double)pt->v0[1]));
+  else if (pt->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, "v0 (%g, %g); ", (double)pt->v0[0], (double)pt->v0[1]));
+  else PetscCall(PetscViewerASCIIPrintf(viewer, "v0 (%g, %g, %g); ", (double)pt->v0[0], (double)pt->v0[1], (double)pt->v0[2]));
   switch (pt->domain) {
   case POINTS_BOX:
     PetscCall(PetscViewerASCIIPrintf(viewer, "box"));
@@ -521,8 +541,9 @@ static PetscErrorCode SVPHProblemView_Points(SVPHProblem pr, PetscViewer viewer)
     PetscCall(PetscViewerASCIIPrintf(viewer, "disk centre (%g, %g), radius %g as a regular %" PetscInt_FMT "-gon (area error %.3g)", (double)pt->center[0], (double)pt->center[1], (double)pt->radius, pt->sides, (double)pt->area_err));
     break;
   }
-  PetscCall(PetscViewerASCIIPrintf(viewer, ", %s %g; %" PetscInt_FMT " %s points", pt->dim == 1 ? "length" : "area", (double)pt->area, pt->n, PointsDistributions[pt->dist]));
+  PetscCall(PetscViewerASCIIPrintf(viewer, ", %s %g; %" PetscInt_FMT " %s points", pt->dim == 1 ? "length" : (pt->dim == 2 ? "area" : "volume"), (double)pt->area, pt->n, PointsDistributions[pt->dist]));
   if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, " (lattice %" PetscInt_FMT " x %" PetscInt_FMT " of the bounding box)", pt->nx, pt->ny));
+  if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 3) PetscCall(PetscViewerASCIIPrintf(viewer, " (lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ")", pt->nx, pt->ny, pt->nz));
   if (pt->dist == POINTS_JITTERED) PetscCall(PetscViewerASCIIPrintf(viewer, ", jitter %g", (double)pt->jitter));
   if (pt->dist != POINTS_LATTICE) PetscCall(PetscViewerASCIIPrintf(viewer, ", seed %" PetscInt_FMT, pt->seed));
   PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
@@ -542,10 +563,10 @@ static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
 
 /*MC
    SVPHPROBLEMPOINTS - "points": a uniform ideal gas (rho0, v0, P0; gamma from -svph_eos_gamma) on a
-   chosen point set in 1D or 2D; the exact solution is that uniform state at every x and t
+   chosen point set in 1D, 2D or 3D; the exact solution is that uniform state at every x and t
 
    Options Database Keys:
-+  -svph_points_dim <2> - 1 or 2
++  -svph_points_dim <2> - 1, 2 or 3
 .  -svph_points_domain <box> - box, polygon (convex, 2D) or disk (2D)
 .  -svph_points_lo <0,0>, -svph_points_hi <1,1> - the box (dim values each)
 .  -svph_points_polygon <x0,y0,x1,y1,...> - the vertices of a strictly convex polygon, either orientation
@@ -559,6 +580,9 @@ static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
 .  -svph_points_seed <14892042> - seed of the random distributions
 .  -svph_points_rho0 <1>, -svph_points_p0 <1> - density and pressure
 -  -svph_points_v0 <0,0> - velocity
+
+   3D: the box only (lo, hi, v0 of 3 values; -svph_points_bc_z; the lattice nx x ny x nz with
+   -svph_points_nz, nx = ny = nz = N^(1/3) from a perfect cube -svph_problem_n); no quantised points.
 
    Notes:
    The number of points is -svph_problem_n (default 400) for random and quantised, and for the 1D
@@ -597,14 +621,15 @@ PetscErrorCode SVPHProblemCreate_Points(SVPHProblem pr)
   pt->dim       = 2;
   pt->domain    = POINTS_BOX;
   pt->dist      = POINTS_RANDOM;
-  pt->blo[0]    = pt->blo[1] = 0.0;
-  pt->bhi[0]    = pt->bhi[1] = 1.0;
+  pt->blo[0]    = pt->blo[1] = pt->blo[2] = 0.0;
+  pt->bhi[0]    = pt->bhi[1] = pt->bhi[2] = 1.0;
   pt->radius    = 1.0;
   pt->sides     = 64;
   pt->bcall     = SVPH_BC_OPEN;
-  pt->bc[0]     = pt->bc[1] = SVPH_BC_OPEN;
+  pt->bc[0]     = pt->bc[1] = pt->bc[2] = SVPH_BC_OPEN;
   pt->nx        = 20;
   pt->ny        = 20;
+  pt->nz        = 20;
   pt->jitter    = 0.25;
   pt->seed      = 14892042;
   pt->rho0      = 1.0;

@@ -593,8 +593,8 @@ PetscErrorCode SVPHDomainGetClipPlanes(SVPHDomain dom, PetscInt *n, const PetscR
 {
   PetscFunctionBeginUser;
   PetscValidPointer(dom, 1);
+  if (plane) *plane = dom->nplane ? dom->plane : NULL;
   if (n) *n = dom->nplane;
-  if (plane) *plane = dom->plane;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

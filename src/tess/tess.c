@@ -326,24 +326,21 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
   svph->tess.dim = svph->dim;
   PetscCall(VecDestroy(&svph->tess.cellgeom));
   PetscCall(VecDestroy(&svph->tess.facegeom));
+#if !defined(SVPH_HAVE_CGAL)
+  PetscCheck(svph->dim == 1, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The %" PetscInt_FMT "D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)", svph->dim);
+#endif
   switch (svph->dim) {
   case 1:
     PetscCall(SVPHTessBuild_1D(svph));
     break;
-  case 2:
 #if defined(SVPH_HAVE_CGAL)
+  case 2:
     PetscCall(SVPHTessBuild_2D(svph));
-#else
-    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The 2D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)");
-#endif
     break;
   case 3:
-#if defined(SVPH_HAVE_CGAL)
     PetscCall(SVPHTessBuild_3D(svph));
-#else
-    SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "The 3D Voronoi tessellation needs CGAL: reconfigure with -DSVPH_WITH_CGAL=ON (package libcgal-dev)");
-#endif
     break;
+#endif
   default:
     SETERRQ(PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "No %" PetscInt_FMT "D Voronoi tessellation (1D, 2D and 3D)", svph->dim);
   }

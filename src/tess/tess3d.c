@@ -165,13 +165,13 @@ static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *rati
 @*/
 PetscErrorCode SVPHTessBuild_3D(SVPH svph)
 {
-  SVPHParticles      p  = svph->p;
-  SVPHTess          *t  = &svph->tess;
-  const PetscInt     nl = p->nlocal, n = p->nlocal + p->nghost;
-  const PetscReal   *plane;
-  PetscInt           nplane;
-  PetscReal          tol;
   SVPHVoronoi3DCells vc;
+  SVPHParticles      p = svph->p;
+  SVPHTess          *t = &svph->tess;
+  const PetscInt     nl = p->nlocal, n = nl + p->nghost;
+  PetscInt           nplane;
+  const PetscReal   *plane;
+  PetscReal          tol;
 
   PetscFunctionBeginUser;
   PetscCall(SVPHDomainGetClipPlanes(svph->domain, &nplane, &plane));

@@ -183,7 +183,7 @@ def test_file_400_columns(file_runs):
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["-svph_riemann_dim", "3"], "-svph_riemann_dim 3"),
+    (["-svph_riemann_dim", "4"], "-svph_riemann_dim 4"),
     (["-svph_riemann_nx", "1"], "-svph_riemann_nx 1"),
     (["-svph_riemann_ny", "0"], "-svph_riemann_ny 0"),
     (["-svph_riemann_ly", "-1"], "-svph_riemann_ly"),
