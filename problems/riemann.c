@@ -328,18 +328,18 @@ static PetscErrorCode SVPHProblemDestroy_Riemann(SVPHProblem pr)
 
 /*MC
    SVPHPROBLEMRIEMANN - a shock tube with any left/right state (presets sod, sod_talk), walls or open ends;
-   1D, or the planar 2D tube (states along x, periodic in y)
+   1D, or the planar 2D tube / 3D slab (states along x, periodic in y and z)
 
    Options Database Keys:
 +  -svph_riemann_preset <sod> - sod, sod_talk, custom
 .  -svph_riemann_{rho,v,p}_{l,r} - the two states
 .  -svph_riemann_x0, -svph_riemann_xmin, -svph_riemann_xmax - diaphragm and domain
 .  -svph_riemann_equal_mass <true> - equal-mass particles (else equal spacing)
-.  -svph_riemann_bc <wall|open> - both ends (in x; 2D: wall only)
-.  -svph_riemann_dim <1> - 1 or 2
-.  -svph_riemann_nx <100> - 2D: lattice columns along x, left + right
-.  -svph_riemann_ny <10> - 2D: lattice rows of the left side
--  -svph_riemann_ly <0> - 2D: height of the periodic strip y in [0, Ly] (0: ny left x-spacings)
+.  -svph_riemann_bc <wall|open> - both ends (in x; 2D/3D: wall only)
+.  -svph_riemann_dim <1> - 1, 2 or 3
+.  -svph_riemann_nx <100> - 2D/3D: lattice columns along x, left + right
+.  -svph_riemann_ny <10> - 2D/3D: lattice rows of the left side (per transverse axis)
+-  -svph_riemann_ly <0> - 2D/3D: height (and depth) of the periodic strip y (and z) in [0, Ly] (0: ny left x-spacings)
 
    Notes:
    1D: -svph_problem_n particles (default 400), split between the sides by mass (equal mass) or by
@@ -358,6 +358,12 @@ static PetscErrorCode SVPHProblemDestroy_Riemann(SVPHProblem pr)
    generators of the 1D tessellation), periodic in y; the tessellation box reaches one period beyond
    y = 0 and Ly. The exact solution is the 1D one along x with v = (v_x, 0); errors and diagnostics are
    as in 1D (the whole strip, volume-weighted).
+
+   3D: the same with a square cross-section [0, Ly]^2, periodic in y and z: columns of ny_s x ny_s
+   particles (ids grow with x; y fastest within a column), ny_r = round(ny (rho_r/rho_l)^(1/3)) for
+   equal masses (exactly ny/2 for Sod's density ratio 8). The extruded 1D lattice (equal spacing) is the
+   dimensional-consistency scene (options/sod-3d.opts); ny = 2 is unstable in 2D and 3D alike (the
+   zig-zag mode of a period of two particles grows from round-off), ny >= 3 is not.
 
    Level: beginner
 M*/
