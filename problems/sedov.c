@@ -1,6 +1,6 @@
 /* sedov.c - the Sedov-Taylor point blast (method.md 9.7): energy E (full space) released at the
    origin of a cold uniform gas rho0; the simulated sector (the half line x >= 0 in 1D, the quadrant
-   x, y >= 0 in 2D) holds E/2^nu behind reflecting walls through the origin. Scored against the
+   x, y >= 0 in 2D, the octant in 3D) holds E/2^nu behind reflecting walls through the origin. Scored against the
    similarity solution (src/exact/sedovexact.c); t_final puts the exact shock at r_s = 0.8. */
 #include <svph/private/svphimpl.h>
 #include <svph/private/sedovexact.h>
@@ -31,17 +31,16 @@ static PetscErrorCode SVPHProblemSetFromOptions_Sedov(SVPHProblem pr, SVPH svph,
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
   PetscOptionsHeadBegin(PetscOptionsObject, "Sedov blast wave");
-  PetscCall(PetscOptionsEnum("-svph_sedov_geometry", "planar (1D half line) or cylindrical (2D quadrant); spherical comes with the 3D tessellation", "", SedovGeometries, geom, &geom, NULL));
+  PetscCall(PetscOptionsEnum("-svph_sedov_geometry", "planar (1D half line), cylindrical (2D quadrant) or spherical (3D octant)", "", SedovGeometries, geom, &geom, NULL));
   PetscCall(PetscOptionsReal("-svph_sedov_rho0", "Ambient density rho0", "", sd->rho0, &sd->rho0, NULL));
   PetscCall(PetscOptionsReal("-svph_sedov_p0", "Ambient pressure P0 (the exact solution assumes P0 -> 0)", "", sd->p0, &sd->p0, NULL));
   PetscCall(PetscOptionsReal("-svph_sedov_energy", "Blast energy E of the full space (the simulated sector holds E/2^dim)", "", sd->E, &sd->E, NULL));
   PetscCall(PetscOptionsEnum("-svph_sedov_spike", "Energy deposition: smooth (kernel-weighted), tophat (uniform u inside the same support) or point (the particle nearest the origin)", "", SedovSpikes, (PetscEnum)sd->spike, (PetscEnum *)&sd->spike, NULL));
   PetscCall(PetscOptionsReal("-svph_sedov_spike_scale", "Spike width s: weights W(|x|/(s h)), h = n_h dx (smooth); radius kappa s h (tophat)", "", sd->scale, &sd->scale, NULL));
   PetscCall(PetscOptionsReal("-svph_sedov_shock_radius_final", "Exact shock radius at the default final time", "", sd->rs_final, &sd->rs_final, NULL));
-  PetscCall(PetscOptionsInt("-svph_sedov_nx", "Lattice resolution nx (nx x nx on [0,1]^2, nx on [0,1]); -svph_problem_n, if given, sets it too", "", sd->nx, &sd->nx, &nxset));
+  PetscCall(PetscOptionsInt("-svph_sedov_nx", "Lattice resolution nx (nx^dim on [0,1]^dim); -svph_problem_n, if given, sets it too", "", sd->nx, &sd->nx, &nxset));
   PetscOptionsHeadEnd();
   sd->geom = (SedovGeometry)geom;
-  PetscCheck(sd->geom != SEDOV_SPHERICAL, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_sedov_geometry %s needs the 3D tessellation, not available in this version", SedovGeometries[geom]);
   PetscCheck(sd->rho0 > 0.0 && PetscIsNormalReal(sd->rho0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_rho0 %g must be > 0", (double)sd->rho0);
   PetscCheck(sd->p0 >= 0.0 && !PetscIsInfOrNanReal(sd->p0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_p0 %g must be >= 0", (double)sd->p0);
   PetscCheck(sd->E > 0.0 && PetscIsNormalReal(sd->E), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_energy %g must be > 0", (double)sd->E);
@@ -52,8 +51,9 @@ static PetscErrorCode SVPHProblemSetFromOptions_Sedov(SVPHProblem pr, SVPH svph,
     sd->nx = svph->n_global;
   }
   PetscCheck(sd->nx >= 2 && sd->nx <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_nx %" PetscInt_FMT " must be in [2, 1e5]", sd->nx);
-  sd->dim = sd->geom == SEDOV_PLANAR ? 1 : 2;
-  sd->n   = sd->dim == 1 ? sd->nx : sd->nx * sd->nx;
+  sd->dim = sd->geom == SEDOV_PLANAR ? 1 : (sd->geom == SEDOV_CYLINDRICAL ? 2 : 3);
+  sd->n   = sd->nx;
+  for (PetscInt d = 1; d < sd->dim; d++) sd->n *= sd->nx;
   sd->dx  = 1.0 / sd->nx;
   PetscCall(SVPHEOSIdealSetGamma(svph->eos, 5.0 / 3.0));
   /* The default final time needs alpha(gamma) now, before the EOS reads -svph_eos_gamma: peek at it
@@ -81,7 +81,7 @@ static PetscErrorCode SVPHProblemSetUp_Sedov(SVPHProblem pr, SVPH svph)
   PetscCall(SVPHEOSIdealGetGamma(svph->eos, &g));
   PetscCheck(g == sd->gamma_tf, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Sedov: the EOS gamma %g differs from the gamma %g the final time was computed with (set gamma with -svph_eos_gamma)", (double)g, (double)sd->gamma_tf);
   { /* walls on the planes through the origin and on the far sides */
-    const PetscReal lo[2] = {0.0, 0.0}, hi[2] = {1.0, 1.0};
+    const PetscReal lo[3] = {0.0, 0.0, 0.0}, hi[3] = {1.0, 1.0, 1.0};
     SVPHDomain      dom;
     PetscCall(SVPHGetDomain(svph, &dom));
     PetscCall(SVPHDomainSetBox(dom, lo, hi));
@@ -96,11 +96,10 @@ static PetscErrorCode SVPHProblemSetUp_Sedov(SVPHProblem pr, SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Lattice position of particle i (cell centres of the nx^dim lattice of [0, 1]^dim) */
+/* Lattice position of particle i (cell centres of the nx^dim lattice of [0, 1]^dim, x fastest) */
 static void SedovPosition(const Problem_Sedov *sd, PetscInt i, PetscReal x[])
 {
-  x[0] = (i % sd->nx + 0.5) * sd->dx;
-  if (sd->dim == 2) x[1] = (i / sd->nx + 0.5) * sd->dx;
+  for (PetscInt d = 0, k = i; d < sd->dim; d++, k /= sd->nx) x[d] = (k % sd->nx + 0.5) * sd->dx;
 }
 
 static PetscErrorCode SVPHProblemParticles_Sedov(SVPHProblem pr, SVPH svph)
@@ -115,7 +114,7 @@ static PetscErrorCode SVPHProblemParticles_Sedov(SVPHProblem pr, SVPH svph)
   PetscCall(PetscMalloc1(n, &w));
   sd->nspike = 0;
   for (PetscInt i = 0; i < n; i++) { /* spike weights w_i; the sector energy is shared as m_i u_i = E_s w_i / sum w */
-    PetscReal y[2], r, W;
+    PetscReal y[SVPH_MAX_DIM], r, W;
     SedovPosition(sd, i, y);
     r = PetscSqrtReal(SVPHDot(dim, y, y));
     switch (sd->spike) {
@@ -194,13 +193,14 @@ static PetscReal SedovCrossing(PetscInt nb, const PetscReal V[], const PetscReal
 }
 
 /* Diagnostics: the shock radius from the radially binned (bins of dx, volume-weighted) density,
-   overall and (2D) in 6 sectors of 15 degrees with their spread (max - min)/mean; the peak density
+   overall and (2D) in 6 sectors of 15 degrees with their spread (max - min)/mean (3D: 3 sectors of 30
+   degrees of the polar angle from the z axis); the peak density
    (largest bin mean and largest particle value) against rho0 (gamma+1)/(gamma-1); the energies */
 static PetscErrorCode SVPHProblemDiagnostics_Sedov(SVPHProblem pr, SVPH svph, char *buf, size_t len)
 {
   Problem_Sedov  *sd = (Problem_Sedov *)pr->data;
   SVPHParticles   p  = svph->p;
-  const PetscInt  dim = sd->dim, ns = dim == 2 ? SEDOV_NSECTOR : 0, nb = (PetscInt)(PetscSqrtReal((PetscReal)dim) / sd->dx) + 2, nsum = 3 * nb * (ns + 1) + 3;
+  const PetscInt  dim = sd->dim, ns = dim == 2 ? SEDOV_NSECTOR : (dim == 3 ? 3 : 0), nb = (PetscInt)(PetscSqrtReal((PetscReal)dim) / sd->dx) + 2, nsum = 3 * nb * (ns + 1) + 3;
   const PetscReal g = sd->ex.gamma, rpost = sd->rho0 * (g + 1.0) / (g - 1.0);
   PetscReal       t, rs, *l, *gl, rall, peak, rpeak, pmax = 0.0, gpmax, smin = PETSC_MAX_REAL, smax = -PETSC_MAX_REAL, ssum = 0.0;
   PetscInt        nvalid = 0;
@@ -218,7 +218,8 @@ static PetscErrorCode SVPHProblemDiagnostics_Sedov(SVPHProblem pr, SVPH svph, ch
     l[1 * nb + k] += V * p->rho[i];
     l[2 * nb + k] += V * r;
     if (ns) {
-      const PetscInt s  = PetscMin(ns - 1, PetscMax(0, (PetscInt)(PetscAtan2Real(x[1], x[0]) / (0.5 * PETSC_PI / ns))));
+      const PetscReal th = dim == 2 ? PetscAtan2Real(x[1], x[0]) : PetscAtan2Real(PetscSqrtReal(x[0] * x[0] + x[1] * x[1]), x[2]); /* 3D: the polar angle */
+      const PetscInt  s  = PetscMin(ns - 1, PetscMax(0, (PetscInt)(th / (0.5 * PETSC_PI / ns))));
       PetscReal     *sc = l + 3 * nb * (1 + s);
       sc[k] += V;
       sc[nb + k] += V * p->rho[i];
@@ -287,11 +288,11 @@ static PetscErrorCode SVPHProblemDestroy_Sedov(SVPHProblem pr)
 }
 
 /*MC
-   SVPHPROBLEMSEDOV - "sedov": the Sedov-Taylor point blast (method.md 9.7), planar (1D) or
-   cylindrical (2D)
+   SVPHPROBLEMSEDOV - "sedov": the Sedov-Taylor point blast (method.md 9.7), planar (1D),
+   cylindrical (2D) or spherical (3D)
 
    Options Database Keys:
-+  -svph_sedov_geometry <planar> - planar (the half line [0, 1]) or cylindrical (the quadrant [0, 1]^2)
++  -svph_sedov_geometry <planar> - planar (the half line [0, 1]), cylindrical (the quadrant [0, 1]^2) or spherical (the octant [0, 1]^3)
 .  -svph_sedov_rho0 <1> - ambient density
 .  -svph_sedov_p0 <1e-6> - ambient pressure
 .  -svph_sedov_energy <1> - blast energy E of the full space

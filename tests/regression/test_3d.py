@@ -272,3 +272,60 @@ def test_points_quantised_refused(run_svph):
     r = run_svph(None, "-svph_problem_type", "points", "-svph_points_dim", 3, "-svph_points_distribution", "quantised",
                  "-ts_max_steps", 0, check=False)
     assert r.returncode != 0 and "quantised is 1D or 2D" in r.stderr, r.stderr[:3000]
+
+
+@pytest.mark.parametrize("extra", [("-svph_method_type", "asph"), ("-svph_visc_type", "tensor")], ids=["asph", "tensor-visc"])
+def test_other_paths_conserve(runs, extra):
+    """ASPH and SVPH with the tensor viscosity (its dim == 3 branch) on the 3D Sod at 20 x 3 x 3, to
+    t = 0.2: mass, momentum and energy to round-off (measured 9e-16 / 4.5e-16 energy)."""
+    r = runs(f"3d-{'-'.join(extra)}", "sod-3d.opts", "-svph_riemann_nx", 20, *extra).report
+    c = r["conservation"]
+    assert abs(r["t_final"] - 0.2) < 1e-14 and r["dim"] == 3
+    assert c["mass_rel"] <= 1e-12 and c["energy_rel"] <= 1e-12 and c["momentum_abs"] <= 1e-12, c
+
+
+# ------------------------------------------------------------------ spherical Sedov in the octant
+SEDOV3D_MEASURED = {  # nx: method -> (peak_radius, shock_radius (half height), sector spread)
+    8: {"svph": (0.8221, 0.9946, None)},
+    12: {"sph": (0.7903, 0.8828, 0.0430)},
+    16: {"svph": (0.7821, 0.8652, 0.0690), "sph": (0.7821, 0.8696, 0.0405)},
+}
+
+
+def sedov3d(runs, method, nx):
+    return runs(f"sedov3d-{method}-{nx}", "sedov-sph-3d.opts", "-svph_method_type", method, "-svph_sedov_nx", nx).report
+
+
+def check_sedov3d(r, method, nx):
+    """The exact shock radius 0.8 at t_final; the peak and half-height radii and the sector spread as
+    measured (bounds: |peak - 0.8| within the measured error + 1 %, half height below 1.02x measured,
+    spread below 1.3x measured); energy E/8 + u0 M to 1e-12 and the three walls' impulses equal (octant
+    symmetry of the lattice)."""
+    d, c = r["diagnostics"], r["conservation"]
+    peak, half, spread = SEDOV3D_MEASURED[nx][method]
+    assert r["dim"] == 3 and r["problem_params"]["geometry"] == "spherical" and r["n_particles"] == nx**3
+    assert d["shock_radius_exact"] == pytest.approx(0.8, rel=1e-9)
+    assert abs(d["peak_radius"] - 0.8) <= abs(peak - 0.8) + 0.01, d["peak_radius"]
+    assert 0.8 < d["shock_radius"] <= 1.02 * half, d["shock_radius"]
+    if spread is not None:
+        assert 0.0 <= d["shock_radius_sector_spread"] <= 1.3 * spread, d["shock_radius_sector_spread"]
+    assert d["energy_total"] == pytest.approx(d["energy_total_exact"], rel=1e-12)
+    assert c["mass_rel"] <= 1e-13 and c["energy_rel"] <= 1e-12 and c["energy_exact"] is True, c
+    bi = c["boundary_impulse"]
+    assert bi[0] > 0 and max(abs(bi[1] - bi[0]), abs(bi[2] - bi[0])) <= 1e-12 * bi[0], bi
+
+
+@pytest.mark.parametrize("method,nx", [("svph", 8), ("sph", 12)])
+def test_sedov_3d_quick(runs, method, nx):
+    """options/sedov-sph-3d.opts coarse: SVPH 8^3 (6 s), SPH 12^3 (3 s). Measured: peak radius 0.822 /
+    0.790, half-height radius 0.995 / 0.883 (the front is smeared over two spacings)."""
+    check_sedov3d(sedov3d(runs, method, nx), method, nx)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", METHODS)
+def test_sedov_3d_file(runs, method):
+    """The scene as the file has it (16^3 = 4096 particles; SVPH 134 s, SPH 9 s on a loaded machine):
+    peak radius 0.782 (2.2 % inside the exact 0.8) for both, half-height radius 0.865 / 0.870, sector
+    spread 0.069 / 0.041."""
+    check_sedov3d(sedov3d(runs, method, 16), method, 16)
