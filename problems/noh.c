@@ -1,8 +1,8 @@
 /* noh.c - the Noh implosion (Noh 1987; method.md 9.3, 9.4): cold gas rho0 moving at -v0 towards the
    origin. Planar (1D): a wall at x = 0; cylindrical (2D): the quarter disk x, y >= 0, r <= R with
-   walls on both axes. Closed form in nu dimensions: shock at D t with D = (gamma - 1) v0 / 2,
+   walls on both axes; spherical (3D): the octant of the ball r <= R, walls on the coordinate planes. Closed form in nu dimensions: shock at D t with D = (gamma - 1) v0 / 2,
    post-shock rho0 ((gamma+1)/(gamma-1))^nu, u = v0^2/2, at rest; pre-shock rho0 (1 + v0 t / r)^(nu-1).
-   The outer end (planar) or the outer arc (cylindrical) is an open (free) surface. */
+   The outer end (planar), arc (cylindrical) or sphere (spherical) is an open (free) surface. */
 #include <svph/private/svphimpl.h>
 
 typedef enum { NOH_PLANAR, NOH_CYLINDRICAL, NOH_SPHERICAL } NohGeometry;
@@ -15,18 +15,24 @@ static const char *const NohSeedings[] = {"paved", "lattice", "NohSeeding", "NOH
 typedef struct {
   PetscReal   rho0, v0, p0, gamma;
   NohGeometry geom;
-  /* cylindrical */
+  /* cylindrical and spherical */
   NohSeeding seeding;
   PetscReal  R;
-  PetscInt   nr, arc_sides, n;
+  PetscInt   nr, arc_sides, n, dim;
 } Problem_Noh;
 
-/* The cylindrical seeding: positions X[2 n] and masses M[n] (either may be NULL: count only).
-   paved (Spheral's "constantDTheta", method.md 9.4): ring k at r_k = (k + 1/2) dr, dr = R/nr, with
-   n_k = max(1, int((pi/2) r_k/dr)) points at angles (j + 1/2)(pi/2)/n_k sharing the ring's area;
-   lattice: the cell centres of an nr x nr lattice of [0, R]^2 with r < R (and strictly inside the
-   clip polygon, the arc's inscribed K-gon), each of area dr^2. */
-static PetscErrorCode NohCylPoints(const Problem_Noh *nh, PetscInt *n, PetscReal X[], PetscReal M[])
+/* |x| in dimension dim */
+static inline PetscReal NohRadius(PetscInt dim, const PetscReal x[])
+{
+  return PetscSqrtReal(SVPHDot(dim, x, x));
+}
+
+/* The cylindrical and spherical seedings: positions X[dim n] and masses M[n] (either may be NULL: count
+   only). paved (2D; Spheral's "constantDTheta", method.md 9.4): ring k at r_k = (k + 1/2) dr, dr = R/nr,
+   with n_k = max(1, int((pi/2) r_k/dr)) points at angles (j + 1/2)(pi/2)/n_k sharing the ring's area;
+   lattice: the cell centres of an nr^dim lattice of [0, R]^dim with r < R (2D: and strictly inside the
+   clip polygon, the arc's inscribed K-gon), each of volume dr^dim. */
+static PetscErrorCode NohRadialPoints(const Problem_Noh *nh, PetscInt *n, PetscReal X[], PetscReal M[])
 {
   const PetscReal dr = nh->R / nh->nr, half = 0.5 * PETSC_PI, dth = half / nh->arc_sides;
   PetscInt        c  = 0;
@@ -46,24 +52,26 @@ static PetscErrorCode NohCylPoints(const Problem_Noh *nh, PetscInt *n, PetscReal
       }
     }
   } else {
-    const PetscReal rin = nh->R * PetscCosReal(0.5 * dth); /* the chords' distance from the origin */
-    for (PetscInt j = 0; j < nh->nr; j++)
-      for (PetscInt i = 0; i < nh->nr; i++) {
-        const PetscReal x = (i + 0.5) * dr, y = (j + 0.5) * dr, r = PetscSqrtReal(x * x + y * y);
-        PetscBool       in = (PetscBool)(r < nh->R);
-        if (in && r > rin) { /* between the inscribed polygon and the arc: inside the chord of its side? */
-          const PetscInt  s  = PetscMin(nh->arc_sides - 1, (PetscInt)(PetscAtan2Real(y, x) / dth));
-          const PetscReal am = (s + 0.5) * dth;
-          in                 = (PetscBool)(x * PetscCosReal(am) + y * PetscSinReal(am) < rin * (1.0 - 1e-12));
+    const PetscReal rin = nh->R * PetscCosReal(0.5 * dth); /* 2D: the chords' distance from the origin */
+    const PetscInt  dim = nh->dim;
+    for (PetscInt k = 0; k < (dim == 3 ? nh->nr : 1); k++)
+      for (PetscInt j = 0; j < nh->nr; j++)
+        for (PetscInt i = 0; i < nh->nr; i++) {
+          const PetscReal y[3] = {(i + 0.5) * dr, (j + 0.5) * dr, (k + 0.5) * dr}, r = NohRadius(dim, y);
+          PetscBool       in = (PetscBool)(r < nh->R);
+          PetscReal       m  = nh->rho0 * dr * dr;
+          if (dim == 2 && in && r > rin) { /* between the inscribed polygon and the arc: inside the chord of its side? */
+            const PetscInt  s  = PetscMin(nh->arc_sides - 1, (PetscInt)(PetscAtan2Real(y[1], y[0]) / dth));
+            const PetscReal am = (s + 0.5) * dth;
+            in                 = (PetscBool)(y[0] * PetscCosReal(am) + y[1] * PetscSinReal(am) < rin * (1.0 - 1e-12));
+          }
+          if (!in) continue;
+          if (dim == 3) m *= dr;
+          if (X)
+            for (PetscInt d = 0; d < dim; d++) X[dim * c + d] = y[d];
+          if (M) M[c] = m;
+          c++;
         }
-        if (!in) continue;
-        if (X) {
-          X[2 * c]     = x;
-          X[2 * c + 1] = y;
-        }
-        if (M) M[c] = nh->rho0 * dr * dr;
-        c++;
-      }
   }
   *n = c;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -78,36 +86,39 @@ static PetscErrorCode SVPHProblemSetFromOptions_Noh(SVPHProblem pr, SVPH svph, P
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
   PetscOptionsHeadBegin(PetscOptionsObject, "Noh problem");
-  PetscCall(PetscOptionsEnum("-svph_noh_geometry", "planar (1D) or cylindrical (2D quarter disk); spherical comes with the 3D tessellation", "", NohGeometries, geom, &geom, NULL));
+  PetscCall(PetscOptionsEnum("-svph_noh_geometry", "planar (1D), cylindrical (2D quarter disk) or spherical (3D octant of the ball)", "", NohGeometries, geom, &geom, NULL));
   PetscCall(PetscOptionsReal("-svph_noh_rho0", "Initial density", "", nh->rho0, &nh->rho0, NULL));
   PetscCall(PetscOptionsReal("-svph_noh_v0", "Inflow speed (towards the wall at x = 0, or the origin)", "", nh->v0, &nh->v0, NULL));
   PetscCall(PetscOptionsReal("-svph_noh_p0", "Initial pressure (0: the exact cold Noh problem)", "", nh->p0, &nh->p0, NULL));
   if (geom == (PetscEnum)NOH_CYLINDRICAL) {
     PetscCall(PetscOptionsEnum("-svph_noh_seeding", "Cylindrical: paved (rings of constant d theta, Spheral's constantDTheta) or lattice (square, cut at r < R)", "", NohSeedings, (PetscEnum)nh->seeding, (PetscEnum *)&nh->seeding, NULL));
-    PetscCall(PetscOptionsInt("-svph_noh_nr", "Cylindrical: radial resolution nr (dr = R/nr; the lattice is nr x nr); -svph_problem_n, if given, sets it too", "", nh->nr, &nh->nr, &nrset));
-    PetscCall(PetscOptionsReal("-svph_noh_radius", "Cylindrical: outer radius R of the quarter disk", "", nh->R, &nh->R, NULL));
     PetscCall(PetscOptionsInt("-svph_noh_arc_sides", "Cylindrical: sides K of the polygon inscribed in the outer arc (the clip polygon)", "", nh->arc_sides, &nh->arc_sides, NULL));
+  }
+  if (geom != (PetscEnum)NOH_PLANAR) {
+    PetscCall(PetscOptionsInt("-svph_noh_nr", "Cylindrical/spherical: radial resolution nr (dr = R/nr; the lattice is nr^dim); -svph_problem_n, if given, sets it too", "", nh->nr, &nh->nr, &nrset));
+    PetscCall(PetscOptionsReal("-svph_noh_radius", "Cylindrical/spherical: outer radius R of the quarter disk or ball octant", "", nh->R, &nh->R, NULL));
   }
   PetscOptionsHeadEnd();
   nh->geom = (NohGeometry)geom;
-  PetscCheck(nh->geom != NOH_SPHERICAL, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_noh_geometry %s needs the 3D tessellation, not available in this version", NohGeometries[geom]);
+  if (nh->geom == NOH_SPHERICAL) nh->seeding = NOH_LATTICE; /* the octant's seeding */
   PetscCheck(nh->rho0 > 0.0 && nh->v0 > 0.0 && nh->p0 >= 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Noh: -svph_noh_rho0 %g and -svph_noh_v0 %g must be > 0, -svph_noh_p0 %g >= 0", (double)nh->rho0, (double)nh->v0, (double)nh->p0);
   PetscCall(SVPHEOSIdealSetGamma(svph->eos, 5.0 / 3.0));
   if (nh->geom == NOH_PLANAR) {
     svph->dim = 1;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  /* cylindrical: -svph_problem_n is the radial resolution nr (the issue's "50 x 50"), not the particle count */
+  /* cylindrical, spherical: -svph_problem_n is the radial resolution nr (the issue's "50 x 50"), not the particle count */
   if (nset) {
-    PetscCheck(!nrset || nh->nr == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_noh_nr %" PetscInt_FMT " (for the cylindrical Noh both give the radial resolution nr; give one)", svph->n_global, nh->nr);
+    PetscCheck(!nrset || nh->nr == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_noh_nr %" PetscInt_FMT " (for the %s Noh both give the radial resolution nr; give one)", svph->n_global, nh->nr, NohGeometries[nh->geom]);
     nh->nr = svph->n_global;
   }
   PetscCheck(nh->nr >= 2 && nh->nr <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_noh_nr %" PetscInt_FMT " must be in [2, 1e5]", nh->nr);
   PetscCheck(nh->R > 0.0 && PetscIsNormalReal(nh->R), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_noh_radius %g must be > 0", (double)nh->R);
   PetscCheck(nh->arc_sides >= 2 && nh->arc_sides <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_noh_arc_sides %" PetscInt_FMT " must be in [2, 1e5]", nh->arc_sides);
-  PetscCall(NohCylPoints(nh, &nh->n, NULL, NULL));
+  nh->dim = nh->geom == NOH_CYLINDRICAL ? 2 : 3;
+  PetscCall(NohRadialPoints(nh, &nh->n, NULL, NULL));
   svph->n_global = nh->n;
-  svph->dim      = 2;
+  svph->dim      = nh->dim;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -141,6 +152,17 @@ static PetscErrorCode SVPHProblemSetUp_Noh(SVPHProblem pr, SVPH svph)
     PetscCall(PetscFree(poly));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  if (nh->geom == NOH_SPHERICAL) { /* the box [0, R]^3: walls on the coordinate planes, the far sides open
+                                      (the void generators close the outer sphere long before them) */
+    const PetscReal lo[3] = {0.0, 0.0, 0.0}, hi[3] = {nh->R, nh->R, nh->R};
+    PetscCall(SVPHDomainSetBox(dom, lo, hi));
+    PetscCall(SVPHDomainSetTessellationBox(dom, lo, hi));
+    for (PetscInt d = 0; d < 3; d++) {
+      PetscCall(SVPHDomainSetBoundary(dom, d, 0, SVPH_BC_WALL));
+      PetscCall(SVPHDomainSetBoundary(dom, d, 1, SVPH_BC_OPEN));
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   { /* planar: a wall at x = 0, open at x = 1; the tessellation box bounds the open end cell */
     const PetscReal lo = 0.0, hi = 1.0, boxhi = 2.0;
     PetscCall(SVPHDomainSetBox(dom, &lo, &hi));
@@ -159,22 +181,23 @@ static PetscErrorCode SVPHProblemParticles_Noh(SVPHProblem pr, SVPH svph)
   PetscInt      *gid, *mat;
 
   PetscFunctionBeginUser;
-  if (nh->geom == NOH_CYLINDRICAL) {
+  if (nh->geom != NOH_PLANAR) {
     PetscInt nc;
-    PetscCall(PetscMalloc2(2 * n, &X, n, &M));
-    PetscCall(NohCylPoints(nh, &nc, X, M));
-    PetscCheck(nc == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Noh cylindrical: %" PetscInt_FMT " points made, %" PetscInt_FMT " expected", nc, n);
+    PetscCall(PetscMalloc2(nh->dim * n, &X, n, &M));
+    PetscCall(NohRadialPoints(nh, &nc, X, M));
+    PetscCheck(nc == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Noh %s: %" PetscInt_FMT " points made, %" PetscInt_FMT " expected", NohGeometries[nh->geom], nc, n);
   }
   PetscCall(DMSwarmSetLocalSizes(svph->swarm, n, 0));
   PetscCall(SVPHProblemGetFields(svph, &x, &v, &m, &u, &rho, &gid, &mat));
   for (PetscInt i = 0; i < n; i++) {
-    if (nh->geom == NOH_CYLINDRICAL) {
-      const PetscReal r = PetscSqrtReal(X[2 * i] * X[2 * i] + X[2 * i + 1] * X[2 * i + 1]);
-      x[2 * i]     = X[2 * i];
-      x[2 * i + 1] = X[2 * i + 1];
-      v[2 * i]     = -nh->v0 * X[2 * i] / r;
-      v[2 * i + 1] = -nh->v0 * X[2 * i + 1] / r;
-      m[i]         = M[i];
+    if (nh->geom != NOH_PLANAR) {
+      const PetscInt  dim = nh->dim;
+      const PetscReal r   = NohRadius(dim, &X[dim * i]);
+      for (PetscInt d = 0; d < dim; d++) {
+        x[dim * i + d] = X[dim * i + d];
+        v[dim * i + d] = -nh->v0 * X[dim * i + d] / r;
+      }
+      m[i] = M[i];
     } else {
       x[i] = (i + 0.5) / n;
       v[i] = -nh->v0;
@@ -196,17 +219,17 @@ static PetscErrorCode SVPHProblemExact_Noh(SVPHProblem pr, PetscInt dim, const P
   const PetscReal g = nh->gamma, xs = 0.5 * (g - 1.0) * nh->v0 * t;
 
   PetscFunctionBeginUser;
-  if (nh->geom == NOH_CYLINDRICAL) {
-    const PetscReal r = PetscSqrtReal(x[0] * x[0] + x[1] * x[1]);
+  if (nh->geom != NOH_PLANAR) { /* nu = dim: post-shock rho0 ((g+1)/(g-1))^nu, pre-shock rho0 (1 + v0 t/r)^(nu-1) */
+    const PetscReal r = NohRadius(dim, x), q = (g + 1.0) / (g - 1.0);
     if (r < xs) {
-      *rho = nh->rho0 * PetscSqr((g + 1.0) / (g - 1.0));
-      v[0] = v[1] = 0.0;
+      *rho = nh->rho0 * (dim == 2 ? PetscSqr(q) : q * q * q);
+      for (PetscInt d = 0; d < dim; d++) v[d] = 0.0;
       *eps = 0.5 * nh->v0 * nh->v0;
       *P   = (g - 1.0) * *rho * *eps;
     } else {
-      *rho = r > 0.0 ? nh->rho0 * (1.0 + nh->v0 * t / r) : nh->rho0;
-      v[0] = r > 0.0 ? -nh->v0 * x[0] / r : 0.0;
-      v[1] = r > 0.0 ? -nh->v0 * x[1] / r : 0.0;
+      const PetscReal a = r > 0.0 ? 1.0 + nh->v0 * t / r : 1.0;
+      *rho              = r > 0.0 ? nh->rho0 * a * (dim == 3 ? a : 1.0) : nh->rho0;
+      for (PetscInt d = 0; d < dim; d++) v[d] = r > 0.0 ? -nh->v0 * x[d] / r : 0.0;
       *P   = nh->p0; /* cold: exact for p0 = 0 */
       *eps = nh->p0 / ((g - 1.0) * nh->rho0);
     }
@@ -232,8 +255,8 @@ static PetscBool SVPHProblemInErrorRegion_Noh(SVPHProblem pr, PetscInt dim, cons
 {
   Problem_Noh *nh = (Problem_Noh *)pr->data;
 
-  if (nh->geom == NOH_CYLINDRICAL) {
-    const PetscReal r = PetscSqrtReal(x[0] * x[0] + x[1] * x[1]);
+  if (nh->geom != NOH_PLANAR) {
+    const PetscReal r = NohRadius(dim, x);
     return (PetscBool)(r >= 0.05 * nh->R && r <= 0.35 * nh->R);
   }
   return (PetscBool)(x[0] >= 0.05 && x[0] <= 0.35);
@@ -245,10 +268,11 @@ static PetscBool SVPHProblemInErrorRegion_Noh(SVPHProblem pr, PetscInt dim, cons
    the exact rho_post: shock_radius_exact_threshold, -1 if the profile never reaches it), overall and in 6 sectors of 15
    degrees (their spread (max - min)/mean measures the symmetry); the plateau mean/scatter of rho over
    r in [0.25, 0.75] r_s (exact r_s) */
-static PetscErrorCode NohDiagnosticsCyl(Problem_Noh *nh, SVPH svph, char *buf, size_t len)
+static PetscErrorCode NohDiagnosticsRadial(Problem_Noh *nh, SVPH svph, char *buf, size_t len)
 {
-  SVPHParticles   p  = svph->p;
-  const PetscReal g = nh->gamma, rpost = nh->rho0 * PetscSqr((g + 1.0) / (g - 1.0)), w = nh->R / nh->nr;
+  SVPHParticles   p   = svph->p;
+  const PetscInt  dim = nh->dim;
+  const PetscReal g = nh->gamma, q = (g + 1.0) / (g - 1.0), rpost = nh->rho0 * (dim == 2 ? PetscSqr(q) : q * q * q), w = nh->R / nh->nr;
   const PetscInt  nb = nh->nr, ns = NOH_NSECTOR, nsum = 3 * nb * (ns + 1) + 3;
   PetscReal       t, rs, rpre, thr, thr16, pmean, r16, *l, *gl, rsec[NOH_NSECTOR], rall, smin = PETSC_MAX_REAL, smax = -PETSC_MAX_REAL, ssum = 0.0;
   PetscInt        nvalid = 0;
@@ -258,11 +282,12 @@ static PetscErrorCode NohDiagnosticsCyl(Problem_Noh *nh, SVPH svph, char *buf, s
   PetscFunctionBeginUser;
   PetscCall(TSGetTime(svph->ts, &t));
   rs   = 0.5 * (g - 1.0) * nh->v0 * t;
-  rpre = rs > 0.0 ? nh->rho0 * (1.0 + nh->v0 * t / rs) : nh->rho0;
+  rpre = rs > 0.0 ? nh->rho0 * (1.0 + nh->v0 * t / rs) * (dim == 3 ? 1.0 + nh->v0 * t / rs : 1.0) : nh->rho0;
   PetscCall(PetscCalloc2(nsum, &l, nsum, &gl));
   for (PetscInt i = 0; i < p->nlocal; i++) {
-    const PetscReal x = p->x[2 * i], y = p->x[2 * i + 1], r = PetscSqrtReal(x * x + y * y), V = p->vol[i];
-    const PetscInt  k = (PetscInt)(r / w), s = PetscMin(ns - 1, PetscMax(0, (PetscInt)(PetscAtan2Real(y, x) / (0.5 * PETSC_PI / ns))));
+    const PetscReal *xi = &p->x[dim * i], r = NohRadius(dim, xi), V = p->vol[i];
+    const PetscReal  th = dim == 2 ? PetscAtan2Real(xi[1], xi[0]) : PetscAtan2Real(PetscSqrtReal(xi[0] * xi[0] + xi[1] * xi[1]), xi[2]); /* 3D: the polar angle */
+    const PetscInt   k = (PetscInt)(r / w), s = PetscMin(ns - 1, PetscMax(0, (PetscInt)(th / (0.5 * PETSC_PI / ns))));
     if (k >= 0 && k < nb) {
       PetscReal *all = l, *sc = l + 3 * nb * (1 + s);
       all[k] += V;
@@ -319,8 +344,8 @@ static PetscErrorCode SVPHProblemDiagnostics_Noh(SVPHProblem pr, SVPH svph, char
   PetscReal       t, xs, l[4] = {0, 0, 0, 0}, gl[3], xmax = 0.0, gx;
 
   PetscFunctionBeginUser;
-  if (nh->geom == NOH_CYLINDRICAL) {
-    PetscCall(NohDiagnosticsCyl(nh, svph, buf, len));
+  if (nh->geom != NOH_PLANAR) {
+    PetscCall(NohDiagnosticsRadial(nh, svph, buf, len));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscCall(TSGetTime(svph->ts, &t));
@@ -352,6 +377,10 @@ static PetscErrorCode SVPHProblemParams_Noh(SVPHProblem pr, char *buf, size_t le
     PetscCall(PetscSNPrintf(buf, len, "\"geometry\": \"cylindrical\", \"rho0\": %.17g, \"v0\": %.17g, \"p0\": %.17g, \"R\": %.17g, \"seeding\": \"%s\", \"nr\": %" PetscInt_FMT ", \"arc_sides\": %" PetscInt_FMT ", \"n\": %" PetscInt_FMT ", \"walls\": [\"x = 0\", \"y = 0\"], \"outer\": \"open\"", (double)nh->rho0, (double)nh->v0, (double)nh->p0, (double)nh->R, NohSeedings[nh->seeding], nh->nr, nh->arc_sides, nh->n));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  if (nh->geom == NOH_SPHERICAL) {
+    PetscCall(PetscSNPrintf(buf, len, "\"geometry\": \"spherical\", \"rho0\": %.17g, \"v0\": %.17g, \"p0\": %.17g, \"R\": %.17g, \"seeding\": \"lattice\", \"nr\": %" PetscInt_FMT ", \"n\": %" PetscInt_FMT ", \"walls\": [\"x = 0\", \"y = 0\", \"z = 0\"], \"outer\": \"open\"", (double)nh->rho0, (double)nh->v0, (double)nh->p0, (double)nh->R, nh->nr, nh->n));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(PetscSNPrintf(buf, len, "\"geometry\": \"planar\", \"rho0\": %.17g, \"v0\": %.17g, \"p0\": %.17g, \"wall\": 0, \"outer\": \"open\"", (double)nh->rho0, (double)nh->v0, (double)nh->p0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -363,6 +392,10 @@ static PetscErrorCode SVPHProblemView_Noh(SVPHProblem pr, PetscViewer viewer)
   PetscFunctionBeginUser;
   if (nh->geom == NOH_CYLINDRICAL) {
     PetscCall(PetscViewerASCIIPrintf(viewer, "Noh cylindrical: rho0 %g, v0 %g, p0 %g; quarter disk r <= %g (arc: %" PetscInt_FMT " sides), walls at x = 0 and y = 0, open outer arc; %s seeding, nr %" PetscInt_FMT ", %" PetscInt_FMT " particles\n", (double)nh->rho0, (double)nh->v0, (double)nh->p0, (double)nh->R, nh->arc_sides, NohSeedings[nh->seeding], nh->nr, nh->n));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  if (nh->geom == NOH_SPHERICAL) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Noh spherical: rho0 %g, v0 %g, p0 %g; ball octant r < %g, walls on the coordinate planes, open outer sphere (void generators); lattice nr %" PetscInt_FMT ", %" PetscInt_FMT " particles\n", (double)nh->rho0, (double)nh->v0, (double)nh->p0, (double)nh->R, nh->nr, nh->n));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "Noh planar: rho0 %g, v0 %g, p0 %g; wall at x = 0, open outer end\n", (double)nh->rho0, (double)nh->v0, (double)nh->p0));
@@ -377,8 +410,9 @@ static PetscErrorCode SVPHProblemDestroy_Noh(SVPHProblem pr)
 }
 
 /*MC
-   SVPHPROBLEMNOH - the Noh implosion: planar (1D; wall at x = 0, open outer end) or cylindrical (2D;
-   the quarter disk x, y >= 0, r <= R, walls on both axes, open outer arc; method.md 9.4)
+   SVPHPROBLEMNOH - the Noh implosion: planar (1D; wall at x = 0, open outer end), cylindrical (2D;
+   the quarter disk x, y >= 0, r <= R, walls on both axes, open outer arc; method.md 9.4) or spherical
+   (3D; the octant of the ball r < R, walls on the coordinate planes, open outer sphere)
 
    Options Database Keys:
 +  -svph_noh_geometry <planar> - planar or cylindrical
@@ -414,7 +448,13 @@ static PetscErrorCode SVPHProblemDestroy_Noh(SVPHProblem pr)
    Exact solution (nu = 2): shock at r_s = (gamma - 1) v0 t / 2 (t/3 for gamma 5/3, v0 1), inside
    rho0 ((gamma+1)/(gamma-1))^2 (16), u = v0^2/2, at rest; outside rho0 (1 + v0 t/r), v = -v0 r_hat, cold.
 
-   Diagnostics (cylindrical): shock_radius, where the radially binned (bins of dr, volume-weighted)
+   Spherical: the cell centres of the nr^3 lattice of [0, R]^3 with r < R, each of mass rho0 dr^3,
+   velocity -v0 r_hat; the tessellation box is [0, R]^3 with walls at 0 and open far sides: the outer
+   sphere is a free surface closed by the void generators (-svph_voids, method.md 3.2). Exact (nu = 3):
+   inside r_s rho0 ((gamma+1)/(gamma-1))^3 (64), outside rho0 (1 + v0 t/r)^2. The diagnostics are the
+   cylindrical ones with r = |x| and the sectors 6 bands of 15 degrees of the polar angle from the z axis.
+
+   Diagnostics (cylindrical, spherical): shock_radius, where the radially binned (bins of dr, volume-weighted)
    density crosses (plateau_mean + rho_pre(r_s))/2, the half height of the measured jump, scanning
    inwards from outside (shock_radius_exact_threshold: with the exact rho_post instead, -1 if the
    profile stays below it, as with the scalar viscosity at low resolution); the same in 6 sectors of

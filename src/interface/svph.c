@@ -188,7 +188,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCheck(svph->stencil_reach == 0.0 || (svph->stencil_reach >= 1.0 && PetscIsNormalReal(svph->stencil_reach)), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_stencil_reach %g must be >= 1 (or 0: off)", (double)svph->stencil_reach);
   PetscCall(PetscOptionsReal("-svph_fcellpressure", "Cell-pressure blend f_cp in [0, 1]", "SVPHSetFromOptions", svph->fcellpressure, &svph->fcellpressure, NULL));
   PetscCheck(svph->fcellpressure >= 0.0 && svph->fcellpressure <= 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_fcellpressure %g must be in [0, 1]", (double)svph->fcellpressure);
-  PetscCall(PetscOptionsBool("-svph_voids", "2D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));
+  PetscCall(PetscOptionsBool("-svph_voids", "2D/3D free surfaces: close them with void generators about one spacing beyond the outermost particles (method.md 3.2); false: open cells reach the clip polygon (the domain boundary)", "SVPHSetFromOptions", svph->voids, &svph->voids, NULL));
   PetscCall(PetscOptionsReal("-svph_void_gap_ratio", "1D: separating neighbours whose gap exceeds this times the two spacings beyond each of them (a vacuum opening) get open faces, each cell closed as -svph_void_closure says (method.md 3.2; 0: off)", "SVPHTessBuild_1D", svph->void_gap_ratio, &svph->void_gap_ratio, NULL));
   PetscCheck(svph->void_gap_ratio == 0.0 || svph->void_gap_ratio > 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_void_gap_ratio %g must be > 1 (or 0: off)", (double)svph->void_gap_ratio);
   PetscCall(PetscOptionsEnum("-svph_void_closure", "1D: where the cell of a particle facing an interior void (-svph_void_gap_ratio) closes: half the spacing of its void generator, which mirrors the inner neighbour (mirror: half the inner spacing d1 out) or continues the growth of the last two spacings d1, d2 (extrapolate: d1 q / 2 out, q = d1/d2 limited to [1, -svph_void_gap_ratio]; the tail of a rarefaction into vacuum)", "SVPHTessBuild_1D", SVPHVoidClosures, (PetscEnum)svph->void_closure, (PetscEnum *)&svph->void_closure, NULL));
@@ -641,8 +641,7 @@ PetscErrorCode SVPHSetUp(SVPH svph)
   else PetscCall(SVPHPartitionInitial(svph)); /* N ranks: each keeps its share of the scene, by space */
   nl = svph->p->nlocal;
   PetscCall(SVPHStateCreate(svph, &svph->X));
-  PetscCheck(!(svph->voids && svph->method->needs_tess && svph->dim == 3), PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "-svph_voids: the void generators of free surfaces (method.md 3.2) are 1D and 2D only; this %s run is 3D (the cells reach the tessellation box)", svph->method->type);
-  if (svph->voids && svph->method->needs_tess && svph->dim == 2) {
+  if (svph->voids && svph->method->needs_tess && svph->dim >= 2) {
     /* the void rule reads the smoothing tensors: the first ones come from the cells without voids (on
        any number of ranks: SVPHStateUpdate() restores them if it tessellates twice) */
     svph->voids = PETSC_FALSE;

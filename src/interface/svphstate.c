@@ -143,7 +143,7 @@ static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
       r = PetscSqrtReal(r);
     }
     need = PetscMax(svph->kernel->kappa * hg + r, 2.0 * r);
-    if (dim == 2 && svph->voids) need = PetscMax(need, 2.0 * t->r1[i]);
+    if (dim >= 2 && svph->voids) need = PetscMax(need, 2.0 * t->r1[i]);
     if (need > svph->preach[i]) ok = PETSC_FALSE;
     svph->preach[i] = 1.25 * need;
   }
@@ -289,7 +289,7 @@ static PetscErrorCode NeighborsUpdate(SVPH svph)
 PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
 {
   PetscMPIInt     size;
-  const PetscBool keepH = (PetscBool)(svph->method->needs_tess && svph->voids && svph->dim == 2);
+  const PetscBool keepH = (PetscBool)(svph->method->needs_tess && svph->voids && svph->dim >= 2);
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_StateUpdate, 0, 0, 0, 0));

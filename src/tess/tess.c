@@ -153,6 +153,38 @@ PetscErrorCode SVPHTessReserveVertices(SVPHTess *t, PetscInt ncell, PetscInt nve
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The arrays of an SVPHTessCellFaces of nl cells and m faces in dimension dim: start [nl + 1], nbr [m], xf [dim m] */
+PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscInt dim, PetscInt **start, PetscInt **nbr, PetscReal **xf)
+{
+  PetscFunctionBeginUser;
+  if (nl + 1 + m > t->vfint_alloc) {
+    PetscCall(PetscFree(t->vfint));
+    t->vfint_alloc = 2 * (nl + 1 + m);
+    PetscCall(PetscMalloc1(t->vfint_alloc, &t->vfint));
+  }
+  if (dim * m > t->vfreal_alloc) {
+    PetscCall(PetscFree(t->vfreal));
+    t->vfreal_alloc = 2 * dim * m + 1;
+    PetscCall(PetscMalloc1(t->vfreal_alloc, &t->vfreal));
+  }
+  *start = t->vfint;
+  *nbr   = t->vfint + nl + 1;
+  *xf    = t->vfreal;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* t->r1 for nl cells (N ranks with voids: the largest vertex distance of each first-pass cell) */
+PetscErrorCode SVPHTessReserveReach(SVPHTess *t, PetscInt nl)
+{
+  PetscFunctionBeginUser;
+  if (nl > t->r1_alloc) {
+    PetscCall(PetscFree(t->r1));
+    t->r1_alloc = nl + nl / 4 + 16;
+    PetscCall(PetscMalloc1(t->r1_alloc, &t->r1));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* Orientation scratch of a plex build: n ints, kept across steps. */
 PetscErrorCode SVPHTessReserveOrientations(SVPHTess *t, PetscInt n)
 {
@@ -367,6 +399,9 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   if (t->vor3) PetscCall(SVPHVoronoi3DDestroy(&t->vor3));
 #endif
   PetscCall(PetscFree(t->oscratch));
+  PetscCall(PetscFree(t->xvoid));
+  PetscCall(PetscFree(t->vfint));
+  PetscCall(PetscFree(t->vfreal));
   PetscCall(PetscFree2(t->perm, t->key));
   PetscCall(PetscFree(t->iscratch));
   PetscCall(PetscFree(t->rscratch));

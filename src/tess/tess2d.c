@@ -30,51 +30,24 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-typedef struct {
-  PetscReal x[2], l;   /* the candidate and its spacing */
-  PetscReal ida, idb;  /* its key: the id of the cell's particle, and of the particle across the face (-1 - side on the clip polygon) */
-} VoidCandidate;
-
-static int VoidCandidateCompare(const void *a, const void *b)
+/* The void generators of the first-pass cells vc of the n generators (SVPHTessVoidGenerators(), method.md
+   3.2), from the faces of the local cells (edge midpoints as face points); on N ranks the largest
+   vertex distance of each first-pass cell (t->r1: the voids count in the halo reach, svphstate.c). The
+   second pass takes t->xgen = the n generators, then the voids, with the ids t->ggen. */
+static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, PetscReal tol)
 {
-  const VoidCandidate *u = (const VoidCandidate *)a, *v = (const VoidCandidate *)b;
-  if (u->ida != v->ida) return u->ida < v->ida ? -1 : 1;
-  if (u->idb != v->idb) return u->idb < v->idb ? -1 : 1;
-  /* one cell's two faces on the same clip side share the key: their positions order them, so the
-     order does not depend on where the candidates came from (one rank or N, any particle order) */
-  if (u->x[0] != v->x[0]) return u->x[0] < v->x[0] ? -1 : 1;
-  return u->x[1] < v->x[1] ? -1 : (u->x[1] > v->x[1] ? 1 : 0);
-}
-
-/* Void generators (method.md 3.2) from the first-pass cells vc of the n generators: for every face of a
-   local cell c that reaches the clip polygon, or that spans a gap (|H_c r| > 2 and |H_o r| > 2 for
-   r = x_c - x_o), a candidate one smoothing spacing out towards the face point,
-   x_v = x_c + H_c^{-1} e / n_h, e = (x_f - x_c)/|x_f - x_c|. A candidate must lie strictly inside the
-   clip polygon (this replaces Spheral's convex-hull test: outside the domain a void has no use) and
-   no closer than half that spacing to a generator of c's faces. Of the candidates of every rank
-   (gathered: they lie on the free surfaces only), taken in the order of their keys (the ids of the
-   face's two particles), one is kept unless it lies closer than half its spacing to a void kept
-   before: the same voids on any number of ranks and for any order of the particles. The kept
-   points follow the n generators in t->xgen, with the ids n_max + 1 + k in the key order. */
-static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, const SVPHDomainSide side[], PetscReal tol)
-{
-  SVPHParticles  p    = svph->p;
-  SVPHTess      *t    = &svph->tess;
-  MPI_Comm       comm = PetscObjectComm((PetscObject)svph);
-  const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
-  const PetscReal tau = 2.0;
-  PetscInt       nv = 0, nc = 0, nca = 0, gmax = 0, ncall;
-  PetscMPIInt    size;
-  VoidCandidate *cand = NULL, *all = NULL;
+  SVPHParticles     p  = svph->p;
+  SVPHTess         *t  = &svph->tess;
+  const PetscInt    nl = p->nlocal, n = p->nlocal + p->nghost;
+  PetscInt         *start, *nbr;
+  PetscReal        *xf;
+  PetscMPIInt       size;
+  SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  if (size > 1) { /* the first-pass cells set the voids: their vertices count in the halo reach (svphstate.c) */
-    if (nl > t->r1_alloc) {
-      PetscCall(PetscFree(t->r1));
-      t->r1_alloc = nl + nl / 4 + 16;
-      PetscCall(PetscMalloc1(t->r1_alloc, &t->r1));
-    }
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (size > 1) {
+    PetscCall(SVPHTessReserveReach(t, nl));
     for (PetscInt c = 0; c < nl; c++) {
       const PetscInt k = vc->cslot[c];
       PetscReal      r2 = 0.0;
@@ -86,104 +59,31 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
       t->r1[c] = PetscSqrtReal(r2);
     }
   }
-  for (PetscInt c = 0; c < nl; c++) {
-    const PetscInt   k = vc->cslot[c];
-    const PetscReal *xc = &p->x[2 * c], *Hc = &p->H[4 * c];
-    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
-      const PetscInt   e = vc->cedge[q], o = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
+  PetscCall(SVPHTessReserveCellFaces(t, nl, vc->cstart[nl], 2, &start, &nbr, &xf));
+  start[0] = 0;
+  for (PetscInt c = 0, m = 0; c < nl; c++) {
+    const PetscInt k = vc->cslot[c];
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++, m++) {
+      const PetscInt   e = vc->cedge[q];
       const PetscReal *p0 = &vc->vx[2 * vc->ev[2 * e]], *p1 = &vc->vx[2 * vc->ev[2 * e + 1]];
-      PetscReal        ef[2], en, Hi[4], xv[2], l;
-      PetscBool        ok = PETSC_TRUE;
-      if (o >= 0) {
-        const PetscReal r[2] = {xc[0] - p->x[2 * o], xc[1] - p->x[2 * o + 1]};
-        PetscReal       eta[2];
-        SVPHMatVec(2, Hc, r, eta);
-        if (!(SVPHDot(2, eta, eta) > tau * tau)) continue;
-        SVPHMatVec(2, &p->H[4 * o], r, eta);
-        if (!(SVPHDot(2, eta, eta) > tau * tau)) continue;
-      }
-      ef[0] = 0.5 * (p0[0] + p1[0]) - xc[0];
-      ef[1] = 0.5 * (p0[1] + p1[1]) - xc[1];
-      en    = PetscSqrtReal(SVPHDot(2, ef, ef));
-      if (!(en > 0.0) || !SVPHSmallInverse(2, Hc, Hi)) continue;
-      ef[0] /= en;
-      ef[1] /= en;
-      SVPHMatVec(2, Hi, ef, xv);
-      l = PetscSqrtReal(SVPHDot(2, xv, xv)) / svph->nperh;
-      xv[0] = xc[0] + xv[0] / svph->nperh;
-      xv[1] = xc[1] + xv[1] / svph->nperh;
-      for (PetscInt sd = 0; sd < nclip && ok; sd++)
-        if (!(SVPHDomainSideDistance(&side[sd], xv) > tol)) ok = PETSC_FALSE; /* strictly inside, by more than tol */
-      for (PetscInt qq = vc->cstart[k]; qq < vc->cstart[k + 1] && ok; qq++) {
-        const PetscInt ee = vc->cedge[qq], oo = vc->ea[ee] == c ? vc->eb[ee] : vc->ea[ee];
-        if (oo >= 0 && PetscSqr(xv[0] - p->x[2 * oo]) + PetscSqr(xv[1] - p->x[2 * oo + 1]) < 0.25 * l * l) ok = PETSC_FALSE;
-      }
-      if (!ok) continue;
-      if (nc == nca) {
-        VoidCandidate *g;
-        nca = 2 * nca + 64;
-        PetscCall(PetscMalloc1(nca, &g));
-        if (nc) PetscCall(PetscArraycpy(g, cand, nc));
-        PetscCall(PetscFree(cand));
-        cand = g;
-      }
-      cand[nc].x[0] = xv[0];
-      cand[nc].x[1] = xv[1];
-      cand[nc].l    = l;
-      cand[nc].ida  = (PetscReal)p->id[c];
-      cand[nc].idb  = o >= 0 && o < n ? (PetscReal)p->id[o] : (PetscReal)(o < 0 ? o : -1 - nclip);
-      nc++;
+      nbr[m]        = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
+      xf[2 * m]     = 0.5 * (p0[0] + p1[0]);
+      xf[2 * m + 1] = 0.5 * (p0[1] + p1[1]);
     }
+    start[c + 1] = start[c] + vc->cstart[k + 1] - vc->cstart[k];
   }
-  /* every rank's candidates, in key order */
-  if (size > 1) {
-    PetscMPIInt lc = (PetscMPIInt)(5 * nc), *cnts, *offs; /* a candidate is 5 reals */
-    PetscCall(PetscMalloc2(size, &cnts, size + 1, &offs));
-    PetscCallMPI(MPI_Allgather(&lc, 1, MPI_INT, cnts, 1, MPI_INT, comm));
-    offs[0] = 0;
-    for (PetscMPIInt r = 0; r < size; r++) offs[r + 1] = offs[r] + cnts[r];
-    ncall = offs[size] / 5;
-    PetscCall(PetscMalloc1(ncall + 1, &all));
-    PetscCallMPI(MPI_Allgatherv(cand, lc, MPIU_REAL, all, cnts, offs, MPIU_REAL, comm));
-    PetscCall(PetscFree2(cnts, offs));
-    PetscCall(PetscFree(cand));
-  } else {
-    ncall = nc;
-    all   = cand;
+  cf = (SVPHTessCellFaces){.nclip = nclip, .start = start, .nbr = nbr, .xf = xf};
+  PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
+  if (!t->nvoid) PetscFunctionReturn(PETSC_SUCCESS);
+  if (2 * (n + t->nvoid) > t->gen_alloc) {
+    PetscCall(PetscFree2(t->xgen, t->ggen));
+    t->gen_alloc = 2 * (n + t->nvoid) + n / 4 + 64;
+    PetscCall(PetscMalloc2(t->gen_alloc, &t->xgen, t->gen_alloc / 2, &t->ggen));
   }
-  if (ncall > 1) qsort(all, (size_t)ncall, sizeof(VoidCandidate), VoidCandidateCompare);
-  for (PetscInt k = 0; k < ncall; k++) {
-    PetscBool ok = PETSC_TRUE;
-    for (PetscInt v = 0; v < nv && ok; v++)
-      if (PetscSqr(all[k].x[0] - t->xgen[2 * (n + v)]) + PetscSqr(all[k].x[1] - t->xgen[2 * (n + v) + 1]) < 0.25 * all[k].l * all[k].l) ok = PETSC_FALSE;
-    if (!ok) continue;
-    if (2 * (n + nv + 1) > t->gen_alloc) { /* grow, keeping the voids found so far */
-      PetscReal *x;
-      PetscInt  *g;
-      PetscInt   cap = 2 * (n + nv + 1) + n / 4 + 64;
-      PetscCall(PetscMalloc2(cap, &x, cap / 2, &g));
-      if (t->xgen) PetscCall(PetscArraycpy(x + 2 * n, t->xgen + 2 * n, 2 * nv));
-      PetscCall(PetscFree2(t->xgen, t->ggen));
-      t->xgen      = x;
-      t->ggen      = g;
-      t->gen_alloc = cap;
-    }
-    t->xgen[2 * (n + nv)]     = all[k].x[0];
-    t->xgen[2 * (n + nv) + 1] = all[k].x[1];
-    nv++;
-  }
-  PetscCall(PetscFree(all));
-  t->nvoid = nv;
-  if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(PetscArraycpy(t->xgen, p->x, 2 * n));
+  PetscCall(PetscArraycpy(t->xgen + 2 * n, t->xvoid, 2 * t->nvoid));
   PetscCall(PetscArraycpy(t->ggen, p->id, n));
-  for (PetscInt i = 0; i < n; i++) gmax = PetscMax(gmax, p->id[i]);
-  if (size > 1) {
-    PetscInt g;
-    PetscCall(MPIU_Allreduce(&gmax, &g, 1, MPIU_INT, MPI_MAX, comm));
-    gmax = g;
-  }
-  for (PetscInt v = 0; v < nv; v++) t->ggen[n + v] = gmax + 1 + v;
+  for (PetscInt v = 0; v < t->nvoid; v++) t->ggen[n + v] = t->void_id0 + v;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -195,7 +95,7 @@ static PetscErrorCode VoidGenerators(SVPH svph, const SVPHVoronoi2DCells *vc, Pe
    The clip polygon is the domain's (SVPHDomainGetClipPolygon(): the problem's polygon or the tessellation box). Every local
    particle must lie inside it; the error names the particle otherwise.
    With -svph_voids a second pass adds void generators about one spacing beyond every
-   open or gapped face (method.md 3.2, VoidGenerators()); their cells are dropped and the faces of
+   open or gapped face (method.md 3.2, SVPHTessVoidGenerators()); their cells are dropped and the faces of
    real cells on them become open faces (b = -1, tag nclip), so that a free surface closes about
    half a spacing outside the outermost particles instead of reaching the clip polygon. Closed
    domains (walls, periodic) have no candidates and pay for one pass only.
@@ -233,7 +133,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   }
   t->nvoid = 0;
   if (svph->voids) {
-    PetscCall(VoidGenerators(svph, &vc, nclip, side, tol));
+    PetscCall(VoidGenerators2D(svph, &vc, nclip, tol));
     if (t->nvoid && nl) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, svph->domain, tol, &vc)); /* insert the voids only */
   }
 #else

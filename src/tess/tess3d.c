@@ -146,6 +146,79 @@ static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *rati
   }
 }
 
+/* The void generators of the first-pass cells vc (SVPHTessVoidGenerators(), method.md 3.2), from the
+   faces of the local cells (area centroids as face points); on N ranks the largest vertex distance of
+   each first-pass cell (t->r1, the halo reach of svphstate.c). The voids follow the generators in
+   t->xgen (their particle numbers t->perm: n + k, beyond every particle and ghost). */
+static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscInt nplane, PetscReal tol)
+{
+  SVPHParticles     p  = svph->p;
+  SVPHTess         *t  = &svph->tess;
+  const PetscInt    nl = p->nlocal, n = p->nlocal + p->nghost, ng = t->ntgen;
+  PetscInt         *start, *nbr, nv;
+  PetscReal        *xf;
+  PetscMPIInt       size;
+  SVPHTessCellFaces cf;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (size > 1) {
+    PetscCall(SVPHTessReserveReach(t, nl));
+    for (PetscInt c = 0; c < nl; c++) {
+      PetscReal r2 = 0.0;
+      for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++)
+        for (PetscInt k = vc->fstart[vc->cface[q]]; k < vc->fstart[vc->cface[q] + 1]; k++) {
+          const PetscReal *w = &vc->vx[3 * vc->fvert[k]];
+          r2                 = PetscMax(r2, PetscSqr(w[0] - p->x[3 * c]) + PetscSqr(w[1] - p->x[3 * c + 1]) + PetscSqr(w[2] - p->x[3 * c + 2]));
+        }
+      t->r1[c] = PetscSqrtReal(r2);
+    }
+  }
+  PetscCall(SVPHTessReserveCellFaces(t, nl, vc->cstart[nl], 3, &start, &nbr, &xf));
+  start[0] = 0;
+  for (PetscInt c = 0, m = 0; c < nl; c++) {
+    const PetscInt k = vc->cslot[c];
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++, m++) {
+      const PetscInt f = vc->cface[q], o = vc->fa[f] == c ? vc->fb[f] : vc->fa[f];
+      nbr[m] = o >= 0 ? t->perm[o] : o;
+      for (PetscInt d = 0; d < 3; d++) xf[3 * m + d] = vc->fx[3 * f + d];
+    }
+    start[c + 1] = start[c] + vc->cstart[k + 1] - vc->cstart[k];
+  }
+  cf = (SVPHTessCellFaces){.nclip = nplane, .start = start, .nbr = nbr, .xf = xf};
+  PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
+  nv = t->nvoid;
+  if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
+  if (3 * (ng + nv) > t->gen_alloc) { /* grow, keeping the generators */
+    PetscReal *x;
+    PetscInt  *g;
+    PetscInt   cap = 3 * (ng + nv) + 3 * (ng / 4) + 64;
+    PetscCall(PetscMalloc2(cap, &x, cap / 3, &g));
+    PetscCall(PetscArraycpy(x, t->xgen, 3 * ng));
+    PetscCall(PetscArraycpy(g, t->ggen, ng));
+    PetscCall(PetscFree2(t->xgen, t->ggen));
+    t->xgen      = x;
+    t->ggen      = g;
+    t->gen_alloc = cap;
+  }
+  if (ng + nv > t->perm_alloc) {
+    PetscInt  *pm;
+    PetscReal *key;
+    PetscCall(PetscMalloc2(2 * (ng + nv), &pm, 2 * (ng + nv), &key));
+    PetscCall(PetscArraycpy(pm, t->perm, ng));
+    PetscCall(PetscFree2(t->perm, t->key));
+    t->perm       = pm;
+    t->key        = key;
+    t->perm_alloc = 2 * (ng + nv);
+  }
+  for (PetscInt v = 0; v < nv; v++) {
+    for (PetscInt d = 0; d < 3; d++) t->xgen[3 * (ng + v) + d] = t->xvoid[3 * v + d];
+    t->ggen[ng + v] = t->void_id0 + v;
+    t->perm[ng + v] = n + v;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /*@C
    SVPHTessBuild_3D - the clipped 3D Voronoi cells of the local particles (CGAL), their faces,
    volumes, centroids and the DMPlex dual
@@ -156,8 +229,10 @@ static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *rati
    domain's tolerance. Every local particle must lie inside it; the tessellator's error names the
    particle otherwise. A face between a local particle and a ghost has b = the ghost (a wall image: the
    hydro books its force as a boundary term; a periodic image: the reaction goes to its source), a face
-   on a clip plane s (no generator beyond it) b = -1 and tag s. Free surfaces (void generators,
-   method.md 3.2) are 1D and 2D only: -svph_voids is refused in 3D (SVPHSetUp()).
+   on a clip plane s (no generator beyond it) b = -1 and tag s. With -svph_voids a second pass adds
+   the void generators of free surfaces (method.md 3.2, SVPHTessVoidGenerators()) beyond every open or
+   gapped face; their cells are dropped and the faces of real cells on them become open faces (b = -1,
+   tag nplane).
 
    Level: developer
 
@@ -192,17 +267,21 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
       if (exact) break;
       if (it) t->talpha = 0.0; /* outgrown twice: every generator */
     }
-  } else { /* a rank without particles (N ranks): no cells */
+  } else { /* a rank without particles (N ranks): no cells, but it takes part in the gathering of the voids */
     static const PetscInt zero = 0;
     PetscCall(PetscMemzero(&vc, sizeof(vc)));
     vc.cstart = &zero;
     vc.fstart = &zero;
   }
+  t->nvoid = 0;
+  if (svph->voids) { /* the second pass with the void generators */
+    PetscCall(VoidGenerators3D(svph, &vc, nplane, tol));
+    if (t->nvoid && nl) PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen + t->nvoid, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
+  }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 3D tessellation needs CGAL");
 #endif
   t->nmerged = vc.nmerged;
-  t->nvoid   = 0;
   t->pfA     = vc.fA;
   t->pfx     = vc.fx;
   PetscCall(SVPHTessReserveFaces(t, vc.nface));
@@ -210,10 +289,10 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
   t->nface = 0;
   for (PetscInt f = 0; f < vc.nface; f++) {
     const PetscInt a = vc.fa[f], b = vc.fb[f] >= 0 ? t->perm[vc.fb[f]] : vc.fb[f], k = t->nface;
-    if (b >= nl && p->periodic[b - nl] && !SVPHTessPeriodicKeep(p, a, b)) continue;
+    if (b >= nl && b < n && p->periodic[b - nl] && !SVPHTessPeriodicKeep(p, a, b)) continue;
     t->fa[k]     = a;
-    t->fb[k]     = b >= 0 ? b : -1;
-    t->ftag[k]   = b >= 0 ? -1 : -1 - b;
+    t->fb[k]     = b >= 0 && b < n ? b : -1;
+    t->ftag[k]   = b >= n ? nplane : (b >= 0 ? -1 : -1 - b); /* a face on a void cell: tag nplane */
     t->fpoint[k] = nl + vc.nvert + vc.nedge + f; /* the plex polygon */
     for (PetscInt d = 0; d < 3; d++) {
       t->fA[3 * k + d] = vc.fA[3 * f + d];

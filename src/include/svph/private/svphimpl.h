@@ -212,7 +212,23 @@ typedef struct {
   PetscInt         ntgen;  /* 3D: generators of the last build (locals, then the ghosts within treach) */
   PetscInt        *oscratch, oscratch_alloc;
   const PetscReal *pfA, *pfx;
+  /* void generators of the last build (SVPHTessVoidGenerators()): positions, ids void_id0 + k */
+  PetscReal       *xvoid;
+  PetscInt         xvoid_alloc, void_id0;
+  /* the first-pass faces the void rule reads (SVPHTessCellFaces) */
+  PetscInt        *vfint, vfint_alloc;
+  PetscReal       *vfreal;
+  PetscInt         vfreal_alloc;
 } SVPHTess;
+
+/* The faces of the local cells as the void rule reads them (SVPHTessVoidGenerators()): the faces of
+   local cell c (particle order) are start[c] .. start[c + 1]), each with the generator across it (>= 0)
+   or -1 - s for a face on side (plane) s of the clip region, and its face point xf[dim]; nclip sides. */
+typedef struct {
+  PetscInt         nclip;
+  const PetscInt  *start, *nbr;
+  const PetscReal *xf;
+} SVPHTessCellFaces;
 
 /* One stratum of the DMPlex of the dual below the vertices' parents (SVPHTessPlexFromStrata()): point k
    of the stratum has the cone cone[start[slot[k]] .. start[slot[k] + 1]) (start NULL: cone[size k ..
@@ -663,6 +679,9 @@ PETSC_EXTERN PetscErrorCode SVPHTessPlexFromStrata(SVPH, PetscInt, PetscInt, con
 PETSC_EXTERN PetscErrorCode SVPHTessReserveOrientations(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveVertices(SVPHTess *, PetscInt, PetscInt, PetscInt);
 PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *, PetscInt, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHTessVoidGenerators(SVPH, const SVPHTessCellFaces *, PetscReal);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscInt, PetscInt **, PetscInt **, PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveReach(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
