@@ -153,35 +153,27 @@ PetscErrorCode SVPHTessReserveVertices(SVPHTess *t, PetscInt ncell, PetscInt nve
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The arrays of an SVPHTessCellFaces of nl cells and m faces in dimension dim: start [nl + 1], nbr [m], xf [dim m] */
-PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscInt dim, PetscInt **start, PetscInt **nbr, PetscReal **xf)
+/* An array of at least n entries of size sz (contents dropped), its capacity *cap kept across steps */
+PetscErrorCode SVPHTessGrow(void **a, PetscInt *cap, PetscInt n, size_t sz)
 {
   PetscFunctionBeginUser;
-  if (nl + 1 + m > t->vfint_alloc) {
-    PetscCall(PetscFree(t->vfint));
-    t->vfint_alloc = 2 * (nl + 1 + m);
-    PetscCall(PetscMalloc1(t->vfint_alloc, &t->vfint));
+  if (n > *cap) {
+    PetscCall(PetscFree(*a));
+    *cap = 2 * n + 16;
+    PetscCall(PetscMalloc((size_t)*cap * sz, a));
   }
-  if (dim * m > t->vfreal_alloc) {
-    PetscCall(PetscFree(t->vfreal));
-    t->vfreal_alloc = 2 * dim * m + 1;
-    PetscCall(PetscMalloc1(t->vfreal_alloc, &t->vfreal));
-  }
-  *start = t->vfint;
-  *nbr   = t->vfint + nl + 1;
-  *xf    = t->vfreal;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* t->r1 for nl cells (N ranks with voids: the largest vertex distance of each first-pass cell) */
-PetscErrorCode SVPHTessReserveReach(SVPHTess *t, PetscInt nl)
+/* The arrays of an SVPHTessCellFaces of nl cells, m faces with nv vertex entries in all, in dimension
+   dim: start [nl + 1], nbr [m], vstart [m + 1], vert [nv] in *ints (that order), xf [dim m] in *reals */
+PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscInt nv, PetscInt dim, PetscInt **ints, PetscReal **reals)
 {
   PetscFunctionBeginUser;
-  if (nl > t->r1_alloc) {
-    PetscCall(PetscFree(t->r1));
-    t->r1_alloc = nl + nl / 4 + 16;
-    PetscCall(PetscMalloc1(t->r1_alloc, &t->r1));
-  }
+  PetscCall(SVPHTessGrow((void **)&t->vfint, &t->vfint_alloc, nl + 1 + m + m + 1 + nv, sizeof(PetscInt)));
+  PetscCall(SVPHTessGrow((void **)&t->vfreal, &t->vfreal_alloc, dim * m, sizeof(PetscReal)));
+  *ints  = t->vfint;
+  *reals = t->vfreal;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -189,11 +181,7 @@ PetscErrorCode SVPHTessReserveReach(SVPHTess *t, PetscInt nl)
 PetscErrorCode SVPHTessReserveOrientations(SVPHTess *t, PetscInt n)
 {
   PetscFunctionBeginUser;
-  if (n > t->oscratch_alloc) {
-    PetscCall(PetscFree(t->oscratch));
-    t->oscratch_alloc = 2 * n;
-    PetscCall(PetscMalloc1(t->oscratch_alloc, &t->oscratch));
-  }
+  PetscCall(SVPHTessGrow((void **)&t->oscratch, &t->oscratch_alloc, n, sizeof(PetscInt)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -31,48 +31,39 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
 }
 
 /* The void generators of the first-pass cells vc of the n generators (SVPHTessVoidGenerators(), method.md
-   3.2), from the faces of the local cells (edge midpoints as face points); on N ranks the largest
-   vertex distance of each first-pass cell (t->r1: the voids count in the halo reach, svphstate.c). The
-   second pass takes t->xgen = the n generators, then the voids, with the ids t->ggen. */
+   3.2), from the edges of the local cells (their midpoints as face points). The second pass takes
+   t->xgen = the n generators, then the voids, with the ids t->ggen. */
 static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, PetscReal tol)
 {
-  SVPHParticles     p  = svph->p;
-  SVPHTess         *t  = &svph->tess;
-  const PetscInt    nl = p->nlocal, n = p->nlocal + p->nghost;
-  PetscInt         *start, *nbr;
+  SVPHParticles     p = svph->p;
+  SVPHTess         *t = &svph->tess;
+  const PetscInt    nl = p->nlocal, n = nl + p->nghost, m = vc->cstart[nl];
+  PetscInt         *ia, *start, *nbr, *vstart, *vert;
   PetscReal        *xf;
-  PetscMPIInt       size;
   SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  if (size > 1) {
-    PetscCall(SVPHTessReserveReach(t, nl));
-    for (PetscInt c = 0; c < nl; c++) {
-      const PetscInt k = vc->cslot[c];
-      PetscReal      r2 = 0.0;
-      for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++)
-        for (PetscInt s = 0; s < 2; s++) {
-          const PetscReal *w = &vc->vx[2 * vc->ev[2 * vc->cedge[q] + s]];
-          r2                 = PetscMax(r2, PetscSqr(w[0] - p->x[2 * c]) + PetscSqr(w[1] - p->x[2 * c + 1]));
-        }
-      t->r1[c] = PetscSqrtReal(r2);
-    }
-  }
-  PetscCall(SVPHTessReserveCellFaces(t, nl, vc->cstart[nl], 2, &start, &nbr, &xf));
-  start[0] = 0;
-  for (PetscInt c = 0, m = 0; c < nl; c++) {
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, 2 * m, 2, &ia, &xf));
+  start  = ia;
+  nbr    = start + nl + 1;
+  vstart = nbr + m;
+  vert   = vstart + m + 1;
+  start[0] = vstart[0] = 0;
+  for (PetscInt c = 0, q = 0; c < nl; c++) { /* the edges of cell c, counter-clockwise */
     const PetscInt k = vc->cslot[c];
-    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++, m++) {
-      const PetscInt   e = vc->cedge[q];
+    for (PetscInt qe = vc->cstart[k]; qe < vc->cstart[k + 1]; qe++, q++) {
+      const PetscInt   e = vc->cedge[qe];
       const PetscReal *p0 = &vc->vx[2 * vc->ev[2 * e]], *p1 = &vc->vx[2 * vc->ev[2 * e + 1]];
-      nbr[m]        = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
-      xf[2 * m]     = 0.5 * (p0[0] + p1[0]);
-      xf[2 * m + 1] = 0.5 * (p0[1] + p1[1]);
+      nbr[q]        = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
+      xf[2 * q]     = 0.5 * (p0[0] + p1[0]); /* the edge midpoint */
+      xf[2 * q + 1] = 0.5 * (p0[1] + p1[1]);
+      vert[2 * q]     = vc->ev[2 * e];
+      vert[2 * q + 1] = vc->ev[2 * e + 1];
+      vstart[q + 1]   = 2 * (q + 1);
     }
-    start[c + 1] = start[c] + vc->cstart[k + 1] - vc->cstart[k];
+    start[c + 1] = q;
   }
-  cf = (SVPHTessCellFaces){.nclip = nclip, .start = start, .nbr = nbr, .xf = xf};
+  cf = (SVPHTessCellFaces){.nclip = nclip, .start = start, .nbr = nbr, .vstart = vstart, .vert = vert, .xf = xf, .vx = vc->vx};
   PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
   if (!t->nvoid) PetscFunctionReturn(PETSC_SUCCESS);
   if (2 * (n + t->nvoid) > t->gen_alloc) {

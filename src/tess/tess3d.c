@@ -147,45 +147,36 @@ static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *rati
 }
 
 /* The void generators of the first-pass cells vc (SVPHTessVoidGenerators(), method.md 3.2), from the
-   faces of the local cells (area centroids as face points); on N ranks the largest vertex distance of
-   each first-pass cell (t->r1, the halo reach of svphstate.c). The voids follow the generators in
+   polygons of the local cells (their area centroids as face points). The voids follow the generators in
    t->xgen (their particle numbers t->perm: n + k, beyond every particle and ghost). */
 static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscInt nplane, PetscReal tol)
 {
-  SVPHParticles     p  = svph->p;
   SVPHTess         *t  = &svph->tess;
-  const PetscInt    nl = p->nlocal, n = p->nlocal + p->nghost, ng = t->ntgen;
-  PetscInt         *start, *nbr, nv;
+  const PetscInt    nl = svph->p->nlocal, n = nl + svph->p->nghost, ng = t->ntgen, m = vc->cstart[nl];
+  PetscInt         *ia, *start, *nbr, *vstart, *vert, nv, nfv = 0;
   PetscReal        *xf;
-  PetscMPIInt       size;
   SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  if (size > 1) {
-    PetscCall(SVPHTessReserveReach(t, nl));
-    for (PetscInt c = 0; c < nl; c++) {
-      PetscReal r2 = 0.0;
-      for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++)
-        for (PetscInt k = vc->fstart[vc->cface[q]]; k < vc->fstart[vc->cface[q] + 1]; k++) {
-          const PetscReal *w = &vc->vx[3 * vc->fvert[k]];
-          r2                 = PetscMax(r2, PetscSqr(w[0] - p->x[3 * c]) + PetscSqr(w[1] - p->x[3 * c + 1]) + PetscSqr(w[2] - p->x[3 * c + 2]));
-        }
-      t->r1[c] = PetscSqrtReal(r2);
-    }
-  }
-  PetscCall(SVPHTessReserveCellFaces(t, nl, vc->cstart[nl], 3, &start, &nbr, &xf));
-  start[0] = 0;
-  for (PetscInt c = 0, m = 0; c < nl; c++) {
+  for (PetscInt q = 0; q < m; q++) nfv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, nfv, 3, &ia, &xf));
+  start  = ia;
+  nbr    = start + nl + 1;
+  vstart = nbr + m;
+  vert   = vstart + m + 1;
+  start[0] = vstart[0] = 0;
+  for (PetscInt c = 0, q = 0; c < nl; c++) { /* the polygons of cell c, their loops */
     const PetscInt k = vc->cslot[c];
-    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++, m++) {
-      const PetscInt f = vc->cface[q], o = vc->fa[f] == c ? vc->fb[f] : vc->fa[f];
-      nbr[m] = o >= 0 ? t->perm[o] : o;
-      for (PetscInt d = 0; d < 3; d++) xf[3 * m + d] = vc->fx[3 * f + d];
+    for (PetscInt qf = vc->cstart[k]; qf < vc->cstart[k + 1]; qf++, q++) {
+      const PetscInt f = vc->cface[qf], o = vc->fa[f] == c ? vc->fb[f] : vc->fa[f];
+      nbr[q] = o >= 0 ? t->perm[o] : o;
+      for (PetscInt d = 0; d < 3; d++) xf[3 * q + d] = vc->fx[3 * f + d]; /* the area centroid */
+      vstart[q + 1] = vstart[q] + vc->fstart[f + 1] - vc->fstart[f];
+      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) vert[vstart[q] + l - vc->fstart[f]] = vc->fvert[l];
     }
-    start[c + 1] = start[c] + vc->cstart[k + 1] - vc->cstart[k];
+    start[c + 1] = q;
   }
-  cf = (SVPHTessCellFaces){.nclip = nplane, .start = start, .nbr = nbr, .xf = xf};
+  cf = (SVPHTessCellFaces){.nclip = nplane, .start = start, .nbr = nbr, .vstart = vstart, .vert = vert, .xf = xf, .vx = vc->vx};
   PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
   nv = t->nvoid;
   if (!nv) PetscFunctionReturn(PETSC_SUCCESS);

@@ -54,8 +54,8 @@ static PetscErrorCode ClipInside(SVPHDomain dom, PetscInt dim, const PetscReal x
    no closer than half that spacing to a generator of c's faces. Of the candidates of every rank
    (gathered: they lie on the free surfaces only), taken in the order of their keys (the ids of the
    face's two particles), one is kept unless it lies closer than half its spacing to a void kept
-   before. The kept points are t->xvoid[dim nvoid], their ids n_max + 1 + k in the key order
-   t->ggen[n + k] (the ids of the n generators before them are p->id).
+   before. The kept points are t->xvoid[dim nvoid], their ids t->void_id0 + k (n_max + 1 + k) in the key
+   order. On N ranks, t->r1[c] is the largest vertex distance of the first-pass cell c.
 */
 PetscErrorCode SVPHTessVoidGenerators(SVPH svph, const SVPHTessCellFaces *cf, PetscReal tol)
 {
@@ -70,6 +70,19 @@ PetscErrorCode SVPHTessVoidGenerators(SVPH svph, const SVPHTessCellFaces *cf, Pe
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1) { /* the first-pass cells set the voids: their largest vertex distances count in the halo reach (svphstate.c) */
+    PetscCall(SVPHTessGrow((void **)&t->r1, &t->r1_alloc, nl, sizeof(PetscReal)));
+    for (PetscInt c = 0; c < nl; c++) {
+      PetscReal r2 = 0.0;
+      for (PetscInt q = cf->start[c]; q < cf->start[c + 1]; q++)
+        for (PetscInt k = cf->vstart[q]; k < cf->vstart[q + 1]; k++) {
+          PetscReal d2 = 0.0;
+          for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(cf->vx[dim * cf->vert[k] + d] - p->x[dim * c + d]);
+          r2 = PetscMax(r2, d2);
+        }
+      t->r1[c] = PetscSqrtReal(r2);
+    }
+  }
   for (PetscInt c = 0; c < nl; c++) {
     const PetscReal *xc = &p->x[dim * c], *Hc = &p->H[dd * c];
     for (PetscInt q = cf->start[c]; q < cf->start[c + 1]; q++) {

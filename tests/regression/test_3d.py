@@ -13,7 +13,10 @@ code paths as 1D/2D.
 * The cells of random, lattice and jittered points tile the box (walls, periodic, open) to 1e-12, are
   closed (sum_f S_f = 0 per cell, from the face list and from the DMPlex cones and geometry Vec).
 * Constants interpolated exactly; linear fields exactly with the RK correction (open box).
-* 1 and 2 ranks agree to 1e-10 on a small 3D Sod (SVPH and SPH)."""
+* 1 and 2 ranks agree to 1e-10 on a small 3D Sod (SVPH and SPH) and on a small spherical Noh (void
+  generators on the open outer sphere).
+* Spherical Sedov in the octant (options/sedov-sph-3d.opts) and spherical Noh (options/noh-sph-3d.opts):
+  the measured shock radii, plateaus and symmetry as regression bounds (docs/3d.md)."""
 import numpy as np
 import pytest
 
@@ -259,7 +262,6 @@ def test_conservation_random_periodic(run_svph, method):
 
 @pytest.mark.parametrize("args,needle", [
     (["-svph_riemann_dim", "4"], "-svph_riemann_dim 4"),
-    (["-svph_voids", "true"], "-svph_voids"),
     (["-svph_riemann_bc", "open"], "-svph_riemann_bc open"),
 ])
 def test_bad_input(run_svph, args, needle):
@@ -329,3 +331,61 @@ def test_sedov_3d_file(runs, method):
     peak radius 0.782 (2.2 % inside the exact 0.8) for both, half-height radius 0.865 / 0.870, sector
     spread 0.069 / 0.041."""
     check_sedov3d(sedov3d(runs, method, 16), method, 16)
+
+
+# ------------------------------------------------------------------ spherical Noh in the ball octant
+def noh3d(runs, method, nr, *extra, np_=1):
+    return runs(f"noh3d-{method}-{nr}-{np_}-{'-'.join(map(str, extra))}", "noh-sph-3d.opts", "-svph_method_type", method,
+                "-svph_noh_nr", nr, *extra, np_=np_)
+
+
+def test_noh_3d_voids_close_the_sphere(runs):
+    """SVPH, the 8^3 lattice cut at r < 1 (272 particles) to t = 0.2: the void generators close the open
+    outer sphere (43 voids; no cell reaches the tessellation box, so every open face lies on a void
+    cell, tag 6), the cells' volume is the gas's (0.328, the octant of the ball the gas fills less the
+    gaps), mass, momentum and energy to round-off, the three walls' impulses equal to 1e-4 relative
+    (measured 6e-5: the lattice is symmetric under a permutation of the axes, the void thinning, in the
+    order of the particle ids, is not)."""
+    res = noh3d(runs, "svph", 8, "-ts_max_time", 0.2)
+    r = res.report
+    tess, c = r["tessellation"], r["conservation"]
+    assert r["dim"] == 3 and r["problem_params"]["geometry"] == "spherical" and r["n_particles"] == 272
+    assert tess["n_voids"] >= 30 and tess["n_open_faces"] > 0
+    assert 0.30 < tess["volume"] < 0.36, tess["volume"]
+    assert c["mass_rel"] <= 1e-13 and c["energy_rel"] <= 1e-12 and c["momentum_abs"] <= 1e-13, c
+    bi = c["boundary_impulse"]
+    assert max(abs(bi[1] - bi[0]), abs(bi[2] - bi[0])) <= 1e-4 * abs(bi[0]), bi
+
+
+@pytest.mark.mpi
+def test_noh_3d_two_ranks_agree(runs):
+    """The scene above on 2 ranks: the voids of every rank gathered in key order, the same particles to
+    1e-10 (measured 7e-16), the same voids and volume."""
+    one = noh3d(runs, "svph", 8, "-ts_max_time", 0.2)
+    two = noh3d(runs, "svph", 8, "-ts_max_time", 0.2, np_=2)
+    assert two.report["n_ranks"] == 2 and two.report["steps"] == one.report["steps"]
+    assert max_rel_diff(one, two, groups=GROUPS3) <= 1e-10
+    assert two.report["tessellation"]["n_voids"] == one.report["tessellation"]["n_voids"]
+    assert two.report["tessellation"]["volume"] == pytest.approx(one.report["tessellation"]["volume"], rel=1e-12)
+
+
+NOH3D_MEASURED = {"sph": (0.2508, 34.45, 0.0117)}  # nr 20, t 0.6: shock radius, plateau mean, sector spread
+
+
+def check_noh3d(r, method):
+    """The shock radius, plateau and sector spread of the file's resolution within 3 % (radius), 10 %
+    (plateau) and 1.5x (spread) of the measured ones; energy to 1e-12."""
+    d, c = r["diagnostics"], r["conservation"]
+    rs, plateau, spread = NOH3D_MEASURED[method]
+    assert d["shock_radius_exact"] == pytest.approx(0.2, rel=1e-9) and d["plateau_exact"] == pytest.approx(64.0)
+    assert abs(d["shock_radius"] / rs - 1.0) <= 0.03, d["shock_radius"]
+    assert abs(d["plateau_mean"] / plateau - 1.0) <= 0.10, d["plateau_mean"]
+    assert 0.0 <= d["shock_radius_sector_spread"] <= 1.5 * spread, d["shock_radius_sector_spread"]
+    assert c["mass_rel"] <= 1e-13 and c["energy_rel"] <= 1e-12, c
+
+
+def test_noh_3d_file_sph(runs):
+    """options/noh-sph-3d.opts with SPH (6 s): measured shock radius 0.251 (exact 0.2), plateau 34.5
+    (exact 64), spread 0.012 at 20^3 -- far from the exact values at 2.5 spacings to the shock; a
+    regression bound, not a convergence claim."""
+    check_noh3d(noh3d(runs, "sph", 20).report, "sph")

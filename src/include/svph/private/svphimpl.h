@@ -223,11 +223,12 @@ typedef struct {
 
 /* The faces of the local cells as the void rule reads them (SVPHTessVoidGenerators()): the faces of
    local cell c (particle order) are start[c] .. start[c + 1]), each with the generator across it (>= 0)
-   or -1 - s for a face on side (plane) s of the clip region, and its face point xf[dim]; nclip sides. */
+   or -1 - s for a face on side (plane) s of the clip region, its face point xf[dim] and its vertices
+   vx[dim vert[k]], k in vstart[q] .. vstart[q + 1]); nclip sides. */
 typedef struct {
   PetscInt         nclip;
-  const PetscInt  *start, *nbr;
-  const PetscReal *xf;
+  const PetscInt  *start, *nbr, *vstart, *vert;
+  const PetscReal *xf, *vx;
 } SVPHTessCellFaces;
 
 /* One stratum of the DMPlex of the dual below the vertices' parents (SVPHTessPlexFromStrata()): point k
@@ -680,8 +681,8 @@ PETSC_EXTERN PetscErrorCode SVPHTessReserveOrientations(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveVertices(SVPHTess *, PetscInt, PetscInt, PetscInt);
 PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessVoidGenerators(SVPH, const SVPHTessCellFaces *, PetscReal);
-PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscInt, PetscInt **, PetscInt **, PetscReal **);
-PETSC_EXTERN PetscErrorCode SVPHTessReserveReach(SVPHTess *, PetscInt);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscInt, PetscInt, PetscInt **, PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHTessGrow(void **, PetscInt *, PetscInt, size_t);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
