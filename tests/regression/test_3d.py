@@ -369,7 +369,7 @@ def test_noh_3d_two_ranks_agree(runs):
     assert two.report["tessellation"]["volume"] == pytest.approx(one.report["tessellation"]["volume"], rel=1e-12)
 
 
-NOH3D_MEASURED = {"sph": (0.2508, 34.45, 0.0117)}  # nr 20, t 0.6: shock radius, plateau mean, sector spread
+NOH3D_MEASURED = {"sph": (0.2508, 34.45, 0.0117), "svph": (0.2612, 25.79, 0.0042)}  # nr 20, t 0.6: shock radius, plateau mean, sector spread
 
 
 def check_noh3d(r, method):
@@ -389,3 +389,10 @@ def test_noh_3d_file_sph(runs):
     (exact 64), spread 0.012 at 20^3 -- far from the exact values at 2.5 spacings to the shock; a
     regression bound, not a convergence claim."""
     check_noh3d(noh3d(runs, "sph", 20).report, "sph")
+
+
+@pytest.mark.slow
+def test_noh_3d_file_svph(runs):
+    """options/noh-sph-3d.opts as it is (SVPH, 354 s on a loaded machine): measured shock radius 0.261,
+    plateau 25.8, spread 0.0042 (three times more symmetric than SPH), 89 voids."""
+    check_noh3d(noh3d(runs, "svph", 20).report, "svph")
