@@ -12,7 +12,9 @@
      V_c = 1/3 sum_f S_f . (x_f - x_c), centroid x_c + sum_f V_f 3/4 (x_f - x_c) / V_c;
    S_f points from a(f) to b(f) and is used with both signs. A periodic face appears twice (once per
    cell, against the other's image); the copy kept is the one of the cell with the smaller global id
-   (method.md 3.5), as in 1D and 2D. */
+   (method.md 3.5), as in 1D and 2D. Only the generators within a checked reach of the locals are
+   triangulated (GeneratorsWithin()); free surfaces are closed by the void generators of
+   src/tess/voids.c in a second pass. */
 #include <svph/private/svphimpl.h>
 
 /* The plex: cells [0, nc), vertices [nc, nc + nv), edges [nc + nv, nc + nv + ne), polygons after them
