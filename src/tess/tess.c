@@ -159,18 +159,19 @@ PetscErrorCode SVPHTessGrow(void **a, PetscInt *cap, PetscInt n, size_t sz)
   PetscFunctionBeginUser;
   if (n > *cap) {
     PetscCall(PetscFree(*a));
-    *cap = 2 * n + 16;
+    *cap = n + n / 4 + 16;
     PetscCall(PetscMalloc((size_t)*cap * sz, a));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The arrays of an SVPHTessCellFaces of nl cells, m faces with nv vertex entries in all, in dimension
-   dim: start [nl + 1], nbr [m], vstart [m + 1], vert [nv] in *ints (that order), xf [dim m] in *reals */
+/* The arrays of an SVPHTessCellFaces of nl cells, m faces with nv vertex entries in all (0: no vertex
+   lists), in dimension dim: start [nl + 1], nbr [m], vstart [m + 1], vert [nv] in *ints (that order),
+   xf [dim m] in *reals */
 PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscInt nv, PetscInt dim, PetscInt **ints, PetscReal **reals)
 {
   PetscFunctionBeginUser;
-  PetscCall(SVPHTessGrow((void **)&t->vfint, &t->vfint_alloc, nl + 1 + m + m + 1 + nv, sizeof(PetscInt)));
+  PetscCall(SVPHTessGrow((void **)&t->vfint, &t->vfint_alloc, nl + 1 + m + (nv ? m + 1 + nv : 0), sizeof(PetscInt)));
   PetscCall(SVPHTessGrow((void **)&t->vfreal, &t->vfreal_alloc, dim * m, sizeof(PetscReal)));
   *ints  = t->vfint;
   *reals = t->vfreal;
@@ -233,8 +234,9 @@ static inline PetscInt StratumCone(const SVPHTessStratum *s, PetscInt k, PetscIn
 
    Notes:
    Plex points: cells [0, nc), vertices [nc, nc + nv), then the edges, then (3D) the polygons, so that
-   stratum k >= 1 starts at nc + nv + (the sizes of the strata below it). The signature of a topology
-   (the counts, every cone and orientation) is kept in tess.cone for the reuse test.
+   stratum k >= 1 starts at nc + nv + (the sizes of the strata below it). The orientations are 0 or -1
+   (reversed). The signature of a topology (the counts, every cone point with its orientation) is kept
+   in tess.cone for the reuse test.
 */
 PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, const PetscReal vx[], const SVPHTessStratum s[])
 {
@@ -251,7 +253,7 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     npt += s[k].n;
   }
   for (PetscInt k = 0; k < dim; k++)
-    for (PetscInt j = 0, off; j < s[k].n; j++) nsig += 1 + 2 * StratumCone(&s[k], j, &off);
+    for (PetscInt j = 0, off; j < s[k].n; j++) nsig += 1 + StratumCone(&s[k], j, &off);
   PetscCall(SVPHTessReserveScratch(t, nsig + npt, 0));
   sig    = t->iscratch;
   sig[0] = dim;
@@ -263,8 +265,10 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
       for (PetscInt j = 0, off; j < s[k].n; j++) {
         const PetscInt m = StratumCone(&s[k], j, &off);
         sig[o++]         = m;
-        for (PetscInt q = 0; q < m; q++) sig[o++] = s[k].cone[off + q];
-        for (PetscInt q = 0; q < m; q++) sig[o++] = s[k].ornt ? s[k].ornt[off + q] : 0;
+        for (PetscInt q = 0; q < m; q++) { /* the cone point and its orientation (0 or -1) in one entry */
+          PetscAssert(!s[k].ornt || s[k].ornt[off + q] == 0 || s[k].ornt[off + q] == -1, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Orientation %" PetscInt_FMT " is not 0 or -1", s[k].ornt[off + q]);
+          sig[o++] = 2 * s[k].cone[off + q] + (s[k].ornt && s[k].ornt[off + q] ? 1 : 0);
+        }
       }
     }
   }

@@ -40,15 +40,18 @@ static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, 
   const PetscInt    nl = p->nlocal, n = nl + p->nghost, m = vc->cstart[nl];
   PetscInt         *ia, *start, *nbr, *vstart, *vert;
   PetscReal        *xf;
+  PetscMPIInt       size;
   SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
-  PetscCall(SVPHTessReserveCellFaces(t, nl, m, 2 * m, 2, &ia, &xf));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, size > 1 ? 2 * m : 0, 2, &ia, &xf)); /* the vertex lists: N ranks only */
   start  = ia;
   nbr    = start + nl + 1;
-  vstart = nbr + m;
-  vert   = vstart + m + 1;
-  start[0] = vstart[0] = 0;
+  vstart = size > 1 ? nbr + m : NULL;
+  vert   = size > 1 ? vstart + m + 1 : NULL;
+  start[0] = 0;
+  if (vstart) vstart[0] = 0;
   for (PetscInt c = 0, q = 0; c < nl; c++) { /* the edges of cell c, counter-clockwise */
     const PetscInt k = vc->cslot[c];
     for (PetscInt qe = vc->cstart[k]; qe < vc->cstart[k + 1]; qe++, q++) {
@@ -57,9 +60,11 @@ static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, 
       nbr[q]        = vc->ea[e] == c ? vc->eb[e] : vc->ea[e];
       xf[2 * q]     = 0.5 * (p0[0] + p1[0]); /* the edge midpoint */
       xf[2 * q + 1] = 0.5 * (p0[1] + p1[1]);
-      vert[2 * q]     = vc->ev[2 * e];
-      vert[2 * q + 1] = vc->ev[2 * e + 1];
-      vstart[q + 1]   = 2 * (q + 1);
+      if (size > 1) {
+        vert[2 * q]     = vc->ev[2 * e];
+        vert[2 * q + 1] = vc->ev[2 * e + 1];
+        vstart[q + 1]   = 2 * (q + 1);
+      }
     }
     start[c + 1] = q;
   }

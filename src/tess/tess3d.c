@@ -157,22 +157,26 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
   const PetscInt    nl = svph->p->nlocal, n = nl + svph->p->nghost, ng = t->ntgen, m = vc->cstart[nl];
   PetscInt         *ia, *start, *nbr, *vstart, *vert, nv, nfv = 0;
   PetscReal        *xf;
+  PetscMPIInt       size;
   SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
-  for (PetscInt q = 0; q < m; q++) nfv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
-  PetscCall(SVPHTessReserveCellFaces(t, nl, m, nfv, 3, &ia, &xf));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  for (PetscInt q = 0; q < m && size > 1; q++) nfv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, nfv, 3, &ia, &xf)); /* the vertex lists: N ranks only */
   start  = ia;
   nbr    = start + nl + 1;
-  vstart = nbr + m;
-  vert   = vstart + m + 1;
-  start[0] = vstart[0] = 0;
+  vstart = size > 1 ? nbr + m : NULL;
+  vert   = size > 1 ? vstart + m + 1 : NULL;
+  start[0] = 0;
+  if (vstart) vstart[0] = 0;
   for (PetscInt c = 0, q = 0; c < nl; c++) { /* the polygons of cell c, their loops */
     const PetscInt k = vc->cslot[c];
     for (PetscInt qf = vc->cstart[k]; qf < vc->cstart[k + 1]; qf++, q++) {
       const PetscInt f = vc->cface[qf], o = vc->fa[f] == c ? vc->fb[f] : vc->fa[f];
       nbr[q] = o >= 0 ? t->perm[o] : o;
       for (PetscInt d = 0; d < 3; d++) xf[3 * q + d] = vc->fx[3 * f + d]; /* the area centroid */
+      if (!vstart) continue;
       vstart[q + 1] = vstart[q] + vc->fstart[f + 1] - vc->fstart[f];
       for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) vert[vstart[q] + l - vc->fstart[f]] = vc->fvert[l];
     }

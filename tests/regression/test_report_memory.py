@@ -1,7 +1,8 @@
 """The report's memory block (issue 13): the peak resident set of the process, and the heap the scene
 holds per local particle at the end (the heap in use less the heap before the set-up, the largest
 rank's). Measured: Sod 1D 767 B/particle at 1e4 particles, 755 at 1e5; the 2D Noh lattice 2330 B at
-7857, 2289 at 31 417 (2 ranks: 2721, the halo's share)."""
+7857, 2289 at 31 417 (2 ranks: 2721, the halo's share); 2522 B at 7857 since the void rule serves 2D and
+3D (issue 12: its face list, 150 B, and the plex orientations, 30 B, are kept across steps)."""
 import pytest
 
 from svph import runner

@@ -223,8 +223,8 @@ typedef struct {
 
 /* The faces of the local cells as the void rule reads them (SVPHTessVoidGenerators()): the faces of
    local cell c (particle order) are start[c] .. start[c + 1]), each with the generator across it (>= 0)
-   or -1 - s for a face on side (plane) s of the clip region, its face point xf[dim] and its vertices
-   vx[dim vert[k]], k in vstart[q] .. vstart[q + 1]); nclip sides. */
+   or -1 - s for a face on side (plane) s of the clip region, its face point xf[dim] and (N ranks only,
+   else vstart NULL) its vertices vx[dim vert[k]], k in vstart[q] .. vstart[q + 1]); nclip sides. */
 typedef struct {
   PetscInt         nclip;
   const PetscInt  *start, *nbr, *vstart, *vert;
