@@ -39,10 +39,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_Gresho(SVPHProblem pr, SVPH svph
   PetscCall(PetscOptionsInt("-svph_gresho_nx", "Lattice resolution nx (nx x nx particles on the periodic unit box); -svph_problem_n, if given, sets it too", "", gr->nx, &gr->nx, &nxset));
   PetscCall(PetscOptionsReal("-svph_gresho_rho0", "Density of the gas (the pressure rise above P(0) = 5 scales with it)", "", gr->rho0, &gr->rho0, NULL));
   PetscOptionsHeadEnd();
-  if (nset) {
-    PetscCheck(!nxset || gr->nx == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_gresho_nx %" PetscInt_FMT " (for the vortex both give the lattice resolution nx; give one)", svph->n_global, gr->nx);
-    gr->nx = svph->n_global;
-  }
+  PetscCall(SVPHProblemTakeResolution(svph, nset, "-svph_gresho_nx", nxset, "the vortex both give the lattice resolution nx", &gr->nx));
   PetscCheck(gr->nx >= 4 && gr->nx <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_gresho_nx %" PetscInt_FMT " must be in [4, 1e5]", gr->nx);
   PetscCheck(gr->rho0 > 0.0 && PetscIsNormalReal(gr->rho0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_gresho_rho0 %g must be > 0", (double)gr->rho0);
   gr->n = gr->nx * gr->nx;

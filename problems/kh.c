@@ -42,10 +42,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_KH(SVPHProblem pr, SVPH svph, Pe
   PetscCall(PetscOptionsReal("-svph_kh_amplitude", "Amplitude A of the seed v_y = A sin(4 pi x)", "", kh->amp, &kh->amp, NULL));
   PetscCall(PetscOptionsReal("-svph_kh_pressure", "Uniform pressure", "", kh->P0, &kh->P0, NULL));
   PetscOptionsHeadEnd();
-  if (nset) {
-    PetscCheck(!nxset || kh->nx == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_kh_nx %" PetscInt_FMT " (for the shear layer both give the lattice resolution nx; give one)", svph->n_global, kh->nx);
-    kh->nx = svph->n_global;
-  }
+  PetscCall(SVPHProblemTakeResolution(svph, nset, "-svph_kh_nx", nxset, "the shear layer both give the lattice resolution nx", &kh->nx));
   PetscCheck(kh->nx >= 8 && kh->nx <= 100000 && kh->nx % 4 == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_kh_nx %" PetscInt_FMT " must be a multiple of 4 in [8, 1e5] (the layers at y = 1/4 and 3/4 fall between lattice rows)", kh->nx);
   PetscCheck(kh->rho1 > 0.0 && PetscIsNormalReal(kh->rho1), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_kh_rho1 %g must be > 0", (double)kh->rho1);
   PetscCheck(kh->rho2 > 0.0 && PetscIsNormalReal(kh->rho2), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_kh_rho2 %g must be > 0", (double)kh->rho2);

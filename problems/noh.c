@@ -108,9 +108,10 @@ static PetscErrorCode SVPHProblemSetFromOptions_Noh(SVPHProblem pr, SVPH svph, P
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   /* cylindrical, spherical: -svph_problem_n is the radial resolution nr (the "50 x 50"), not the particle count */
-  if (nset) {
-    PetscCheck(!nrset || nh->nr == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_noh_nr %" PetscInt_FMT " (for the %s Noh both give the radial resolution nr; give one)", svph->n_global, nh->nr, NohGeometries[nh->geom]);
-    nh->nr = svph->n_global;
+  {
+    char what[96];
+    PetscCall(PetscSNPrintf(what, sizeof(what), "the %s Noh both give the radial resolution nr", NohGeometries[nh->geom]));
+    PetscCall(SVPHProblemTakeResolution(svph, nset, "-svph_noh_nr", nrset, what, &nh->nr));
   }
   PetscCheck(nh->nr >= 2 && nh->nr <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_noh_nr %" PetscInt_FMT " must be in [2, 1e5]", nh->nr);
   PetscCheck(nh->R > 0.0 && PetscIsNormalReal(nh->R), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_noh_radius %g must be > 0", (double)nh->R);

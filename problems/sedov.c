@@ -46,10 +46,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_Sedov(SVPHProblem pr, SVPH svph,
   PetscCheck(sd->E > 0.0 && PetscIsNormalReal(sd->E), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_energy %g must be > 0", (double)sd->E);
   PetscCheck(sd->scale > 0.0 && PetscIsNormalReal(sd->scale), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_spike_scale %g must be > 0", (double)sd->scale);
   PetscCheck(sd->rs_final > 0.0 && sd->rs_final < 1.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_shock_radius_final %g must be in (0, 1) (the walls of [0,1]^dim)", (double)sd->rs_final);
-  if (nset) {
-    PetscCheck(!nxset || sd->nx == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts -svph_sedov_nx %" PetscInt_FMT " (for Sedov both give the lattice resolution nx; give one)", svph->n_global, sd->nx);
-    sd->nx = svph->n_global;
-  }
+  PetscCall(SVPHProblemTakeResolution(svph, nset, "-svph_sedov_nx", nxset, "Sedov both give the lattice resolution nx", &sd->nx));
   PetscCheck(sd->nx >= 2 && sd->nx <= 100000, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_sedov_nx %" PetscInt_FMT " must be in [2, 1e5]", sd->nx);
   sd->dim = sd->geom == SEDOV_PLANAR ? 1 : (sd->geom == SEDOV_CYLINDRICAL ? 2 : 3);
   sd->n   = sd->nx;

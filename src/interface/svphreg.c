@@ -69,6 +69,31 @@ PetscErrorCode SVPHMethodRegister(const char name[], PetscErrorCode (*create)(SV
 }
 
 /*@C
+   SVPHProblemTakeResolution - a problem's SetFromOptions: -svph_problem_n, if given, sets the problem's
+   own resolution knob (a lattice side, a ring count); given together with the knob, the two must agree
+
+   Input Parameters:
++  svph - the solver (svph->n_global holds -svph_problem_n)
+.  nset - whether -svph_problem_n was given
+.  opt - the knob's option name, e.g. "-svph_gresho_nx"
+.  optset - whether the knob was given
+-  what - what both set, for the message: "(for <what>; give one)"
+
+   Input/Output Parameter:
+.  knob - the knob's value
+
+   Level: developer
+@*/
+PetscErrorCode SVPHProblemTakeResolution(SVPH svph, PetscBool nset, const char opt[], PetscBool optset, const char what[], PetscInt *knob)
+{
+  PetscFunctionBeginUser;
+  if (!nset) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCheck(!optset || *knob == svph->n_global, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_problem_n %" PetscInt_FMT " contradicts %s %" PetscInt_FMT " (for %s; give one)", svph->n_global, opt, *knob, what);
+  *knob = svph->n_global;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHProblemRegister - adds a problem (scene), selectable with -svph_problem_type
 
    Level: advanced

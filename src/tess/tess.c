@@ -165,16 +165,21 @@ PetscErrorCode SVPHTessGrow(void **a, PetscInt *cap, PetscInt n, size_t sz)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The arrays of an SVPHTessCellFaces of nl cells, m faces with nv vertex entries in all (0: no vertex
-   lists), in dimension dim: start [nl + 1], nbr [m], vstart [m + 1], vert [nv] in *ints (that order),
-   xf [dim m] in *reals */
-PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscInt nv, PetscInt dim, PetscInt **ints, PetscReal **reals)
+/* The arrays of an SVPHTessCellFaces of nl cells and m faces in dimension dim, kept across steps:
+   start [nl + 1] and nbr [m]; with lists (N ranks: the void rule reads the faces' vertices) vstart
+   [m + 1] and vert [nv], else NULL; xf [dim m]. start[0] and vstart[0] are set to 0. */
+PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *t, PetscInt nl, PetscInt m, PetscBool lists, PetscInt nv, PetscInt dim, PetscInt **start, PetscInt **nbr, PetscInt **vstart, PetscInt **vert, PetscReal **xf)
 {
   PetscFunctionBeginUser;
-  PetscCall(SVPHTessGrow((void **)&t->vfint, &t->vfint_alloc, nl + 1 + m + (nv ? m + 1 + nv : 0), sizeof(PetscInt)));
+  PetscCall(SVPHTessGrow((void **)&t->vfint, &t->vfint_alloc, nl + 1 + m + (lists ? m + 1 + nv : 0), sizeof(PetscInt)));
   PetscCall(SVPHTessGrow((void **)&t->vfreal, &t->vfreal_alloc, dim * m, sizeof(PetscReal)));
-  *ints  = t->vfint;
-  *reals = t->vfreal;
+  *start  = t->vfint;
+  *nbr    = *start + nl + 1;
+  *vstart = lists ? *nbr + m : NULL;
+  *vert   = lists ? *vstart + m + 1 : NULL;
+  *xf     = t->vfreal;
+  (*start)[0] = 0;
+  if (lists) (*vstart)[0] = 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

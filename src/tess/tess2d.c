@@ -38,20 +38,14 @@ static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, 
   SVPHParticles     p = svph->p;
   SVPHTess         *t = &svph->tess;
   const PetscInt    nl = p->nlocal, n = nl + p->nghost, m = vc->cstart[nl];
-  PetscInt         *ia, *start, *nbr, *vstart, *vert;
+  PetscInt         *start, *nbr, *vstart, *vert;
   PetscReal        *xf;
   PetscMPIInt       size;
   SVPHTessCellFaces cf;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
-  PetscCall(SVPHTessReserveCellFaces(t, nl, m, size > 1 ? 2 * m : 0, 2, &ia, &xf)); /* the vertex lists: N ranks only */
-  start  = ia;
-  nbr    = start + nl + 1;
-  vstart = size > 1 ? nbr + m : NULL;
-  vert   = size > 1 ? vstart + m + 1 : NULL;
-  start[0] = 0;
-  if (vstart) vstart[0] = 0;
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, (PetscBool)(size > 1), 2 * m, 2, &start, &nbr, &vstart, &vert, &xf)); /* the vertex lists: N ranks only */
   for (PetscInt c = 0, q = 0; c < nl; c++) { /* the edges of cell c, counter-clockwise */
     const PetscInt k = vc->cslot[c];
     for (PetscInt qe = vc->cstart[k]; qe < vc->cstart[k + 1]; qe++, q++) {

@@ -155,7 +155,7 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
 {
   SVPHTess         *t  = &svph->tess;
   const PetscInt    nl = svph->p->nlocal, n = nl + svph->p->nghost, ng = t->ntgen, m = vc->cstart[nl];
-  PetscInt         *ia, *start, *nbr, *vstart, *vert, nv, nfv = 0;
+  PetscInt         *start, *nbr, *vstart, *vert, nv, nfv = 0;
   PetscReal        *xf;
   PetscMPIInt       size;
   SVPHTessCellFaces cf;
@@ -163,13 +163,7 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   for (PetscInt q = 0; q < m && size > 1; q++) nfv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
-  PetscCall(SVPHTessReserveCellFaces(t, nl, m, nfv, 3, &ia, &xf)); /* the vertex lists: N ranks only */
-  start  = ia;
-  nbr    = start + nl + 1;
-  vstart = size > 1 ? nbr + m : NULL;
-  vert   = size > 1 ? vstart + m + 1 : NULL;
-  start[0] = 0;
-  if (vstart) vstart[0] = 0;
+  PetscCall(SVPHTessReserveCellFaces(t, nl, m, (PetscBool)(size > 1), nfv, 3, &start, &nbr, &vstart, &vert, &xf)); /* the vertex lists: N ranks only */
   for (PetscInt c = 0, q = 0; c < nl; c++) { /* the polygons of cell c, their loops */
     const PetscInt k = vc->cslot[c];
     for (PetscInt qf = vc->cstart[k]; qf < vc->cstart[k + 1]; qf++, q++) {

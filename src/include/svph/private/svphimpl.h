@@ -663,6 +663,7 @@ PETSC_EXTERN PetscErrorCode SVPHViscosityDestroy(SVPHViscosity *);
 PETSC_EXTERN PetscErrorCode SVPHMethodCreate(const char[], SVPHMethod *);
 PETSC_EXTERN PetscErrorCode SVPHMethodDestroy(SVPHMethod *);
 PETSC_EXTERN PetscErrorCode SVPHProblemCreate(const char[], SVPHProblem *);
+PETSC_EXTERN PetscErrorCode SVPHProblemTakeResolution(SVPH, PetscBool, const char[], PetscBool, const char[], PetscInt *);
 PETSC_EXTERN PetscErrorCode SVPHProblemDestroy(SVPHProblem *);
 
 PETSC_EXTERN PetscErrorCode SVPHParticlesRegister(DM, PetscInt, const PetscBool[], PetscInt);
@@ -720,7 +721,7 @@ PETSC_EXTERN PetscErrorCode SVPHTessReserveOrientations(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveVertices(SVPHTess *, PetscInt, PetscInt, PetscInt);
 PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessVoidGenerators(SVPH, const SVPHTessCellFaces *, PetscReal);
-PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscInt, PetscInt, PetscInt **, PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscBool, PetscInt, PetscInt, PetscInt **, PetscInt **, PetscInt **, PetscInt **, PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHTessGrow(void **, PetscInt *, PetscInt, size_t);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
