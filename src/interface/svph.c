@@ -980,9 +980,25 @@ PetscErrorCode SVPHGetSwarm(SVPH svph, DM *dm)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHGetTessellation - the Voronoi dual of the current state as a DMPlex (cells -> faces (-> edges) ->
+   vertices, coordinates set, cell types set by hand), the local cells first in particle order
+
+   Output Parameter:
+.  dm - the plex, owned by the solver and valid until the next tessellation (take a reference to keep it)
+
+   Notes:
+   In 2D the plex is built on the first call after a tessellation (no step reads it), and reused when the
+   topology equals that of the previous plex.
+
+   Level: intermediate
+
+.seealso: `SVPHGetGeometry()`, `SVPHGetFaces()`
+@*/
 PetscErrorCode SVPHGetTessellation(SVPH svph, DM *dm)
 {
   PetscFunctionBeginUser;
+  if (svph->setupcalled) PetscCall(SVPHTessGetPlex(svph, NULL)); /* 2D builds the plex on demand */
   *dm = svph->tess.plex;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

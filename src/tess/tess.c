@@ -378,6 +378,31 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/*@C
+   SVPHTessGetPlex - the DMPlex of the current tessellation, built now if the last tessellation has not
+   built it yet (2D builds it on demand: the steps read only the face list)
+
+   Output Parameter:
+.  dm - the plex (owned by the solver, valid until the next tessellation)
+
+   Level: developer
+
+.seealso: `SVPHGetTessellation()`, `SVPHGetGeometry()`
+@*/
+PetscErrorCode SVPHTessGetPlex(SVPH svph, DM *dm)
+{
+  SVPHTess *t = &svph->tess;
+
+  PetscFunctionBeginUser;
+  if (t->plex_stale) {
+    PetscCall(PetscLogEventBegin(SVPH_VorBuild, 0, 0, 0, 0));
+    PetscCall(SVPHTessPlex_2D(svph));
+    PetscCall(PetscLogEventEnd(SVPH_VorBuild, 0, 0, 0, 0));
+  }
+  if (dm) *dm = t->plex;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode SVPHTessDestroy(SVPHTess *t)
 {
   PetscFunctionBeginUser;
@@ -403,6 +428,7 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(PetscFree(t->iscratch));
   PetscCall(PetscFree(t->rscratch));
   PetscCall(DMDestroy(&t->plex));
+  t->plex_stale = PETSC_FALSE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -537,7 +563,9 @@ PetscErrorCode SVPHGetGeometry(SVPH svph, Vec *cellgeom, Vec *facegeom)
 
   PetscFunctionBeginUser;
   PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
-  PetscCheck(svph->setupcalled && t->plex, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  PetscCall(SVPHTessGetPlex(svph, NULL));
+  PetscCheck(t->plex, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
   if (!t->cellgeom) {
     PetscScalar *a;
     PetscCall(GeometryVec(t->plex, 0, t->ncell, 1 + dim, "cell geometry (volume, centroid)", &t->cellgeom));

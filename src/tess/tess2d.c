@@ -12,13 +12,19 @@
    one whose cell has the smaller global id (method.md 3.5), as in 1D. */
 #include <svph/private/svphimpl.h>
 
-/* The plex (SVPHTessPlexFromStrata()): points [0, nc) cells, [nc, nc + nv) vertices, [nc + nv, nc + nv + ne)
-   edges; an edge runs backwards (orientation -1) in the cell that is not its ea. */
-static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
+/*
+   SVPHTessPlex_2D - the plex of the last 2D tessellation (SVPHTessPlexFromStrata()), from the cells it left
+   with the tessellator (tess.vc2): points [0, nc) cells, [nc, nc + nv) vertices, [nc + nv, nc + nv + ne)
+   edges; an edge runs backwards (orientation -1) in the cell that is not its ea. Called by SVPHTessGetPlex()
+   when the plex is stale: no step reads the plex (the hot loops use the face list), so a run that never
+   asks for it never builds it.
+*/
+PetscErrorCode SVPHTessPlex_2D(SVPH svph)
 {
-  SVPHTess       *t  = &svph->tess;
-  const PetscInt  nc = vc->ncell;
-  SVPHTessStratum s[2];
+  SVPHTess                 *t  = &svph->tess;
+  const SVPHVoronoi2DCells *vc = &t->vc2;
+  const PetscInt            nc = vc->ncell;
+  SVPHTessStratum           s[2];
 
   PetscFunctionBeginUser;
   PetscCall(SVPHTessReserveOrientations(t, vc->cstart[nc]));
@@ -27,6 +33,7 @@ static PetscErrorCode Plex2D(SVPH svph, const SVPHVoronoi2DCells *vc)
   s[0] = (SVPHTessStratum){.n = nc, .start = vc->cstart, .slot = vc->cslot, .cone = vc->cedge, .ornt = t->oscratch};
   s[1] = (SVPHTessStratum){.n = vc->nedge, .size = 2, .cone = vc->ev};
   PetscCall(SVPHTessPlexFromStrata(svph, 2, vc->nvert, vc->vx, s));
+  t->plex_stale = PETSC_FALSE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -180,6 +187,7 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     t->cen[2 * c + 1] = xc[1] + C[1] / (3.0 * A);
     t->cellgen[c]     = c;
   }
-  PetscCall(Plex2D(svph, &vc));
+  t->vc2        = vc; /* the plex on demand (SVPHTessGetPlex()) */
+  t->plex_stale = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

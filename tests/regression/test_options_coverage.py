@@ -240,13 +240,14 @@ def test_svph_hupdate_tensor_keeps_planar_symmetry(module_runs):
 
 # ------------------------------------------------------------------ face-stencil cache (docs/performance-2d.md)
 def test_stencil_cache_sedov(module_runs):
-    """-svph_stencil_cache on Sedov 2D (50 x 50, 20 steps, no voids): the first rates of every step run on
-    the state of the previous step's density sum, and copy its stencils instead of searching. The
-    particles are bit-identical; the searches drop by a third (measured 4994 -> 3464 SVPHNeighbors
-    events); the heap holds the stencils (measured 2565 -> 3410 bytes per particle)."""
+    """-svph_stencil_cache (on by default) on Sedov 2D (50 x 50, 20 steps, no voids): the first rates of
+    every step run on the state of the previous step's density sum, and copy its stencils instead of
+    searching. Against -svph_stencil_cache false the particles are bit-identical; the searches drop by a
+    third (measured 4994 -> 3464 SVPHNeighbors events); the heap holds the stencils (measured +845
+    bytes per particle)."""
     steps = ("-ts_max_steps", 20)
-    off = module_runs(*steps, options_file=SEDOV, csv=True)
-    on = module_runs(*steps, "-svph_stencil_cache", "true", options_file=SEDOV, csv=True)
+    off = module_runs(*steps, "-svph_stencil_cache", "false", options_file=SEDOV, csv=True)
+    on = module_runs(*steps, options_file=SEDOV, csv=True)
     po, pn = off.particles(), on.particles()
     for k in ("id", "x", "y", "vx", "vy", "rho", "P", "eps"):
         assert np.array_equal(po[k], pn[k]), k

@@ -748,7 +748,7 @@ static PetscErrorCode SVPHMethodSetFromOptions_SVPH(SVPHMethod m, SVPH svph, Pet
   {
     Method_SVPH *s = (Method_SVPH *)m->data;
     PetscOptionsHeadBegin(PetscOptionsObject, "SVPH face stencils");
-    PetscCall(PetscOptionsBool("-svph_stencil_cache", "Keep the face stencils of the density sum (members and weights, 12 bytes per member: ~0.9-1.3 kB per particle in 2D) for the next rate evaluation at the same state, which then skips the searches (docs/performance-2d.md)", "SVPHMETHODSVPH", s->cache.on, &s->cache.on, NULL));
+    PetscCall(PetscOptionsBool("-svph_stencil_cache", "Keep the face stencils of the density sum (members and weights, 12 bytes per member: ~1 kB per particle in 2D) for the rate evaluation that follows at the same state, which then copies them instead of searching and weighing again (docs/performance-2d.md); false saves the memory", "SVPHMETHODSVPH", s->cache.on, &s->cache.on, NULL));
     PetscOptionsHeadEnd();
     if (!s->cache.on) s->cache.valid = PETSC_FALSE;
   }
@@ -788,9 +788,10 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    particles (f_a(P_s) + f_b(P_s) = 0, Toro 4.6-4.8, the two states at rest; docs/stiff.md); 0: off
 .  -svph_stencil_reach <0> - a face-stencil member reaches no farther than c kappa max(h_a, h_b) of the face's
    two particles (its kernel shrunk to that scale; 0: off, the scatter stencil of 4.1; docs/stiff.md 3.9)
-.  -svph_stencil_cache <false> - keep the density sum's face stencils for the next rate evaluation at a bit-equal state
-   (it copies them instead of searching: a third fewer searches per step where the density sum is followed by
-   the rates of the next step on the same tessellation; ~0.9-1.3 kB more per particle in 2D)
+.  -svph_stencil_cache <true> - keep the density sum's face stencils for the next rate evaluation at a bit-equal state
+   (it copies them instead of searching and weighing: with the state reuse every rate evaluation follows the
+   density sum of its state, so the stencils are searched once per state instead of twice; ~1 kB more per
+   particle in 2D; the results are bit-identical either way)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
@@ -810,6 +811,7 @@ PetscErrorCode SVPHMethodCreate_SVPH(SVPHMethod m)
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&s));
   m->data               = s;
+  s->cache.on           = PETSC_TRUE; /* docs/performance-2d.md: -19 % per step in 2D for ~1 kB per particle */
   m->needs_tess         = PETSC_TRUE;
   m->cheap_predictor    = PETSC_TRUE;
   m->faces              = PETSC_TRUE;

@@ -171,6 +171,21 @@ typedef struct _p_SVPHParticles {
   MPI_Datatype unit[2]; /* contiguous dim and dim x dim reals, for the halo's vector and tensor fields */
 } *SVPHParticles;
 
+/* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
+   Input: n generators x[2n], the first nl local; the domain, whose clip polygon (nclip vertices, CCW)
+   and its sides as half-spaces (SVPHDomainGetClipSides()) the cells are clipped to.
+   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
+   k = cslot[c], its edges counter-clockwise, cedge[cstart[k] .. cstart[k+1]); edge e runs
+   ev[2e] -> ev[2e+1], which is counter-clockwise for cell ea[e] (a local generator); eb[e] is the
+   generator on the other side (local or ghost), or -1 - s for an edge on clip side s. Vertex
+   coordinates vx[2 nvert]. Cells are stored in a spatially coherent order (cslot). */
+typedef struct {
+  PetscInt         ncell, nvert, nedge;
+  const PetscInt  *cstart, *cslot, *cedge, *ev, *ea, *eb;
+  const PetscReal *vx;
+  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
+} SVPHVoronoi2DCells;
+
 /* ------------------------------------------------------------------ Voronoi dual geometry (ours; DMPlex holds the topology) */
 typedef struct {
   PetscInt   dim, ncell;  /* cells of the local particles */
@@ -182,7 +197,9 @@ typedef struct {
                              face on a void cell (method.md 3.2); else -1 */
   PetscInt  *fpoint;      /* the plex point of each face (a vertex in 1D, an edge in 2D) */
   Vec        cellgeom, facegeom; /* SVPHGetGeometry(): built on demand, dropped by each tessellation */
-  DM         plex;        /* cells -> faces (-> vertices), rebuilt with each tessellation */
+  DM         plex;        /* cells -> faces (-> vertices): built on demand (SVPHTessGetPlex()), no hot loop reads it */
+  PetscBool  plex_stale;  /* 2D: the plex is not yet the last tessellation's, whose cells vc2 hold */
+  SVPHVoronoi2DCells vc2; /* 2D: the cells of the last build (owned by the tessellator, valid until its next compute) */
   PetscInt  *cellgen;     /* [ncell] local particle of each plex cell */
   PetscInt  *cone, ncone, cone_alloc; /* plex cones of the last build, for topology reuse */
   PetscInt  *perm, perm_alloc;        /* scratch: sort permutation */
@@ -286,20 +303,6 @@ static inline PetscReal SVPHDomainClipGridBound(const SVPHDomainClipGrid *g, con
 }
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipGrid(SVPHDomain, const SVPHDomainClipGrid **);
 
-/* ------------------------------------------------------------------ 2D Voronoi cells from CGAL (src/tess/voronoi2d.cxx)
-   Input: n generators x[2n], the first nl local; the domain, whose clip polygon (nclip vertices, CCW)
-   and its sides as half-spaces (SVPHDomainGetClipSides()) the cells are clipped to.
-   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
-   k = cslot[c], its edges counter-clockwise, cedge[cstart[k] .. cstart[k+1]); edge e runs
-   ev[2e] -> ev[2e+1], which is counter-clockwise for cell ea[e] (a local generator); eb[e] is the
-   generator on the other side (local or ghost), or -1 - s for an edge on clip side s. Vertex
-   coordinates vx[2 nvert]. Cells are stored in a spatially coherent order (cslot). */
-typedef struct {
-  PetscInt         ncell, nvert, nedge;
-  const PetscInt  *cstart, *cslot, *cedge, *ev, *ea, *eb;
-  const PetscReal *vx;
-  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
-} SVPHVoronoi2DCells;
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain, PetscReal tol, SVPHVoronoi2DCells *);
@@ -713,6 +716,8 @@ PETSC_EXTERN PetscErrorCode SVPHNeighborsBatch(SVPH, PetscInt, const PetscReal[]
 PETSC_EXTERN PetscErrorCode SVPHNeighborsLocalOrder(SVPH, const PetscInt **);
 
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessGetPlex(SVPH, DM *);
+PETSC_EXTERN PetscErrorCode SVPHTessPlex_2D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_2D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_3D(SVPH);
