@@ -512,9 +512,12 @@ PetscErrorCode SVPHIdealHView(SVPH svph, SVPHIdealH ih, PetscViewer viewer)
 
 /* ------------------------------------------------------------------ SVPH tensor mesh H (method.md 2.5) */
 /*@C
-   SVPHMeshIdealHTensor - the ASPH variant of the mesh ideal H of local cell i (2D): the vertex second
-   moment Psi = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T about the cell centroid c_i (svph->tess.cen),
-   H^{-1} = 2 n_h Psi^{1/2}, its eigenvalues limited to [max(h_min, hminratio min(h_max, lam_max)), h_max]
+   SVPHMeshIdealHTensor - the ASPH variant of the mesh ideal H of local cell i (2D and 3D): the vertex
+   second moment Psi = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's N_v distinct vertices (the
+   polygon's cycle in 2D, each polyhedron vertex once in 3D: tess.cvoff/cvert) about the cell centroid c_i
+   (svph->tess.cen), H^{-1} = 2 n_h Psi^{1/2}, its eigenvalues limited to
+   [max(h_min, hminratio min(h_max, lam_max)), h_max]. On a box cell of sides s_d, Psi = diag(s_d^2/4)
+   and H^{-1} = n_h diag(s_d): the scalar n_h V^{1/nu} on a square or a cube.
 
    Output: H (dim x dim) and h, the largest eigenvalue of the limited H^{-1}
 
@@ -528,9 +531,9 @@ PetscErrorCode SVPHMeshIdealHTensor(SVPH svph, PetscInt i, PetscReal H[], PetscR
   PetscInt        nv;
 
   PetscFunctionBeginUser;
-  PetscCheck(dim == 2, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_svph_hupdate tensor: the vertex moment is implemented in 2D (dimension %" PetscInt_FMT ")", dim);
+  PetscCheck(dim >= 2 && t->cvoff, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_svph_hupdate tensor: the vertex moment needs the cell vertex lists of a 2D or 3D tessellation (dimension %" PetscInt_FMT ")", dim);
   nv = t->cvoff[i + 1] - t->cvoff[i];
-  PetscCheck(nv >= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Cell of particle %" PetscInt_FMT " has %" PetscInt_FMT " vertices", svph->p->id[i], nv);
+  PetscCheck(nv > dim, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Cell of particle %" PetscInt_FMT " has %" PetscInt_FMT " vertices (a %" PetscInt_FMT "D cell has at least %" PetscInt_FMT ")", svph->p->id[i], nv, dim, dim + 1);
   for (PetscInt k = t->cvoff[i]; k < t->cvoff[i + 1]; k++) {
     const PetscReal *xv = &t->vx[t->cvert[k] * dim];
     PetscReal        r[SVPH_MAX_DIM];

@@ -140,3 +140,30 @@ def test_bad_options(run_svph, opt, val, msg):
                  "-" + opt, val, check=False)
     assert r.returncode != 0
     assert msg in r.stderr + r.stdout, r.stderr[-2000:]
+
+
+@pytest.mark.parametrize("hi,ratio", [((1.0, 1.0, 1.0), 1.0), ((1.0, 1.0, 2.0), 2.0)], ids=["cube", "1to1to2"])
+def test_svph_tensor_mesh_h_3d(hi, ratio):
+    """The tensor mesh H in 3D: Psi over the polyhedron's vertices, each once (a box cell's eight
+    corners give Psi = diag(s_d^2 / 4), H^{-1} = n_h diag(s_d)): the scalar n_h V^{1/3} on cubic cells,
+    ratio 2 along z on 1:1:2 cells (6^3 periodic lattice, cell sides 1/6 and hi_z / 6)."""
+    n = 6
+    o = {"svph_problem_type": "points", "svph_points_dim": 3, "svph_points_distribution": "lattice",
+         "svph_points_bc": "periodic", "svph_points_nx": n, "svph_points_ny": n, "svph_points_nz": n,
+         "svph_points_hi": "%r,%r,%r" % hi,
+         "svph_nperh": NH, "svph_kernel_type": "cubic", "ts_max_steps": 0, "svph_method_type": "svph"}
+    out = {}
+    for hu in ("tensor", "scalar"):
+        with svph.Solver({**o, "svph_svph_hupdate": hu}) as s:
+            out[hu] = s.field("H").reshape(-1, 3, 3), s.field("h")
+    (Ht, ht), (Hs, hs) = out["tensor"], out["scalar"]
+    assert Ht.shape == (n ** 3, 3, 3)
+    lam, R = principal(Ht)
+    d = np.array(hi) / n
+    assert np.abs(lam[:, 2] / lam[:, 0] - ratio).max() < 1e-12
+    assert np.abs(lam[:, 0] / (NH * d.min()) - 1).max() < 1e-12 and np.abs(lam[:, 2] / (NH * d.max()) - 1).max() < 1e-12
+    assert np.abs(ht - lam[:, 2]).max() < 1e-15  # p->h is the largest principal scale
+    if ratio > 1:
+        assert np.abs(np.abs(R[:, 2, 2]) - 1).max() < 1e-12  # the long axis is z
+    else:
+        assert np.abs(Ht - Hs).max() < 1e-12 * np.abs(Hs).max()

@@ -524,7 +524,7 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
 }
 
 /* Mesh ideal H (method.md 2.5): scalar variant h_i = clamp(n_h V_i^{1/nu}, h_min, h_max), H = I/h; with
-   -svph_svph_hupdate tensor (2D) the ASPH variant H^{-1} = 2 n_h Psi^{1/2} from the cell's vertex second
+   -svph_svph_hupdate tensor (2D, 3D) the ASPH variant H^{-1} = 2 n_h Psi^{1/2} from the cell's vertex second
    moment about its centroid, with p->h the largest eigenvalue of H^{-1} (the face-stencil search radius
    kappa h then covers the ellipse |H(x - x_i)| < kappa) */
 static PetscErrorCode SVPHMethodSmoothing_SVPH(SVPH svph)
@@ -793,7 +793,7 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    density sum of its state, so the stencils are searched once per state instead of twice; ~1 kB more per
    particle in 2D; the results are bit-identical either way)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
-.  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D;
+.  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D and 3D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
    [max(h_min, hminratio min(h_max, lambda_max)), h_max]; p->h = the largest, so the face stencils stay supersets
