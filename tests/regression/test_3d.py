@@ -13,7 +13,7 @@ code paths as 1D/2D.
 * The cells of random, lattice and jittered points tile the box (walls, periodic, open) to 1e-12, are
   closed (sum_f S_f = 0 per cell, from the face list and from the DMPlex cones and geometry Vec).
 * Constants interpolated exactly; linear fields exactly with the RK correction (open box).
-* 1 and 2 ranks agree to 1e-10 on a small 3D Sod (SVPH and SPH) and on a small spherical Noh (void
+* 1, 2 and 4 ranks agree to 1e-10 on a small 3D Sod (SVPH and SPH) and on a small spherical Noh (void
   generators on the open outer sphere).
 * Spherical Sedov in the octant (options/sedov-sph-3d.opts) and spherical Noh (options/noh-sph-3d.opts):
   the measured shock radii, plateaus and symmetry as regression bounds (docs/3d.md)."""
@@ -135,13 +135,14 @@ def test_conservation(runs, method):
 
 
 @pytest.mark.mpi
+@pytest.mark.parametrize("nranks", [2, 4])
 @pytest.mark.parametrize("method", METHODS)
-def test_two_ranks_agree(runs, method):
-    """1 and 2 ranks (oversubscribed) on the 3D Sod to t = 0.05: the final particles agree to 1e-10
-    relative, the same steps, and the conservation of one rank."""
+def test_ranks_agree(runs, method, nranks):
+    """1 and 2 or 4 ranks (oversubscribed) on the 3D Sod to t = 0.05: the final particles agree to 1e-10
+    relative (measured on 4 ranks: SVPH 6e-13, SPH 1.5e-15), the same steps, and the conservation of one rank."""
     one = run3d(runs, method, "-ts_max_time", 0.05)
-    two = run3d(runs, method, "-ts_max_time", 0.05, np_=2)
-    assert two.report["n_ranks"] == 2 and two.report["steps"] == one.report["steps"]
+    two = run3d(runs, method, "-ts_max_time", 0.05, np_=nranks)
+    assert two.report["n_ranks"] == nranks and two.report["steps"] == one.report["steps"]
     diff = max_rel_diff(one, two, groups=GROUPS3)
     assert diff <= 1e-10, diff
     c = two.report["conservation"]
@@ -358,12 +359,13 @@ def test_noh_3d_voids_close_the_sphere(runs):
 
 
 @pytest.mark.mpi
-def test_noh_3d_two_ranks_agree(runs):
-    """The scene above on 2 ranks: the voids of every rank gathered in key order, the same particles to
-    1e-10 (measured 7e-16), the same voids and volume."""
+@pytest.mark.parametrize("nranks", [2, 4])
+def test_noh_3d_ranks_agree(runs, nranks):
+    """The scene above on 2 and 4 ranks: the voids of every rank gathered in key order, the same
+    particles to 1e-10 (measured 7e-16 on 2 and 4 ranks), the same voids (43) and volume."""
     one = noh3d(runs, "svph", 8, "-ts_max_time", 0.2)
-    two = noh3d(runs, "svph", 8, "-ts_max_time", 0.2, np_=2)
-    assert two.report["n_ranks"] == 2 and two.report["steps"] == one.report["steps"]
+    two = noh3d(runs, "svph", 8, "-ts_max_time", 0.2, np_=nranks)
+    assert two.report["n_ranks"] == nranks and two.report["steps"] == one.report["steps"]
     assert max_rel_diff(one, two, groups=GROUPS3) <= 1e-10
     assert two.report["tessellation"]["n_voids"] == one.report["tessellation"]["n_voids"]
     assert two.report["tessellation"]["volume"] == pytest.approx(one.report["tessellation"]["volume"], rel=1e-12)
