@@ -536,7 +536,7 @@ PetscErrorCode SVPHMeshIdealHTensor(SVPH svph, PetscInt i, PetscReal H[], PetscR
   PetscCheck(nv > dim, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "Cell of particle %" PetscInt_FMT " has %" PetscInt_FMT " vertices (a %" PetscInt_FMT "D cell has at least %" PetscInt_FMT ")", svph->p->id[i], nv, dim, dim + 1);
   for (PetscInt k = t->cvoff[i]; k < t->cvoff[i + 1]; k++) {
     const PetscReal *xv = &t->vx[t->cvert[k] * dim];
-    PetscReal        r[SVPH_MAX_DIM];
+    PetscReal        r[SVPH_MAX_DIM] = {0};
     for (PetscInt d = 0; d < dim; d++) r[d] = xv[d] - t->cen[i * dim + d];
     for (PetscInt d = 0; d < dim; d++)
       for (PetscInt e = 0; e < dim; e++) Psi[d * dim + e] += r[d] * r[e] / nv;
