@@ -130,6 +130,7 @@ PROTOTYPES = {
     "SVPHGetFaceTags": [_vp, _ppInt],
     "SVPHGetGeometry": [_vp, ctypes.POINTER(_vp), ctypes.POINTER(_vp)],
     "SVPHGetCellPolygons": [_vp, _pInt, _ppReal, _ppInt, _ppInt],
+    "SVPHGetCellPolyhedra": [_vp, _pInt, _ppReal, _ppInt, _ppInt, _ppInt],
     "SVPHGetTessellationStats": [_vp, _pInt, _pInt, _pInt, _pReal],
     "SVPHVoronoi2DCreate": [ctypes.POINTER(_vp)],
     "SVPHVoronoi2DDestroy": [ctypes.POINTER(_vp)],

@@ -51,7 +51,7 @@ class Solver(_Handle):
     any rank is raised on every rank (:class:`Error` with :attr:`Error.ranks`), unless a rank failed
     inside the C code while the others wait for it in a collective call (then that rank aborts the
     job after :data:`MPI_ERROR_TIMEOUT` s). The other methods are local: :meth:`field`,
-    :meth:`faces`, :meth:`cell_geometry`, :meth:`cell_polygons`, :meth:`geometry`,
+    :meth:`faces`, :meth:`cell_geometry`, :meth:`cell_polygons`, :meth:`cell_polyhedra`, :meth:`geometry`,
     :attr:`tessellation` and :meth:`tessellation_stats` give this rank's particles and cells;
     :attr:`n_global` and :meth:`report` are the same on every rank.
 
@@ -501,6 +501,28 @@ class Solver(_Handle):
         return (self._copy(vx, 2 * int(nv.value), _RealDtype).reshape(-1, 2),
                 [verts[offs[c]:offs[c + 1]] for c in range(n)])
 
+    def cell_polyhedra(self):
+        """A copy of the 3D Voronoi cells of the local particles (``SVPHGetCellPolyhedra``), the 3D
+        analogue of :meth:`cell_polygons`; on N ranks this rank's cells, numbered in its own vertex
+        list. Not collective.
+
+        :returns: ``(vertices, cells)``: the (m, 3) vertex coordinates (the DMPlex vertices of
+            :attr:`tessellation`, in order) and a list with, per local particle, the list of its
+            cell's faces, each an array of vertex numbers counter-clockwise seen from outside the cell
+            (the right-hand rule gives the outward normal); a face between two local cells is in
+            both, once each way round.
+        """
+        nv, vx, cf, fv, vert = PetscInt(), _pReal(), _pInt(), _pInt(), _pInt()
+        _call("SVPHGetCellPolyhedra", self._check(), ctypes.byref(nv), ctypes.byref(vx), ctypes.byref(cf), ctypes.byref(fv),
+              ctypes.byref(vert))
+        n = self.n_local
+        cfoff = self._copy(cf, n + 1, _IntDtype)
+        fvoff = self._copy(fv, int(cfoff[-1]) + 1, _IntDtype)
+        verts = self._copy(vert, int(fvoff[-1]), _IntDtype)
+        faces = [verts[fvoff[k]:fvoff[k + 1]] for k in range(int(cfoff[-1]))]
+        return (self._copy(vx, 3 * int(nv.value), _RealDtype).reshape(-1, 3),
+                [faces[cfoff[c]:cfoff[c + 1]] for c in range(n)])
+
     def geometry(self):
         """The geometry of the current Voronoi dual as petsc4py Vecs on the DMPlex
         (``SVPHGetGeometry``): ``(cellgeom, facegeom)``, with ``1 + dim`` values per cell (volume,
@@ -563,7 +585,7 @@ class Solver(_Handle):
         return None if rows is None else (np.ascontiguousarray(rows[:, 0]), np.ascontiguousarray(rows[:, 1:]))
 
     def write_vtu(self, filename):
-        """Write the current Voronoi dual as a VTU file of polygons (2D) or lines (1D), one cell per
+        """Write the current Voronoi dual as a VTU file of polyhedra (3D), polygons (2D) or lines (1D), one cell per
         local particle with its fields as cell data (``SVPHVoronoiViewVTU``); read it with meshio or
         ParaView. Collective: on N ranks every rank writes its cells as ``STEM_pRRRR.vtu`` and rank 0
         the ``STEM.pvtu`` listing them (``STEM``: ``filename`` without a trailing ``.vtu``).

@@ -183,6 +183,7 @@ PETSC_EXTERN PetscErrorCode SVPHGetFaces(SVPH, PetscInt *, const PetscInt **, co
 PETSC_EXTERN PetscErrorCode SVPHGetFaceTags(SVPH, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHGetGeometry(SVPH, Vec *, Vec *);
 PETSC_EXTERN PetscErrorCode SVPHGetCellPolygons(SVPH, PetscInt *, const PetscReal **, const PetscInt **, const PetscInt **);
+PETSC_EXTERN PetscErrorCode SVPHGetCellPolyhedra(SVPH, PetscInt *, const PetscReal **, const PetscInt **, const PetscInt **, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHGetTessellationStats(SVPH, PetscInt *, PetscInt *, PetscInt *, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHInterpolateAtParticles(SVPH, PetscBool, const PetscReal[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHGetParticleField(SVPH, const char[], PetscInt *, const PetscReal **);

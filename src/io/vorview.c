@@ -1,5 +1,5 @@
-/* vorview.c - the Voronoi dual as an XML VTK UnstructuredGrid (.vtu): VTK_POLYGON cells in 2D, VTK_LINE
-   cells in 1D, one cell per local particle with its fields as cell data, inline base64 binary; and the
+/* vorview.c - the Voronoi dual as an XML VTK UnstructuredGrid (.vtu): VTK_POLYHEDRON cells in 3D,
+   VTK_POLYGON cells in 2D, VTK_LINE cells in 1D, one cell per local particle with its fields as cell data, inline base64 binary; and the
    -svph_voronoi_vtu series (PREFIX_NNNNNN.vtu plus the ParaView collection PREFIX.pvd). On N ranks every
    rank writes its local cells as a piece of its own (STEM_pRRRR.vtu) and rank 0 the PUnstructuredGrid
    STEM.pvtu listing them. Our own writer because PETSc's VTK and HDF5/XDMF viewers mislabel polygons
@@ -197,7 +197,8 @@ static PetscErrorCode VTUWritePiece(SVPH svph, const char name[], PetscReal time
   SVPHParticles  p   = svph->p;
   SVPHTess      *t   = &svph->tess;
   const PetscInt dim = svph->dim;
-  PetscInt       nc, np, nconn, *order = NULL;
+  PetscInt       nc, np, nconn, nstream = 0, *order = NULL;
+  const PetscInt *cfoff = NULL, *fvoff = NULL, *fvert = NULL;
   PetscReal     *rwork = NULL;
   int64_t       *iwork = NULL;
   unsigned char *types = NULL;
@@ -206,9 +207,13 @@ static PetscErrorCode VTUWritePiece(SVPH svph, const char name[], PetscReal time
   PetscFunctionBeginUser;
   nc = t->ncell;
   PetscCheck(t->vol && nc == p->nlocal, PETSC_COMM_SELF, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): the tessellation has %" PetscInt_FMT " cells for %" PetscInt_FMT " local particles", nc, p->nlocal);
-  PetscCheck(dim == 1 || t->cvoff, PETSC_COMM_SELF, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): the 2D tessellation has no vertex cycles");
+  PetscCheck(dim == 1 || t->cvoff, PETSC_COMM_SELF, PETSC_ERR_PLIB, "SVPHVoronoiViewVTU(): the %" PetscInt_FMT "D tessellation has no cell vertex lists", dim);
+  if (dim == 3) { /* the face stream of the polyhedra: per cell its face count, per face its size and vertices */
+    PetscCall(SVPHTessCellPolyhedra(svph, &cfoff, &fvoff, &fvert));
+    nstream = nc + cfoff[nc] + fvoff[cfoff[nc]];
+  }
 
-  /* cell order: grouped by vertex count, stable (a counting sort) */
+  /* cell order: grouped by vertex count (in 3D the cell's distinct vertices), stable (a counting sort) */
   PetscCall(PetscMalloc1(nc, &order));
   if (dim == 1) {
     for (PetscInt c = 0; c < nc; c++) order[c] = c;
@@ -225,7 +230,7 @@ static PetscErrorCode VTUWritePiece(SVPH svph, const char name[], PetscReal time
     np    = t->nvert;
     nconn = t->cvoff[nc];
   }
-  PetscCall(PetscMalloc3(3 * PetscMax(np, nc), &rwork, PetscMax(nconn, nc), &iwork, nc, &types));
+  PetscCall(PetscMalloc3(3 * PetscMax(np, nc), &rwork, PetscMax(PetscMax(nconn, nc), nstream), &iwork, nc, &types));
 
   PetscCall(VTUOpen(name, &b.fp));
   {
@@ -248,16 +253,13 @@ static PetscErrorCode VTUWritePiece(SVPH svph, const char name[], PetscReal time
       rwork[6 * k + 1] = rwork[6 * k + 2] = rwork[6 * k + 4] = rwork[6 * k + 5] = 0.0;
     }
   } else {
-    for (PetscInt v = 0; v < np; v++) {
-      rwork[3 * v + 0] = t->vx[2 * v];
-      rwork[3 * v + 1] = t->vx[2 * v + 1];
-      rwork[3 * v + 2] = 0.0;
-    }
+    for (PetscInt v = 0; v < np; v++)
+      for (PetscInt d = 0; d < 3; d++) rwork[3 * v + d] = d < dim ? t->vx[dim * v + d] : 0.0;
   }
   PetscCall(WriteDataArray(&b, "Float64", "Points", 3, rwork, 3 * (size_t)np, sizeof(PetscReal)));
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, b.fp, "      </Points>\n      <Cells>\n"));
 
-  /* cells: connectivity, offsets, types */
+  /* cells: connectivity (2D the vertex cycle, 3D the cell's vertices each once), offsets, types */
   if (dim == 1) {
     for (PetscInt k = 0; k < 2 * nc; k++) iwork[k] = (int64_t)k;
   } else {
@@ -276,11 +278,30 @@ static PetscErrorCode VTUWritePiece(SVPH svph, const char name[], PetscReal time
     for (PetscInt k = 0; k < nc; k++) {
       off += dim == 1 ? 2 : t->cvoff[order[k] + 1] - t->cvoff[order[k]];
       iwork[k] = off;
-      types[k] = dim == 1 ? 3 : 7; /* VTK_LINE, VTK_POLYGON */
+      types[k] = dim == 1 ? 3 : (dim == 2 ? 7 : 42); /* VTK_LINE, VTK_POLYGON, VTK_POLYHEDRON */
     }
   }
   PetscCall(WriteDataArray(&b, "Int64", "offsets", 1, iwork, (size_t)nc, sizeof(int64_t)));
   PetscCall(WriteDataArray(&b, "UInt8", "types", 1, types, (size_t)nc, 1));
+  if (dim == 3) { /* the polyhedra: faces (the face stream of every cell) and faceoffsets (where each cell's ends) */
+    PetscInt m = 0;
+    for (PetscInt k = 0; k < nc; k++) {
+      const PetscInt c = order[k];
+      iwork[m++]       = (int64_t)(cfoff[c + 1] - cfoff[c]);
+      for (PetscInt f = cfoff[c]; f < cfoff[c + 1]; f++) {
+        iwork[m++] = (int64_t)(fvoff[f + 1] - fvoff[f]);
+        for (PetscInt j = fvoff[f]; j < fvoff[f + 1]; j++) iwork[m++] = (int64_t)fvert[j];
+      }
+    }
+    PetscCall(WriteDataArray(&b, "Int64", "faces", 1, iwork, (size_t)nstream, sizeof(int64_t)));
+    m = 0;
+    for (PetscInt k = 0; k < nc; k++) {
+      const PetscInt c = order[k];
+      m += 1 + cfoff[c + 1] - cfoff[c] + fvoff[cfoff[c + 1]] - fvoff[cfoff[c]];
+      iwork[k] = (int64_t)m;
+    }
+    PetscCall(WriteDataArray(&b, "Int64", "faceoffsets", 1, iwork, (size_t)nc, sizeof(int64_t)));
+  }
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, b.fp, "      </Cells>\n      <CellData Scalars=\"rho\" Vectors=\"v\">\n"));
 
   /* cell data: the fields of SVPHFieldTable marked for the cells, by their table names; vol is the cell's */
@@ -364,17 +385,21 @@ static PetscErrorCode VTUWriteParallel(SVPH svph, const char filename[], PetscMP
 -  -svph_voronoi_vtu_interval <0> - steps between files (0: only the first and the final state)
 
    Notes:
-   One cell per local particle: in 2D the cell's counter-clockwise vertex cycle as a VTK_POLYGON (type 7,
-   points with z = 0), in 1D the interval centroid -/+ volume/2 as a VTK_LINE (type 3, y = z = 0). The cells
-   are grouped by vertex count (stable within a group), so that meshio reads them as few "polygon" blocks;
+   One cell per local particle: in 3D the cell as a VTK_POLYHEDRON (type 42): its vertices, each once, as the
+   connectivity, and in the arrays "faces" and "faceoffsets" of the Cells element its face stream (the
+   number of faces, then per face its vertex count and vertex numbers, counter-clockwise seen from outside
+   the cell: SVPHGetCellPolyhedra()) and where each cell's stream ends; in 2D the cell's counter-clockwise
+   vertex cycle as a VTK_POLYGON (type 7, points with z = 0), in 1D the interval centroid -/+ volume/2 as a
+   VTK_LINE (type 3, y = z = 0). The cells are grouped by vertex count (stable within a group), so that
+   meshio reads them as few "polygon" ("polyhedronN") blocks, in the order of their cell data;
    the cell data "id" maps a cell back to its particle. Cell data, named as the particle fields
    (SVPHFieldTable): "id" and "mat" (Int64), "x" and "v" (3 components, zero-padded), "rho", "P", "eps",
    "m", "h" and "vol" (the cell's volume, area or length); the field data "TimeValue" holds the time.
 
    Format: VTKFile version 1.0, byte_order LittleEndian, header_type UInt64; every array inline in
    format="binary" (base64 of a UInt64 byte count followed by the raw little-endian array, one stream), so
-   the file holds the doubles exactly. Points and real fields are Float64, connectivity and offsets Int64,
-   types UInt8.
+   the file holds the doubles exactly. Points and real fields are Float64, connectivity, offsets, faces and
+   faceoffsets Int64, types UInt8.
 
    On one rank the file is filename. On N > 1 ranks, with STEM the filename without a trailing .vtu (or
    .pvtu), rank r writes its local cells (no halo cells) as the piece STEM_pRRRR.vtu (r in 4 digits at least,
@@ -406,7 +431,6 @@ PetscErrorCode SVPHVoronoiViewVTU(SVPH svph, const char filename[])
   PetscCheck(svph->setupcalled && svph->p, comm, PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() before SVPHVoronoiViewVTU()");
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCheck(svph->dim == 1 || svph->dim == 2, comm, PETSC_ERR_SUP, "SVPHVoronoiViewVTU(): %" PetscInt_FMT "D cells (polyhedra) are not written yet", svph->dim);
   PetscCall(PetscLogEventBegin(SVPH_Output, 0, 0, 0, 0));
   p = svph->p;
   PetscCall(SVPHParticlesOpen(p));

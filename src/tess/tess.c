@@ -424,6 +424,7 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(PetscFree(t->xvoid));
   PetscCall(PetscFree(t->vfint));
   PetscCall(PetscFree(t->vfreal));
+  PetscCall(PetscFree(t->poly));
   PetscCall(PetscFree2(t->perm, t->key));
   PetscCall(PetscFree(t->iscratch));
   PetscCall(PetscFree(t->rscratch));
@@ -474,11 +475,130 @@ PetscErrorCode SVPHGetCellPolygons(SVPH svph, PetscInt *nvert, const PetscReal *
   PetscFunctionBeginUser;
   PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
   PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
-  PetscCheck(svph->dim == 2, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "Cell polygons exist in 2D (this run is %" PetscInt_FMT "D)", svph->dim);
+  PetscCheck(svph->dim == 2, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "Cell polygons exist in 2D (this run is %" PetscInt_FMT "D: SVPHGetCellPolyhedra() in 3D)", svph->dim);
   *nvert = svph->tess.nvert;
   *vx    = svph->tess.vx;
   *cvoff = svph->tess.cvoff;
   *cvert = svph->tess.cvert;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHTessCellPolyhedra - the local cells of the 3D dual as polyhedra, read back from its DMPlex
+   (cells -> polygons -> edges -> vertices, SVPHTessPlexFromStrata(); through SVPHTessGetPlex())
+
+   Not Collective
+
+   Output Parameters:
++  cfoff - the polygons of cell c are k = cfoff[c] .. cfoff[c + 1])
+.  fvoff - polygon k is the vertex loop fvert[fvoff[k] .. fvoff[k + 1])
+-  fvert - vertex numbers of tess.vx (the plex vertex minus the first vertex point), every loop
+           counter-clockwise seen from outside its cell
+
+   Notes:
+   Loop vertex j of a polygon is the start of edge j of its cone, the end if the edge runs backwards in it
+   (orientation -1); the loop runs counter-clockwise seen from outside the polygon's first cell and
+   backwards in the other one (orientation -1 in that cell's cone; tess3d.c), so that every loop is
+   outward for its cell (right-hand rule) and a face shared by two local cells appears in both, once each
+   way. The arrays are carved from tess.poly (kept across steps) and valid until the next tessellation or
+   call.
+
+   Level: developer
+
+.seealso: `SVPHGetCellPolyhedra()`, `SVPHTessGetPlex()`
+@*/
+PetscErrorCode SVPHTessCellPolyhedra(SVPH svph, const PetscInt **cfoff, const PetscInt **fvoff, const PetscInt **fvert)
+{
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nc = t->ncell;
+  PetscInt       vStart, vEnd, nf = 0, nfv = 0, *co, *vo, *fv;
+  DM             plex;
+
+  PetscFunctionBeginUser;
+  PetscCheck(svph->dim == 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cell polyhedra need a 3D tessellation (dimension %" PetscInt_FMT ")", svph->dim);
+  PetscCall(SVPHTessGetPlex(svph, &plex));
+  PetscCheck(plex, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cell polyhedra: the 3D tessellation has no DMPlex");
+  PetscCall(DMPlexGetDepthStratum(plex, 0, &vStart, &vEnd));
+  PetscCheck(vEnd - vStart == t->nvert, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cell polyhedra: the plex has %" PetscInt_FMT " vertices, the tessellation %" PetscInt_FMT, vEnd - vStart, t->nvert);
+  for (PetscInt c = 0; c < nc; c++) {
+    const PetscInt *cone;
+    PetscInt        n;
+    PetscCall(DMPlexGetConeSize(plex, c, &n));
+    PetscCall(DMPlexGetCone(plex, c, &cone));
+    nf += n;
+    for (PetscInt q = 0, m; q < n; q++) {
+      PetscCall(DMPlexGetConeSize(plex, cone[q], &m));
+      nfv += m;
+    }
+  }
+  PetscCall(SVPHTessGrow((void **)&t->poly, &t->poly_alloc, nc + 1 + nf + 1 + nfv, sizeof(PetscInt)));
+  co    = t->poly;
+  vo    = co + nc + 1;
+  fv    = vo + nf + 1;
+  co[0] = 0;
+  vo[0] = 0;
+  for (PetscInt c = 0, k = 0; c < nc; c++) {
+    const PetscInt *cone, *ornt;
+    PetscInt        n;
+    PetscCall(DMPlexGetConeSize(plex, c, &n));
+    PetscCall(DMPlexGetCone(plex, c, &cone));
+    PetscCall(DMPlexGetConeOrientation(plex, c, &ornt));
+    for (PetscInt q = 0; q < n; q++, k++) {
+      const PetscInt *ec, *eo;
+      PetscInt        m;
+      PetscCall(DMPlexGetConeSize(plex, cone[q], &m));
+      PetscCall(DMPlexGetCone(plex, cone[q], &ec));
+      PetscCall(DMPlexGetConeOrientation(plex, cone[q], &eo));
+      for (PetscInt j = 0; j < m; j++) { /* the loop from its first vertex, backwards if the polygon is reversed here */
+        const PetscInt  l = ornt[q] < 0 ? (m - j) % m : j;
+        const PetscInt *vc;
+        PetscCall(DMPlexGetCone(plex, ec[l], &vc));
+        fv[vo[k] + j] = vc[eo[l] < 0 ? 1 : 0] - vStart;
+        PetscCheck(fv[vo[k] + j] >= 0 && fv[vo[k] + j] < vEnd - vStart, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cell %" PetscInt_FMT ": polygon %" PetscInt_FMT " has the point %" PetscInt_FMT ", not a vertex", c, cone[q], vc[eo[l] < 0 ? 1 : 0]);
+      }
+      vo[k + 1] = vo[k] + m;
+    }
+    co[c + 1] = k;
+  }
+  *cfoff = co;
+  *fvoff = vo;
+  *fvert = fv;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHGetCellPolyhedra - the 3D Voronoi cells of the local particles as polyhedra: per cell its faces, each
+   a loop of vertices
+
+   Not Collective
+
+   Output Parameters:
++  nvert - number of vertices
+.  vx - vertex coordinates, 3 nvert
+.  cfoff - offsets of the cells' faces: the faces of cell c are k = cfoff[c] .. cfoff[c+1])
+.  fvoff - offsets of the faces' vertices: face k is the loop fvert[fvoff[k] .. fvoff[k+1])
+-  fvert - vertex numbers; every loop runs counter-clockwise seen from outside its cell (its area vector,
+           by the right-hand rule, points outwards)
+
+   Notes:
+   The 3D analogue of SVPHGetCellPolygons(): a face shared by two local cells appears in both, once each
+   way round; the faces are the polygons of the cell's cone in the DMPlex of SVPHGetTessellation(), in cone
+   order, and the vertices are its vertices, in the same order (plex point = number of cells + vertex). The
+   arrays are owned by the solver and valid until the next tessellation.
+
+   Level: intermediate
+
+.seealso: `SVPHGetCellPolygons()`, `SVPHGetTessellation()`, `SVPHGetFaces()`, `SVPHVoronoiViewVTU()`
+@*/
+PetscErrorCode SVPHGetCellPolyhedra(SVPH svph, PetscInt *nvert, const PetscReal **vx, const PetscInt **cfoff, const PetscInt **fvoff, const PetscInt **fvert)
+{
+  PetscFunctionBeginUser;
+  PetscValidHeaderSpecific(svph, SVPH_CLASSID, 1);
+  PetscCheck(svph->setupcalled, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_WRONGSTATE, "Call SVPHSetUp() first");
+  PetscCheck(svph->dim == 3, PetscObjectComm((PetscObject)svph), PETSC_ERR_SUP, "Cell polyhedra exist in 3D (this run is %" PetscInt_FMT "D: SVPHGetCellPolygons() in 2D)", svph->dim);
+  PetscCall(SVPHTessCellPolyhedra(svph, cfoff, fvoff, fvert));
+  *nvert = svph->tess.nvert;
+  *vx    = svph->tess.vx;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

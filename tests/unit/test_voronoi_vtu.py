@@ -28,13 +28,15 @@ POINTS_OPTS = {"svph_problem_type": "points", "svph_points_distribution": "rando
 
 # ------------------------------------------------------------------ readers
 def read_vtu(path):
-    """The file as flat arrays in file order: points, cells (list of index arrays), type name of each
-    cell, cell data (concatenated over meshio's blocks, which are consecutive runs of the file)."""
+    """The file as flat arrays in file order: points, cells (list of index arrays; a polyhedron, 3D, the
+    list of its faces' index arrays), type name of each cell, cell data (concatenated over meshio's
+    blocks, which are consecutive runs of the file)."""
     m = meshio.read(path)
     cells, kinds = [], []
     for block in m.cells:
+        poly = block.type.startswith("polyhedron")
         for c in block.data:
-            cells.append(np.asarray(c))
+            cells.append([np.asarray(f) for f in c] if poly else np.asarray(c))
             kinds.append(block.type)
     data = {k: np.concatenate(v) for k, v in m.cell_data.items()}
     return m.points, cells, kinds, data, m.field_data

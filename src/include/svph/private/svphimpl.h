@@ -236,6 +236,8 @@ typedef struct {
   PetscInt        *vfint, vfint_alloc;
   PetscReal       *vfreal;
   PetscInt         vfreal_alloc;
+  /* 3D: the local cells as polyhedra read back from the plex (SVPHTessCellPolyhedra()), kept across steps */
+  PetscInt        *poly, poly_alloc;
 } SVPHTess;
 
 /* The faces of the local cells as the void rule reads them (SVPHTessVoidGenerators()): the faces of
@@ -728,6 +730,7 @@ PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *
 PETSC_EXTERN PetscErrorCode SVPHTessVoidGenerators(SVPH, const SVPHTessCellFaces *, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscBool, PetscInt, PetscInt, PetscInt **, PetscInt **, PetscInt **, PetscInt **, PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHTessGrow(void **, PetscInt *, PetscInt, size_t);
+PETSC_EXTERN PetscErrorCode SVPHTessCellPolyhedra(SVPH, const PetscInt **, const PetscInt **, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCells(SVPHTess *, PetscInt, PetscInt);
