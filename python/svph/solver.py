@@ -51,9 +51,9 @@ class Solver(_Handle):
     any rank is raised on every rank (:class:`Error` with :attr:`Error.ranks`), unless a rank failed
     inside the C code while the others wait for it in a collective call (then that rank aborts the
     job after :data:`MPI_ERROR_TIMEOUT` s). The other methods are local: :meth:`field`,
-    :meth:`faces`, :meth:`cell_geometry`, :meth:`cell_polygons`, :meth:`cell_polyhedra`, :meth:`geometry`,
-    :attr:`tessellation` and :meth:`tessellation_stats` give this rank's particles and cells;
-    :attr:`n_global` and :meth:`report` are the same on every rank.
+    :meth:`faces`, :meth:`cell_geometry`, :meth:`cell_polygons`, :meth:`cell_polyhedra`,
+    :meth:`geometry`, :attr:`tessellation` and :meth:`tessellation_stats` give this rank's particles
+    and cells; :attr:`n_global` and :meth:`report` are the same on every rank.
 
     The solver owns C memory: use it as a context manager or call :meth:`destroy`. The PETSc
     objects returned by :attr:`ts`, :attr:`swarm` and :attr:`tessellation` hold their own PETSc
@@ -585,9 +585,9 @@ class Solver(_Handle):
         return None if rows is None else (np.ascontiguousarray(rows[:, 0]), np.ascontiguousarray(rows[:, 1:]))
 
     def write_vtu(self, filename):
-        """Write the current Voronoi dual as a VTU file of polyhedra (3D), polygons (2D) or lines (1D), one cell per
-        local particle with its fields as cell data (``SVPHVoronoiViewVTU``); read it with meshio or
-        ParaView. Collective: on N ranks every rank writes its cells as ``STEM_pRRRR.vtu`` and rank 0
+        """Write the current Voronoi dual as a VTU file of polyhedra (3D), polygons (2D) or lines (1D),
+        one cell per local particle with its fields as cell data (``SVPHVoronoiViewVTU``); read it with
+        meshio or ParaView. Collective: on N ranks every rank writes its cells as ``STEM_pRRRR.vtu`` and rank 0
         the ``STEM.pvtu`` listing them (``STEM``: ``filename`` without a trailing ``.vtu``).
 
         :arg filename: the file to write (a ``str`` or path-like; ``.vtu`` is not appended).
