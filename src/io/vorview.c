@@ -1,9 +1,9 @@
 /* vorview.c - the Voronoi dual as an XML VTK UnstructuredGrid (.vtu): VTK_POLYHEDRON cells in 3D,
-   VTK_POLYGON cells in 2D, VTK_LINE cells in 1D, one cell per local particle with its fields as cell data, inline base64 binary; and the
-   -svph_voronoi_vtu series (PREFIX_NNNNNN.vtu plus the ParaView collection PREFIX.pvd). On N ranks every
-   rank writes its local cells as a piece of its own (STEM_pRRRR.vtu) and rank 0 the PUnstructuredGrid
-   STEM.pvtu listing them. Our own writer because PETSc's VTK and HDF5/XDMF viewers mislabel polygons
-   (toolchain.md 4). */
+   VTK_POLYGON cells in 2D, VTK_LINE cells in 1D, one cell per local particle with its fields as cell
+   data, inline base64 binary; and the -svph_voronoi_vtu series (PREFIX_NNNNNN.vtu plus the ParaView
+   collection PREFIX.pvd). On N ranks every rank writes its local cells as a piece of its own
+   (STEM_pRRRR.vtu) and rank 0 the PUnstructuredGrid STEM.pvtu listing them. Our own writer because
+   PETSc's VTK and HDF5/XDMF viewers mislabel polygons (toolchain.md 4). */
 #include <svph/private/svphimpl.h>
 #include <errno.h>
 #include <stdint.h>
