@@ -1,16 +1,21 @@
 /* points.c - a uniform ideal gas (rho0, v0, P0) on a chosen point set in 1D, 2D or 3D: a box (any
-   dimension), a convex polygon or a disk (2D) (the regular K-gon inscribed in the circle); lattice, jittered, random or the
-   talk's quantised random points (method.md 10.1). The exact solution is the uniform state. It serves
-   the tessellation and interpolation tests, benchmarks and "a uniform state at rest stays at rest". */
+   dimension), a convex polygon or a disk (2D) (the regular K-gon inscribed in the circle), a convex
+   polyhedron given as half-spaces or a ball (3D) (the polyhedron of the tangent planes at the vertices of
+   a subdivided icosahedron); lattice, jittered, random or the talk's quantised random points (method.md
+   10.1). The exact solution is the uniform state. It serves the tessellation and interpolation tests,
+   benchmarks and "a uniform state at rest stays at rest". */
 #include <svph/private/svphimpl.h>
 #include <petsc/private/hashsetij.h>
+#include <petsc/private/hashmapij.h>
 
-typedef enum { POINTS_BOX, POINTS_POLYGON, POINTS_DISK } PointsDomain;
-static const char *const PointsDomains[] = {"box", "polygon", "disk", "PointsDomain", "POINTS_", NULL};
+typedef enum { POINTS_BOX, POINTS_POLYGON, POINTS_DISK, POINTS_POLYHEDRON, POINTS_BALL } PointsDomain;
+static const char *const PointsDomains[] = {"box", "polygon", "disk", "polyhedron", "ball", "PointsDomain", "POINTS_", NULL};
 typedef enum { POINTS_LATTICE, POINTS_JITTERED, POINTS_RANDOM, POINTS_QUANTISED } PointsDistribution;
 static const char *const PointsDistributions[] = {"lattice", "jittered", "random", "quantised", "PointsDistribution", "POINTS_", NULL};
 
-#define POINTS_MAX_VERT 1024 /* vertices of -svph_points_polygon */
+#define POINTS_MAX_VERT   1024 /* vertices of -svph_points_polygon */
+#define POINTS_MAX_PLANES 256  /* planes of -svph_points_planes */
+#define POINTS_MAX_REFINE 5    /* -svph_points_ball_refine: 10 4^5 + 2 = 10242 planes */
 
 typedef struct {
   PetscInt           dim;
@@ -21,9 +26,14 @@ typedef struct {
   PetscInt           nvert;             /* polygon and disk: the vertices, counter-clockwise */
   PetscBool          poly_user;         /* the vertices came from -svph_points_polygon */
   PetscReal         *poly;
-  PetscReal          center[2], radius; /* disk */
-  PetscInt           sides;
-  PetscReal          area, area_err;    /* area (length in 1D); disk: (area - pi R^2) / (pi R^2) */
+  PetscReal          center[SVPH_MAX_DIM], radius; /* disk, ball */
+  PetscInt           sides;             /* disk */
+  PetscInt           refine;            /* ball */
+  PetscInt           nplane;            /* polyhedron and ball: the planes (unit normals, from shape) */
+  PetscBool          planes_user;       /* the planes came from -svph_points_planes */
+  PetscReal         *planes;
+  SVPHDomain         shape;             /* polyhedron and ball: a 3D domain of their own, for the checks, faces and volume */
+  PetscReal          area, area_err;    /* area (length in 1D, volume in 3D); disk: (area - pi R^2) / (pi R^2), ball: (V - 4/3 pi R^3) / (4/3 pi R^3) */
   SVPHBoundaryType   bcall, bc[SVPH_MAX_DIM];
   const char        *bcopt[SVPH_MAX_DIM]; /* the option that set bc[d], for the error messages */
   PetscInt           nx, ny, nz, n;       /* lattice size; number of points made */
@@ -32,13 +42,14 @@ typedef struct {
   PetscReal          rho0, p0, v0[SVPH_MAX_DIM], eps0;
 } Problem_Points;
 
-/* Signed distance from x to the polygon (> 0 inside), or to the box */
+/* Signed distance from x to the polygon or polyhedron (> 0 inside), or to the box */
 static PetscReal PointsInsideDistance(const Problem_Points *pt, const PetscReal x[])
 {
   PetscReal dmin = PETSC_MAX_REAL;
 
   for (PetscInt d = 0; d < pt->dim; d++) dmin = PetscMin(dmin, PetscMin(x[d] - pt->lo[d], pt->hi[d] - x[d]));
-  if (pt->domain != POINTS_BOX) {
+  for (PetscInt s = 0; s < pt->nplane; s++) dmin = PetscMin(dmin, pt->planes[4 * s + 3] - SVPHDot(3, &pt->planes[4 * s], x));
+  if (pt->domain == POINTS_POLYGON || pt->domain == POINTS_DISK) {
     for (PetscInt k = 0; k < pt->nvert; k++) {
       const PetscReal *a = &pt->poly[2 * k], *b = &pt->poly[2 * ((k + 1) % pt->nvert)];
       const PetscReal  ex = b[0] - a[0], ey = b[1] - a[1], len = PetscSqrtReal(ex * ex + ey * ey);
@@ -92,27 +103,143 @@ static PetscErrorCode PointsFindDuplicate(PetscInt dim, PetscInt n, const PetscR
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The midpoint of the edge a - b on the unit sphere, made once per edge (mid: edge -> vertex) */
+static PetscErrorCode PointsEdgeMidpoint(PetscHMapIJ mid, PetscInt a, PetscInt b, PetscInt *nv, PetscReal x[], PetscInt *m)
+{
+  PetscHashIJKey key = {PetscMin(a, b), PetscMax(a, b)};
+  PetscReal      l   = 0.0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscHMapIJGet(mid, key, m));
+  if (*m >= 0) PetscFunctionReturn(PETSC_SUCCESS);
+  *m = (*nv)++;
+  for (PetscInt d = 0; d < 3; d++) {
+    x[3 * *m + d] = 0.5 * (x[3 * a + d] + x[3 * b + d]);
+    l += PetscSqr(x[3 * *m + d]);
+  }
+  for (PetscInt d = 0; d < 3; d++) x[3 * *m + d] /= PetscSqrtReal(l);
+  PetscCall(PetscHMapIJSet(mid, key, *m));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The ball's directions: the 12 vertices of the icosahedron (cyclic permutations of (0, +-1, +-phi))
+   on the unit sphere, its 20 faces (the vertex triples at the edge length 2), then `level` times every
+   triangle cut into 4 at its edge midpoints pushed out to the sphere: 10 4^level + 2 unit vectors x[3 nv],
+   in the order made (the same on every rank and run) */
+static PetscErrorCode PointsIcosphere(PetscInt level, PetscInt *nv, PetscReal **x)
+{
+  const PetscReal phi = 0.5 * (1.0 + PetscSqrtReal(5.0));
+  const PetscInt  nvmax = 10 * ((PetscInt)1 << (2 * level)) + 2, nfmax = 20 * ((PetscInt)1 << (2 * level));
+  PetscInt       *f, *g, nf = 0, n = 0;
+  PetscReal      *v;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(3 * nvmax, &v));
+  PetscCall(PetscMalloc1(3 * nfmax, &f)); /* two allocations: they swap every level */
+  PetscCall(PetscMalloc1(3 * nfmax, &g));
+  for (PetscInt c = 0; c < 3; c++) /* (0, s1, s2 phi) and its cyclic permutations */
+    for (PetscInt k = 0; k < 4; k++) {
+      const PetscReal p[3] = {0.0, k & 1 ? -1.0 : 1.0, k & 2 ? -phi : phi}, l = PetscSqrtReal(1.0 + phi * phi);
+      for (PetscInt d = 0; d < 3; d++) v[3 * n + (d + c) % 3] = p[d] / l;
+      n++;
+    }
+  for (PetscInt a = 0; a < 12; a++) /* the faces: three vertices pairwise at the edge length (2 / |(0, 1, phi)| on the unit sphere) */
+    for (PetscInt b = a + 1; b < 12; b++)
+      for (PetscInt c = b + 1; c < 12; c++) {
+        const PetscInt t[3] = {a, b, c};
+        PetscBool      edge = PETSC_TRUE;
+        for (PetscInt e = 0; e < 3; e++) {
+          PetscReal d2 = 0.0;
+          for (PetscInt d = 0; d < 3; d++) d2 += PetscSqr(v[3 * t[e] + d] - v[3 * t[(e + 1) % 3] + d]);
+          edge = (PetscBool)(edge && PetscAbsReal(d2 * (1.0 + phi * phi) - 4.0) < 1e-9);
+        }
+        if (!edge) continue;
+        for (PetscInt e = 0; e < 3; e++) f[3 * nf + e] = t[e];
+        nf++;
+      }
+  PetscCheck(nf == 20, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The icosahedron has %" PetscInt_FMT " faces, not 20", nf);
+  for (PetscInt l = 0; l < level; l++) {
+    PetscHMapIJ mid;
+    PetscCall(PetscHMapIJCreate(&mid));
+    for (PetscInt q = 0; q < nf; q++) {
+      const PetscInt *t = &f[3 * q];
+      PetscInt        m[3];
+      for (PetscInt e = 0; e < 3; e++) PetscCall(PointsEdgeMidpoint(mid, t[e], t[(e + 1) % 3], &n, v, &m[e]));
+      const PetscInt sub[4][3] = {{t[0], m[0], m[2]}, {t[1], m[1], m[0]}, {t[2], m[2], m[1]}, {m[0], m[1], m[2]}};
+      for (PetscInt k = 0; k < 4; k++)
+        for (PetscInt e = 0; e < 3; e++) g[3 * (4 * q + k) + e] = sub[k][e];
+    }
+    PetscCall(PetscHMapIJDestroy(&mid));
+    nf *= 4;
+    {
+      PetscInt *tmp = f;
+      f             = g;
+      g             = tmp;
+    }
+  }
+  PetscCheck(n == nvmax, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The subdivided icosahedron has %" PetscInt_FMT " vertices, not %" PetscInt_FMT, n, nvmax);
+  PetscCall(PetscFree(f));
+  PetscCall(PetscFree(g));
+  *nv = n;
+  *x  = v;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Polyhedron and ball: the planes checked and normalised by a 3D domain of the problem's own; its volume
+   and bounding box become the domain's measure and box */
+static PetscErrorCode PointsSetPolyhedron(Problem_Points *pt)
+{
+  const PetscReal *pl;
+  PetscInt         n;
+
+  PetscFunctionBeginUser;
+  if (!pt->shape) PetscCall(SVPHDomainCreate(3, &pt->shape));
+  PetscCall(SVPHDomainSetPolyhedron(pt->shape, pt->nplane, pt->planes));
+  PetscCall(SVPHDomainGetPolyhedron(pt->shape, &n, &pl, NULL));
+  PetscCall(PetscArraycpy(pt->planes, pl, 4 * n));
+  PetscCall(SVPHDomainGetVolume(pt->shape, &pt->area));
+  for (PetscInt d = 0; d < 3; d++) {
+    pt->lo[d] = PETSC_MAX_REAL;
+    pt->hi[d] = PETSC_MIN_REAL;
+  }
+  for (PetscInt s = 0; s < n; s++) {
+    const PetscReal *xyz;
+    PetscInt         m;
+    PetscCall(SVPHDomainGetPolyhedronFace(pt->shape, s, &m, &xyz));
+    for (PetscInt k = 0; k < m; k++)
+      for (PetscInt d = 0; d < 3; d++) {
+        pt->lo[d] = PetscMin(pt->lo[d], xyz[3 * k + d]);
+        pt->hi[d] = PetscMax(pt->hi[d], xyz[3 * k + d]);
+      }
+  }
+  if (pt->domain == POINTS_BALL) {
+    const PetscReal vb = 4.0 / 3.0 * PETSC_PI * pt->radius * pt->radius * pt->radius;
+    pt->area_err       = (pt->area - vb) / vb;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph, PetscOptionItems *PetscOptionsObject)
 {
   Problem_Points *pt = (Problem_Points *)pr->data;
-  PetscInt        nlo = SVPH_MAX_DIM, nhi = SVPH_MAX_DIM, nv0 = SVPH_MAX_DIM, ncen = 2, npoly = 2 * POINTS_MAX_VERT;
-  PetscBool       loset = PETSC_FALSE, hiset = PETSC_FALSE, v0set = PETSC_FALSE, censet = PETSC_FALSE, polyset = PETSC_FALSE, nxset = PETSC_FALSE, nyset = PETSC_FALSE, nzset = PETSC_FALSE, nset = PETSC_FALSE, set;
-  PetscReal       polybuf[2 * POINTS_MAX_VERT], lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], v0[SVPH_MAX_DIM], cen[2]; /* on the stack: PetscOptionsHeadEnd() may return early */
+  PetscInt        nlo = SVPH_MAX_DIM, nhi = SVPH_MAX_DIM, nv0 = SVPH_MAX_DIM, ncen = 2, npoly = 2 * POINTS_MAX_VERT, nplanes = 4 * POINTS_MAX_PLANES;
+  PetscBool       loset = PETSC_FALSE, hiset = PETSC_FALSE, v0set = PETSC_FALSE, censet = PETSC_FALSE, polyset = PETSC_FALSE, planeset = PETSC_FALSE, nxset = PETSC_FALSE, nyset = PETSC_FALSE, nzset = PETSC_FALSE, nset = PETSC_FALSE, set;
+  PetscReal       polybuf[2 * POINTS_MAX_VERT], planebuf[4 * POINTS_MAX_PLANES], lo[SVPH_MAX_DIM], hi[SVPH_MAX_DIM], v0[SVPH_MAX_DIM], cen[SVPH_MAX_DIM]; /* on the stack: PetscOptionsHeadEnd() may return early */
 
   PetscFunctionBeginUser;
-  polybuf[0] = 0.0;
+  polybuf[0] = planebuf[0] = 0.0;
   for (PetscInt k = 0; k < 2 * pt->nvert && pt->poly_user; k++) polybuf[k] = pt->poly[k];
+  for (PetscInt k = 0; k < 4 * pt->nplane && pt->planes_user; k++) planebuf[k] = pt->planes[k];
   for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) {
-    lo[d] = pt->blo[d];
-    hi[d] = pt->bhi[d];
-    v0[d] = pt->v0[d];
+    lo[d]  = pt->blo[d];
+    hi[d]  = pt->bhi[d];
+    v0[d]  = pt->v0[d];
+    cen[d] = pt->center[d];
   }
-  cen[0] = pt->center[0];
-  cen[1] = pt->center[1];
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-svph_problem_n", &nset));
   PetscOptionsHeadBegin(PetscOptionsObject, "Points: a uniform gas on a point set");
   PetscCall(PetscOptionsInt("-svph_points_dim", "Space dimension: 1, 2 or 3", "", pt->dim, &pt->dim, NULL));
-  PetscCall(PetscOptionsEnum("-svph_points_domain", "Domain: box, polygon (convex, 2D) or disk (the regular K-gon inscribed in a circle, 2D)", "", PointsDomains, (PetscEnum)pt->domain, (PetscEnum *)&pt->domain, NULL));
+  PetscCall(PetscOptionsEnum("-svph_points_domain", "Domain: box, polygon (convex, 2D), disk (the regular K-gon inscribed in a circle, 2D), polyhedron (convex, half-spaces, 3D) or ball (the polyhedron of tangent planes at a subdivided icosahedron's vertices, 3D)", "", PointsDomains, (PetscEnum)pt->domain, (PetscEnum *)&pt->domain, NULL));
   switch (pt->domain) {
   case POINTS_BOX:
     PetscCall(PetscOptionsRealArray("-svph_points_lo", "Lower corner of the box, dim values (default 0)", "", lo, &nlo, &loset));
@@ -125,6 +252,15 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
     PetscCall(PetscOptionsRealArray("-svph_points_disk_center", "Centre x,y of the disk", "", cen, &ncen, &censet));
     PetscCall(PetscOptionsReal("-svph_points_disk_radius", "Radius R of the disk (the polygon's circumradius)", "", pt->radius, &pt->radius, NULL));
     PetscCall(PetscOptionsInt("-svph_points_disk_sides", "Sides K of the regular polygon approximating the disk (vertices at angles 2 pi k/K)", "", pt->sides, &pt->sides, NULL));
+    break;
+  case POINTS_POLYHEDRON:
+    PetscCall(PetscOptionsRealArray("-svph_points_planes", "Planes nx,ny,nz,c,... of a convex polyhedron, inside n . x <= c (at least 4, normals of any length; bounded, every plane a face)", "", planebuf, &nplanes, &planeset));
+    break;
+  case POINTS_BALL:
+    ncen = 3;
+    PetscCall(PetscOptionsRealArray("-svph_points_ball_center", "Centre x,y,z of the ball", "", cen, &ncen, &censet));
+    PetscCall(PetscOptionsReal("-svph_points_ball_radius", "Radius R of the ball (the inradius of its circumscribed polyhedron)", "", pt->radius, &pt->radius, NULL));
+    PetscCall(PetscOptionsInt("-svph_points_ball_refine", "Level L: the ball is the polyhedron of the tangent planes at the 10 4^L + 2 vertices of the icosahedron subdivided L times (0 .. 5; it contains the ball, volume error in the report)", "", pt->refine, &pt->refine, NULL));
     break;
   }
   PetscCall(PetscOptionsEnum("-svph_points_bc", "Boundary of every side: open (cells clipped at the domain, no images), wall or periodic (box only)", "", SVPHBoundaryTypes, (PetscEnum)pt->bcall, (PetscEnum *)&pt->bcall, NULL));
@@ -155,7 +291,10 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
 
   PetscCheck(pt->dim >= 1 && pt->dim <= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_dim %" PetscInt_FMT ": the points problem is 1D, 2D or 3D", pt->dim);
   PetscCheck(pt->dist != POINTS_QUANTISED || pt->dim <= 2, PETSC_COMM_SELF, PETSC_ERR_SUP, "-svph_points_distribution quantised is 1D or 2D (the talk's grid); -svph_points_dim 3 has lattice, jittered and random");
-  PetscCheck(pt->domain == POINTS_BOX || pt->dim == 2, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_points_domain %s needs -svph_points_dim 2 (got %" PetscInt_FMT ")", PointsDomains[pt->domain], pt->dim);
+  {
+    const PetscInt need = pt->domain == POINTS_POLYGON || pt->domain == POINTS_DISK ? 2 : (pt->domain == POINTS_BOX ? pt->dim : 3);
+    PetscCheck(pt->dim == need, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-svph_points_domain %s needs -svph_points_dim %" PetscInt_FMT " (got %" PetscInt_FMT ")", PointsDomains[pt->domain], need, pt->dim);
+  }
   PetscCheck(pt->rho0 > 0.0 && PetscIsNormalReal(pt->rho0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_rho0 %g must be > 0", (double)pt->rho0);
   PetscCheck(pt->p0 >= 0.0 && !PetscIsInfOrNanReal(pt->p0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_p0 %g must be >= 0", (double)pt->p0);
   PetscCheck(!v0set || nv0 == pt->dim, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_v0 needs %" PetscInt_FMT " values (the dimension), got %" PetscInt_FMT, pt->dim, nv0);
@@ -205,8 +344,44 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
       pt->poly[2 * k + 1] = pt->center[1] + pt->radius * PetscSinReal(a);
     }
     break;
+  case POINTS_POLYHEDRON:
+    PetscCheck(planeset || pt->planes_user, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "-svph_points_domain polyhedron needs -svph_points_planes nx,ny,nz,c,...");
+    if (planeset) {
+      PetscCheck(nplanes < 4 * POINTS_MAX_PLANES, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_planes: at most %d planes", POINTS_MAX_PLANES - 1);
+      PetscCheck(nplanes % 4 == 0, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_planes has %" PetscInt_FMT " numbers: it needs 4 per plane (nx,ny,nz,c)", nplanes);
+      PetscCheck(nplanes >= 16, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_planes has %" PetscInt_FMT " planes: a polyhedron needs at least 4", nplanes / 4);
+      for (PetscInt k = 0; k < nplanes; k++) PetscCheck(!PetscIsInfOrNanReal(planebuf[k]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_planes: number %" PetscInt_FMT " (plane %" PetscInt_FMT ") is not finite", k, k / 4);
+      PetscCall(PetscFree(pt->planes));
+      PetscCall(PetscMalloc1(nplanes, &pt->planes));
+      PetscCall(PetscArraycpy(pt->planes, planebuf, nplanes));
+      pt->nplane      = nplanes / 4;
+      pt->planes_user = PETSC_TRUE;
+    }
+    break;
+  case POINTS_BALL: {
+    PetscReal *dir = NULL;
+    PetscInt   nd  = 0;
+    PetscCheck(!censet || ncen == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "-svph_points_ball_center needs 3 values, got %" PetscInt_FMT, ncen);
+    PetscCheck(pt->radius > 0.0 && PetscIsNormalReal(pt->radius), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_ball_radius %g must be > 0", (double)pt->radius);
+    PetscCheck(pt->refine >= 0 && pt->refine <= POINTS_MAX_REFINE, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-svph_points_ball_refine %" PetscInt_FMT " must be in [0, %d]", pt->refine, POINTS_MAX_REFINE);
+    for (PetscInt d = 0; d < 3; d++) pt->center[d] = cen[d];
+    PetscCall(PointsIcosphere(pt->refine, &nd, &dir));
+    PetscCall(PetscFree(pt->planes));
+    PetscCall(PetscMalloc1(4 * nd, &pt->planes));
+    for (PetscInt k = 0; k < nd; k++) { /* tangent at centre + R u: u . x <= u . centre + R */
+      for (PetscInt d = 0; d < 3; d++) pt->planes[4 * k + d] = dir[3 * k + d];
+      pt->planes[4 * k + 3] = SVPHDot(3, &dir[3 * k], pt->center) + pt->radius;
+    }
+    PetscCall(PetscFree(dir));
+    pt->nplane      = nd;
+    pt->planes_user = PETSC_FALSE;
+  } break;
   }
-  if (pt->domain != POINTS_BOX) { /* orientation (counter-clockwise), area and bounding box; convexity is checked by SVPHDomainSetPolygon */
+  if (pt->domain == POINTS_POLYHEDRON || pt->domain == POINTS_BALL) {
+    PetscCall(PointsSetPolyhedron(pt));
+    for (PetscInt d = 0; d < 3; d++) PetscCheck(pt->bc[d] == SVPH_BC_OPEN, PETSC_COMM_SELF, PETSC_ERR_SUP, "%s %s: a %s's sides are open (cells clipped, no images); wall and periodic boundaries need -svph_points_domain box", pt->bcopt[d], SVPHBoundaryTypes[pt->bc[d]], PointsDomains[pt->domain]);
+  } else pt->nplane = 0;
+  if (pt->domain == POINTS_POLYGON || pt->domain == POINTS_DISK) { /* orientation (counter-clockwise), area and bounding box; convexity is checked by SVPHDomainSetPolygon */
     PetscReal a2 = 0.0;
     for (PetscInt k = 0; k < pt->nvert; k++) {
       const PetscInt l = (k + 1) % pt->nvert;
@@ -285,7 +460,8 @@ static PetscErrorCode SVPHProblemSetUp_Points(SVPHProblem pr, SVPH svph)
   }
   PetscCall(SVPHDomainSetBox(dom, pt->lo, pt->hi));
   PetscCall(SVPHDomainSetTessellationBox(dom, blo, bhi));
-  if (pt->domain != POINTS_BOX) PetscCall(SVPHDomainSetPolygon(dom, pt->nvert, pt->poly));
+  if (pt->domain == POINTS_POLYGON || pt->domain == POINTS_DISK) PetscCall(SVPHDomainSetPolygon(dom, pt->nvert, pt->poly));
+  if (pt->nplane) PetscCall(SVPHDomainSetPolyhedron(dom, pt->nplane, pt->planes));
   pt->eps0 = svph->eos->ops.u_from_p(svph->eos, 0, pt->rho0, pt->p0);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -478,7 +654,7 @@ static PetscErrorCode SVPHProblemExact_Points(SVPHProblem pr, PetscInt dim, cons
 static PetscErrorCode SVPHProblemParams_Points(SVPHProblem pr, char *buf, size_t len)
 {
   Problem_Points *pt = (Problem_Points *)pr->data;
-  char            dom[512], dist[256], st[256];
+  char            dom[1024], dist[256], st[256];
 
   PetscFunctionBeginUser;
   switch (pt->domain) {
@@ -493,6 +669,14 @@ static PetscErrorCode SVPHProblemParams_Points(SVPHProblem pr, char *buf, size_t
   case POINTS_DISK:
     PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"disk\", \"disk_center\": [%.17g, %.17g], \"disk_radius\": %.17g, \"disk_sides\": %" PetscInt_FMT ", \"polygon_area\": %.17g, \"area_error_rel\": %.17g", (double)pt->center[0], (double)pt->center[1], (double)pt->radius, pt->sides, (double)pt->area, (double)pt->area_err));
     break;
+  case POINTS_POLYHEDRON:
+  case POINTS_BALL: {
+    char     ball[256] = "";
+    PetscInt nvert;
+    PetscCall(SVPHDomainGetPolyhedron(pt->shape, NULL, NULL, &nvert));
+    if (pt->domain == POINTS_BALL) PetscCall(PetscSNPrintf(ball, sizeof(ball), ", \"ball_center\": [%.17g, %.17g, %.17g], \"ball_radius\": %.17g, \"ball_refine\": %" PetscInt_FMT ", \"volume_error_rel\": %.17g", (double)pt->center[0], (double)pt->center[1], (double)pt->center[2], (double)pt->radius, pt->refine, (double)pt->area_err));
+    PetscCall(PetscSNPrintf(dom, sizeof(dom), "\"domain\": \"%s\", \"polyhedron_nplane\": %" PetscInt_FMT ", \"polyhedron_nvert\": %" PetscInt_FMT ", \"polyhedron_volume\": %.17g, \"bbox_lo\": [%.17g, %.17g, %.17g], \"bbox_hi\": [%.17g, %.17g, %.17g]%s", PointsDomains[pt->domain], pt->nplane, nvert, (double)pt->area, (double)pt->lo[0], (double)pt->lo[1], (double)pt->lo[2], (double)pt->hi[0], (double)pt->hi[1], (double)pt->hi[2], ball));
+  } break;
   }
   switch (pt->dist) {
   case POINTS_LATTICE:
@@ -540,6 +724,12 @@ static PetscErrorCode SVPHProblemView_Points(SVPHProblem pr, PetscViewer viewer)
   case POINTS_DISK:
     PetscCall(PetscViewerASCIIPrintf(viewer, "disk centre (%g, %g), radius %g as a regular %" PetscInt_FMT "-gon (area error %.3g)", (double)pt->center[0], (double)pt->center[1], (double)pt->radius, pt->sides, (double)pt->area_err));
     break;
+  case POINTS_POLYHEDRON:
+    PetscCall(PetscViewerASCIIPrintf(viewer, "convex polyhedron of %" PetscInt_FMT " planes", pt->nplane));
+    break;
+  case POINTS_BALL:
+    PetscCall(PetscViewerASCIIPrintf(viewer, "ball centre (%g, %g, %g), radius %g as the polyhedron of %" PetscInt_FMT " tangent planes (refine %" PetscInt_FMT ", volume error %.3g)", (double)pt->center[0], (double)pt->center[1], (double)pt->center[2], (double)pt->radius, pt->nplane, pt->refine, (double)pt->area_err));
+    break;
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, ", %s %g; %" PetscInt_FMT " %s points", pt->dim == 1 ? "length" : (pt->dim == 2 ? "area" : "volume"), (double)pt->area, pt->n, PointsDistributions[pt->dist]));
   if ((pt->dist == POINTS_LATTICE || pt->dist == POINTS_JITTERED) && pt->dim == 2) PetscCall(PetscViewerASCIIPrintf(viewer, " (lattice %" PetscInt_FMT " x %" PetscInt_FMT " of the bounding box)", pt->nx, pt->ny));
@@ -557,6 +747,8 @@ static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
 
   PetscFunctionBeginUser;
   PetscCall(PetscFree(pt->poly));
+  PetscCall(PetscFree(pt->planes));
+  PetscCall(SVPHDomainDestroy(&pt->shape));
   PetscCall(PetscFree(pr->data));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -625,6 +817,7 @@ PetscErrorCode SVPHProblemCreate_Points(SVPHProblem pr)
   pt->bhi[0]    = pt->bhi[1] = pt->bhi[2] = 1.0;
   pt->radius    = 1.0;
   pt->sides     = 64;
+  pt->refine    = 2;
   pt->bcall     = SVPH_BC_OPEN;
   pt->bc[0]     = pt->bc[1] = pt->bc[2] = SVPH_BC_OPEN;
   pt->nx        = 20;

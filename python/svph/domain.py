@@ -1,4 +1,4 @@
-"""The domain of a scene (:class:`Domain`: box, boundary kinds, tessellation box, convex polygon)."""
+"""The domain of a scene (:class:`Domain`: box, boundary kinds, tessellation box, convex polygon or polyhedron)."""
 
 import ctypes
 
@@ -15,8 +15,9 @@ REGIONS = ("domain", "tessellation")
 
 class Domain(_Handle):
     """The domain of a scene (``SVPHDomain``, src/interface/domain.c): the box ``[lo, hi]`` with a
-    boundary kind per side, the tessellation box and, in 2D, an optional convex polygon, whose sides
-    (or the tessellation box's) are kept as half-spaces ``n . x <= c``.
+    boundary kind per side, the tessellation box and an optional convex polygon (2D) or polyhedron
+    (3D, given as half-spaces), whose sides (or the tessellation box's) are kept as half-spaces
+    ``n . x <= c``.
 
     :kwarg dim: the dimension (1, 2 or 3) of a new domain.
     :kwarg box: ``(lo, hi)`` of the box (default the unit box).
@@ -24,12 +25,16 @@ class Domain(_Handle):
         (names of :data:`BOUNDARY_TYPES`; default ``"wall"``).
     :kwarg tessellation_box: ``(lo, hi)`` (default the box).
     :kwarg polygon: (k, 2) convex polygon (2D), clockwise or counter-clockwise.
-    :raises Error: bad dimension, sides or polygon (not strictly convex, zero area).
+    :kwarg polyhedron: (k, 4) planes ``(n_x, n_y, n_z, c)`` of a convex polyhedron (3D), inside
+        ``n . x <= c`` (``SVPHDomainSetPolyhedron``).
+    :raises Error: bad dimension, sides, polygon (not strictly convex, zero area) or polyhedron
+        (unbounded, empty, a plane that is not a face; the message names the plane).
 
     :meth:`Solver.domain` gives the solver's own (read it; the problem sets it).
     """
 
-    def __init__(self, dim=2, box=None, boundary=None, tessellation_box=None, polygon=None, _handle=None, _owner=None):
+    def __init__(self, dim=2, box=None, boundary=None, tessellation_box=None, polygon=None, polyhedron=None,
+                 _handle=None, _owner=None):
         self._owner = _owner
         if _handle is not None:
             self._h, self._owned = _handle, False
@@ -52,6 +57,9 @@ class Domain(_Handle):
         if polygon is not None:
             xy = np.ascontiguousarray(polygon, dtype=_RealDtype).reshape(-1, 2)
             _call("SVPHDomainSetPolygon", self._h, PetscInt(xy.shape[0]), xy.ctypes.data_as(_pReal))
+        if polyhedron is not None:
+            pl = np.ascontiguousarray(polyhedron, dtype=_RealDtype).reshape(-1, 4)
+            _call("SVPHDomainSetPolyhedron", self._h, PetscInt(pl.shape[0]), pl.ctypes.data_as(_pReal))
 
     def _check(self):
         if not self._h:
@@ -114,12 +122,55 @@ class Domain(_Handle):
         """(k, 2) what the 2D tessellation is clipped to: the polygon, else the tessellation box."""
         return self._vertices("SVPHDomainGetClipPolygon")
 
+    def _planes(self, getter, *extra):
+        n, pl = PetscInt(), _pReal()
+        _call(getter, self._check(), ctypes.byref(n), ctypes.byref(pl), *extra)
+        return _copy(pl, 4 * int(n.value), _RealDtype).reshape(-1, 4)
+
+    @property
+    def polyhedron(self):
+        """(k, 4) the polyhedron's planes ``(n_x, n_y, n_z, c)``, unit normals; (0, 4) if none."""
+        return self._planes("SVPHDomainGetPolyhedron", ctypes.POINTER(PetscInt)())
+
+    @property
+    def polyhedron_nvert(self):
+        """The number of vertices of the polyhedron (0 if none)."""
+        n, nv = PetscInt(), PetscInt()
+        _call("SVPHDomainGetPolyhedron", self._check(), ctypes.byref(n), ctypes.POINTER(_pReal)(), ctypes.byref(nv))
+        return int(nv.value)
+
+    @property
+    def polyhedron_faces(self):
+        """Per plane of the polyhedron its face, an (m, 3) array of vertices counter-clockwise seen
+        from outside (``SVPHDomainGetPolyhedronFace``)."""
+        out = []
+        for s in range(self.polyhedron.shape[0]):
+            m, xyz = PetscInt(), _pReal()
+            _call("SVPHDomainGetPolyhedronFace", self._check(), PetscInt(s), ctypes.byref(m), ctypes.byref(xyz))
+            out.append(_copy(xyz, 3 * int(m.value), _RealDtype).reshape(-1, 3))
+        return out
+
+    @property
+    def clip_planes(self):
+        """(k, 4) what the 3D tessellation is clipped to (``SVPHDomainGetClipPlanes``): the
+        polyhedron's planes, else the tessellation box's six; (0, 4) unless 3D."""
+        return self._planes("SVPHDomainGetClipPlanes")
+
+    @property
+    def volume(self):
+        """The measure of the domain (``SVPHDomainGetVolume``): the polyhedron's volume (3D), the
+        polygon's area (2D), else the box's length, area or volume."""
+        v = PetscReal()
+        _call("SVPHDomainGetVolume", self._check(), ctypes.byref(v))
+        return float(v.value)
+
     @property
     def half_spaces(self):
-        """``(normals, offsets)`` of the clip polygon's sides: unit outward normals (k, 2) and
-        offsets (k,), inside is ``normals @ x <= offsets``."""
-        k = self.clip_polygon.shape[0]
-        normals, offsets = np.empty((k, 2), dtype=_RealDtype), np.empty(k, dtype=_RealDtype)
+        """``(normals, offsets)`` of the clip polygon's sides (2D) or the clip planes (3D): unit
+        outward normals (k, dim) and offsets (k,), inside is ``normals @ x <= offsets``."""
+        dim = self.dim
+        k = self.clip_planes.shape[0] if dim == 3 else self.clip_polygon.shape[0]
+        normals, offsets = np.empty((k, dim), dtype=_RealDtype), np.empty(k, dtype=_RealDtype)
         c = PetscReal()
         for s in range(k):
             _call("SVPHDomainGetHalfSpace", self._check(), PetscInt(s), normals[s].ctypes.data_as(_pReal), ctypes.byref(c))
@@ -152,4 +203,5 @@ class Domain(_Handle):
         return bool(inside.value), int(side.value), float(dist.value)
 
     def __repr__(self):
-        return f"svph.Domain(dim={self.dim}, box={tuple(a.tolist() for a in self.box)}, boundaries={self.boundaries}, polygon vertices={self.polygon.shape[0]})"
+        return (f"svph.Domain(dim={self.dim}, box={tuple(a.tolist() for a in self.box)}, boundaries={self.boundaries}, "
+                f"polygon vertices={self.polygon.shape[0]}, polyhedron planes={self.polyhedron.shape[0]})")

@@ -142,6 +142,10 @@ PETSC_EXTERN PetscErrorCode SVPHDomainGetTessellationBox(SVPHDomain, const Petsc
 PETSC_EXTERN PetscErrorCode SVPHDomainSetPolygon(SVPHDomain, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetPolygon(SVPHDomain, PetscInt *, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipPolygon(SVPHDomain, PetscInt *, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainSetPolyhedron(SVPHDomain, PetscInt, const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetPolyhedron(SVPHDomain, PetscInt *, const PetscReal **, PetscInt *);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetPolyhedronFace(SVPHDomain, PetscInt, PetscInt *, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetVolume(SVPHDomain, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain, PetscInt, PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetTolerance(SVPHDomain, PetscReal *);
 PETSC_EXTERN PetscErrorCode SVPHDomainLocate(SVPHDomain, SVPHDomainRegion, const PetscReal[], PetscReal, PetscBool *, PetscInt *, PetscReal *);

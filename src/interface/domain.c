@@ -1,9 +1,9 @@
 /* domain.c - the domain of a scene (architecture.md 4, "The domain"): the box [lo, hi] per axis with a
-   boundary kind per side, the tessellation box, and in 2D an optional convex polygon. The 2D clip
-   region (the polygon, else the tessellation box) is kept as half-spaces, computed once when the
-   domain changes; SVPHDomainLocate() is the one point-inside test (the domain-error check, the
-   tessellators' outside-particle errors, Python). Problems set the domain in their setup op through
-   this API only. */
+   boundary kind per side, the tessellation box, in 2D an optional convex polygon and in 3D an optional
+   convex polyhedron (half-spaces, src/interface/polyhedron.c). The clip region (the polygon or
+   polyhedron, else the tessellation box) is kept as half-spaces, computed once when the domain
+   changes; SVPHDomainLocate() is the one point-inside test (the domain-error check, the tessellators'
+   outside-particle errors, Python). Problems set the domain in their setup op through this API only. */
 #include <svph/private/svphimpl.h>
 
 const char *const SVPHBoundaryTypes[] = {"wall", "periodic", "open", "SVPHBoundaryType", "SVPH_BC_", NULL};
@@ -23,9 +23,11 @@ struct _n_SVPHDomain {
   PetscReal       tol;  /* 64 eps times the diameter of the clip region; 0 in 1D */
   SVPHDomainClipGrid grid; /* 2D: lower bounds of the distance to the clip boundary (SVPHDomainGetClipGrid()) */
   PetscInt           grid_alloc;
-  /* 3D: the clip polyhedron of the tessellation, the tessellation box as six half-spaces n . x <= c */
-  PetscInt  nplane;
-  PetscReal plane[4 * 2 * SVPH_MAX_DIM];
+  SVPHPolyhedron ph; /* 3D: the problem's convex polyhedron (ph.n = 0: none) */
+  /* 3D: the clip polyhedron of the tessellation as half-spaces n . x <= c: the polyhedron's planes, else
+     the tessellation box's six */
+  PetscInt   nplane, plane_alloc;
+  PetscReal *plane; /* [4 nplane] */
 };
 
 /* Nodes per axis of the clip grid (over the longer side of the clip polygon's bounding box): 128^2
@@ -67,12 +69,27 @@ static PetscErrorCode DomainSetClipGrid(SVPHDomain dom, const PetscReal lo[], co
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* 3D: the tessellation box as the half-spaces -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi side
-   of axis d, the side numbers of SVPHDomainLocate()), and the on-the-plane band 64 eps times its diagonal */
-static void DomainSetClipPlanes(SVPHDomain dom)
+/* 3D: the polyhedron's planes and the on-the-plane band 64 eps times the diagonal of its bounding box;
+   else the tessellation box as the half-spaces -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi
+   side of axis d, the side numbers of SVPHDomainLocate()), the band 64 eps times its diagonal */
+static PetscErrorCode DomainSetClipPlanes(SVPHDomain dom)
 {
-  PetscReal diag2 = 0.0;
-  dom->nplane     = 2 * dom->dim;
+  const PetscInt np    = dom->ph.n ? dom->ph.n : 2 * dom->dim;
+  PetscReal      diag2 = 0.0;
+
+  PetscFunctionBeginUser;
+  if (np > dom->plane_alloc) {
+    PetscCall(PetscFree(dom->plane));
+    PetscCall(PetscMalloc1(4 * np, &dom->plane));
+    dom->plane_alloc = np;
+  }
+  dom->nplane = np;
+  if (dom->ph.n) {
+    PetscCall(PetscArraycpy(dom->plane, dom->ph.plane, 4 * np));
+    for (PetscInt d = 0; d < 3; d++) diag2 += PetscSqr(dom->ph.hi[d] - dom->ph.lo[d]);
+    dom->tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(diag2);
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   for (PetscInt k = 0; k < 4 * dom->nplane; k++) dom->plane[k] = 0.0;
   for (PetscInt d = 0; d < dom->dim; d++) {
     dom->plane[4 * (2 * d) + d]         = -1.0;
@@ -82,6 +99,7 @@ static void DomainSetClipPlanes(SVPHDomain dom)
     diag2 += PetscSqr(dom->box_hi[d] - dom->box_lo[d]);
   }
   dom->tol = 64.0 * PETSC_MACHINE_EPSILON * PetscSqrtReal(diag2);
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* The clip region and its half-spaces, from the polygon or the tessellation box */
@@ -96,7 +114,7 @@ static PetscErrorCode DomainSetClip(SVPHDomain dom)
   dom->nplane    = 0;
   dom->tol       = 0.0;
   dom->grid.n[0] = dom->grid.n[1] = 0;
-  if (dom->dim == 3) DomainSetClipPlanes(dom);
+  if (dom->dim == 3) PetscCall(DomainSetClipPlanes(dom));
   if (dom->dim != 2) PetscFunctionReturn(PETSC_SUCCESS);
   if (dom->npoly) {
     n  = dom->npoly;
@@ -195,6 +213,8 @@ PetscErrorCode SVPHDomainDestroy(SVPHDomain *dom)
   PetscCall(PetscFree((*dom)->poly));
   PetscCall(PetscFree2((*dom)->clip, (*dom)->side));
   PetscCall(PetscFree((*dom)->grid.d));
+  PetscCall(SVPHPolyhedronReset(&(*dom)->ph));
+  PetscCall(PetscFree((*dom)->plane));
   PetscCall(PetscFree(*dom));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -209,8 +229,8 @@ PetscErrorCode SVPHDomainDestroy(SVPHDomain *dom)
 -  dim - 1, 2 or 3
 
    Notes:
-   The box, boundary kinds and tessellation box of every axis are kept; a polygon is dropped when the
-   dimension changes.
+   The box, boundary kinds and tessellation box of every axis are kept; a polygon or polyhedron is
+   dropped when the dimension changes.
 
    Level: developer
 
@@ -224,6 +244,7 @@ PetscErrorCode SVPHDomainSetDimension(SVPHDomain dom, PetscInt dim)
   if (dim != dom->dim) {
     PetscCall(PetscFree(dom->poly));
     dom->npoly = 0;
+    PetscCall(SVPHPolyhedronReset(&dom->ph));
   }
   dom->dim = dim;
   PetscCall(DomainSetClip(dom));
@@ -559,6 +580,138 @@ PetscErrorCode SVPHDomainGetPolygon(SVPHDomain dom, PetscInt *n, const PetscReal
 }
 
 /*@C
+   SVPHDomainSetPolyhedron - sets the convex polyhedron of a 3D domain as half-spaces: the 3D Voronoi cells
+   are clipped to it and particles must stay inside it
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain (3D)
+.  n - number of planes (at least 4)
+-  planes - 4 n numbers, per plane an outward normal (any nonzero length) and an offset: (n_x, n_y, n_z, c),
+            the inside is n . x <= c
+
+   Notes:
+   The planes are stored normalised (unit normals) and become the clip planes of the tessellation in their
+   order, with nothing else (SVPHDomainGetClipPlanes()): open faces on plane s carry the tag s. The
+   polyhedron must be bounded, have an interior, and every plane must be one of its faces (no plane
+   repeated, redundant, or touching it only in an edge or vertex); the errors name the plane and its
+   values. Its faces, vertices and exact volume are computed here (method.md 3.1; each plane's face is a
+   square on it cut by the other planes, SVPHDomainGetPolyhedronFace(), SVPHDomainGetVolume()). The on-the-plane band
+   (SVPHDomainGetTolerance()) becomes 64 machine epsilons times the diagonal of its bounding box. Its
+   sides are open (cells clipped, no images): SVPHDomainSetUp() rejects wall and periodic sides with a
+   polyhedron. Without a polyhedron the tessellation box is the clip region.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainGetPolyhedron()`, `SVPHDomainGetPolyhedronFace()`, `SVPHDomainGetVolume()`, `SVPHDomainGetClipPlanes()`, `SVPHDomainSetPolygon()`
+@*/
+PetscErrorCode SVPHDomainSetPolyhedron(SVPHDomain dom, PetscInt n, const PetscReal planes[])
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(dom->dim == 3, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "A clip polyhedron needs a 3D domain, not %" PetscInt_FMT "D", dom->dim);
+  if (n) PetscValidRealPointer(planes, 3);
+  PetscCall(SVPHPolyhedronSetUp(&dom->ph, n, planes));
+  PetscCall(DomainSetClip(dom));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetPolyhedron - the polyhedron set by SVPHDomainSetPolyhedron()
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameters:
++  n - number of planes (0: no polyhedron)
+.  planes - 4 n numbers (n_x, n_y, n_z, c) per plane, unit outward normals, inside n . x <= c (owned by the
+            domain; NULL if not wanted)
+-  nvert - number of its vertices (NULL if not wanted)
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetPolyhedron()`, `SVPHDomainGetPolyhedronFace()`
+@*/
+PetscErrorCode SVPHDomainGetPolyhedron(SVPHDomain dom, PetscInt *n, const PetscReal **planes, PetscInt *nvert)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (n) *n = dom->ph.n;
+  if (planes) *planes = dom->ph.n ? dom->ph.plane : NULL;
+  if (nvert) *nvert = dom->ph.nvert;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetPolyhedronFace - the face of the polyhedron on one of its planes
+
+   Not Collective
+
+   Input Parameters:
++  dom - the domain (with a polyhedron)
+-  s - the plane, 0 .. n - 1
+
+   Output Parameters:
++  m - number of vertices of the face (at least 3)
+-  xyz - its vertices, 3 m numbers, counter-clockwise seen from outside (owned by the domain)
+
+   Notes:
+   The area vector 1/2 sum_k (x_k - q) x (x_{k+1} - q) points along the plane's outward normal, and over
+   the faces these vectors sum to zero up to rounding.
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetPolyhedron()`, `SVPHDomainGetVolume()`
+@*/
+PetscErrorCode SVPHDomainGetPolyhedronFace(SVPHDomain dom, PetscInt s, PetscInt *m, const PetscReal **xyz)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  PetscCheck(s >= 0 && s < dom->ph.n, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Polyhedron face %" PetscInt_FMT " not in [0, %" PetscInt_FMT ")", s, dom->ph.n);
+  *m   = dom->ph.fstart[s + 1] - dom->ph.fstart[s];
+  *xyz = &dom->ph.fx[3 * dom->ph.fstart[s]];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHDomainGetVolume - the measure of the domain: the length, area or volume of its polyhedron, polygon
+   or box (exact up to rounding)
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameter:
+.  vol - the 3D polyhedron's volume, else the 2D polygon's area, else the product of the box's sides
+
+   Level: intermediate
+
+.seealso: `SVPHDomainSetPolyhedron()`, `SVPHDomainSetPolygon()`, `SVPHDomainSetBox()`
+@*/
+PetscErrorCode SVPHDomainGetVolume(SVPHDomain dom, PetscReal *vol)
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  if (dom->dim == 3 && dom->ph.n) *vol = dom->ph.volume;
+  else if (dom->dim == 2 && dom->npoly) {
+    PetscReal a2 = 0.0;
+    for (PetscInt k = 0; k < dom->npoly; k++) {
+      const PetscInt l = (k + 1) % dom->npoly;
+      a2 += dom->poly[2 * k] * dom->poly[2 * l + 1] - dom->poly[2 * l] * dom->poly[2 * k + 1];
+    }
+    *vol = 0.5 * a2;
+  } else {
+    *vol = 1.0;
+    for (PetscInt d = 0; d < dom->dim; d++) *vol *= dom->hi[d] - dom->lo[d];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHDomainGetClipPolygon - the convex polygon the 2D tessellation is clipped to: the domain's
    polygon, else the tessellation box (counter-clockwise from its lower corner)
 
@@ -643,8 +796,9 @@ PetscErrorCode SVPHDomainGetClipGrid(SVPHDomain dom, const SVPHDomainClipGrid **
 
 /*@C
    SVPHDomainGetClipPlanes - the convex polyhedron the 3D tessellation is clipped to, as half-spaces
-   n . x <= c: the tessellation box, planes -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi side of
-   axis d, as SVPHDomainLocate() numbers the sides)
+   n . x <= c: the domain's polyhedron (SVPHDomainSetPolyhedron(), its planes in order), else the
+   tessellation box, planes -x, +x, -y, +y, -z, +z (plane 2 d + 0/1 is the lo/hi side of axis d, as
+   SVPHDomainLocate() numbers the sides)
 
    Not Collective
 
@@ -656,8 +810,9 @@ PetscErrorCode SVPHDomainGetClipGrid(SVPHDomain dom, const SVPHDomainClipGrid **
 -  plane - 4 n numbers (n_x, n_y, n_z, c) per plane, unit normals (owned by the domain; NULL if not wanted)
 
    Notes:
-   Open faces on plane s carry the tag s (SVPHGetFaceTags()). A wall side clips the cells at the wall;
-   beyond a periodic side the box reaches one period, so the cells there are not clipped.
+   Open faces on plane s carry the tag s (SVPHGetFaceTags()). A wall side of the box clips the cells at
+   the wall; beyond a periodic side the box reaches one period, so the cells there are not clipped. The
+   sides of a polyhedron are open.
 
    Level: developer
 
@@ -673,16 +828,18 @@ PetscErrorCode SVPHDomainGetClipPlanes(SVPHDomain dom, PetscInt *n, const PetscR
 }
 
 /*@C
-   SVPHDomainGetHalfSpace - side s of the 2D clip polygon as a half-space n . x <= c
+   SVPHDomainGetHalfSpace - side s of the 2D clip polygon, or plane s of the 3D clip polyhedron, as a
+   half-space n . x <= c
 
    Not Collective
 
    Input Parameters:
-+  dom - the domain (2D)
--  s - the side, 0 .. n - 1 (from vertex s to vertex s + 1 of SVPHDomainGetClipPolygon())
++  dom - the domain (2D or 3D)
+-  s - the side, 0 .. n - 1 (2D: from vertex s to vertex s + 1 of SVPHDomainGetClipPolygon(); 3D: plane s
+       of SVPHDomainGetClipPlanes())
 
    Output Parameters:
-+  normal - the unit outward normal (2 numbers; NULL if not wanted)
++  normal - the unit outward normal (dim numbers; NULL if not wanted)
 -  offset - c (NULL if not wanted)
 
    Level: intermediate
@@ -693,6 +850,13 @@ PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain dom, PetscInt s, PetscReal norm
 {
   PetscFunctionBeginUser;
   PetscValidPointer(dom, 1);
+  if (dom->dim == 3) {
+    PetscCheck(s >= 0 && s < dom->nplane, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Clip plane %" PetscInt_FMT " not in [0, %" PetscInt_FMT ")", s, dom->nplane);
+    if (normal)
+      for (PetscInt d = 0; d < 3; d++) normal[d] = dom->plane[4 * s + d];
+    if (offset) *offset = dom->plane[4 * s + 3];
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCheck(s >= 0 && s < dom->nclip, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Side %" PetscInt_FMT " not in [0, %" PetscInt_FMT ")", s, dom->nclip);
   if (normal) {
     normal[0] = dom->side[s].n[0];
@@ -704,8 +868,8 @@ PetscErrorCode SVPHDomainGetHalfSpace(SVPHDomain dom, PetscInt s, PetscReal norm
 
 /*@C
    SVPHDomainGetTolerance - the distance within which a point counts as on a side: 64 machine
-   epsilons times the diameter of the 2D clip polygon or of the 3D tessellation box; 0 in 1D (the 1D cells end exactly at the
-   tessellation box)
+   epsilons times the diameter of the 2D clip polygon, or of the 3D polyhedron's bounding box, else of
+   the 3D tessellation box; 0 in 1D (the 1D cells end exactly at the tessellation box)
 
    Not Collective
 
@@ -737,21 +901,21 @@ PetscErrorCode SVPHDomainGetTolerance(SVPHDomain dom, PetscReal *tol)
 
    Input Parameters:
 +  dom - the domain
-.  region - `SVPH_REGION_DOMAIN` (the polygon, else the box at its wall sides) or
-            `SVPH_REGION_TESSELLATION` (the polygon, else the tessellation box, every side)
+.  region - `SVPH_REGION_DOMAIN` (the polygon or polyhedron, else the box at its wall sides) or
+            `SVPH_REGION_TESSELLATION` (the polygon or polyhedron, else the tessellation box, every side)
 .  x - the point, dim numbers
 -  tol - the distance beyond a side still counted inside (>= 0; usually SVPHDomainGetTolerance())
 
    Output Parameters:
 +  inside - `PETSC_TRUE` if x lies inside, or within tol beyond, every side
-.  side - the first side x lies beyond: a polygon side s (2D), else 2 axis + (0 lo, 1 hi) of the box;
-          -1 if inside (NULL if not wanted)
+.  side - the first side x lies beyond: a polygon side s (2D) or polyhedron plane s (3D), else
+          2 axis + (0 lo, 1 hi) of the box; -1 if inside (NULL if not wanted)
 -  dist - how far beyond that side x lies (> tol); 0 if inside (NULL if not wanted)
 
    Notes:
    A polygon side's distance is (e x (x - a)) / |e| for the side from a to a + e, the same formula the
-   tessellator clips with; a box side's test is x_d >= lo_d - tol and x_d <= hi_d + tol. A coordinate
-   that is NaN lies outside.
+   tessellator clips with; a polyhedron plane's distance is c - n . x (unit n), as the 3D tessellator's;
+   a box side's test is x_d >= lo_d - tol and x_d <= hi_d + tol. A coordinate that is NaN lies outside.
 
    Level: intermediate
 
@@ -774,6 +938,15 @@ PetscErrorCode SVPHDomainLocate(SVPHDomain dom, SVPHDomainRegion region, const P
       PetscReal             d;
       if (cr >= 0.0 && tol >= 0.0) continue; /* inside this side: no division needed */
       d = cr / sd->len;
+      if (!(d >= -tol)) {
+        s      = k;
+        beyond = -d;
+        break;
+      }
+    }
+  } else if (dom->dim == 3 && dom->ph.n) {
+    for (PetscInt k = 0; k < dom->nplane; k++) {
+      const PetscReal *pl = &dom->plane[4 * k], d = pl[3] - (pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2]);
       if (!(d >= -tol)) {
         s      = k;
         beyond = -d;
@@ -809,7 +982,9 @@ PetscErrorCode SVPHDomainLocate(SVPHDomain dom, SVPHDomainRegion region, const P
 
    Notes:
    Every axis needs lo < hi inside the tessellation box, and a periodic axis periodic sides at both
-   ends; a polygon domain may not have periodic sides.
+   ends; a polygon domain may not have periodic sides. A polyhedron's sides are open: wall and periodic
+   sides are not supported with one (mirror and periodic images across oblique planes are not
+   implemented), and its vertices must lie in the tessellation box (the partition's key range).
 
    Level: developer
 
@@ -824,13 +999,16 @@ PetscErrorCode SVPHDomainSetUp(SVPHDomain dom)
     PetscCheck(dom->box_lo[d] <= dom->lo[d] && dom->box_hi[d] >= dom->hi[d], PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT ": the tessellation box [%g, %g] does not contain the box [%g, %g]", d, (double)dom->box_lo[d], (double)dom->box_hi[d], (double)dom->lo[d], (double)dom->hi[d]);
     PetscCheck((dom->bc[d][0] == SVPH_BC_PERIODIC) == (dom->bc[d][1] == SVPH_BC_PERIODIC), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "Domain axis %" PetscInt_FMT ": boundaries %s / %s; a periodic axis is periodic at both sides", d, SVPHBoundaryTypes[dom->bc[d][0]], SVPHBoundaryTypes[dom->bc[d][1]]);
     PetscCheck(!dom->npoly || dom->bc[d][0] != SVPH_BC_PERIODIC, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "Domain axis %" PetscInt_FMT ": a polygon domain cannot be periodic", d);
+    for (PetscInt side = 0; side < 2 && dom->ph.n; side++)
+      PetscCheck(dom->bc[d][side] == SVPH_BC_OPEN, PETSC_COMM_SELF, PETSC_ERR_SUP, "Domain axis %" PetscInt_FMT " %s side: %s boundaries are not supported on a polyhedron domain (its sides are open: cells clipped, no images)", d, side ? "hi" : "lo", SVPHBoundaryTypes[dom->bc[d][side]]);
+    PetscCheck(!dom->ph.n || (dom->ph.lo[d] >= dom->box_lo[d] - dom->tol && dom->ph.hi[d] <= dom->box_hi[d] + dom->tol), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Domain axis %" PetscInt_FMT ": the polyhedron's vertices span [%g, %g], beyond the tessellation box [%g, %g]", d, (double)dom->ph.lo[d], (double)dom->ph.hi[d], (double)dom->box_lo[d], (double)dom->box_hi[d]);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /*@C
    SVPHDomainView - prints the domain: per axis the box, the boundary kinds and the tessellation box;
-   the polygon's vertices in 2D
+   the polygon's vertices in 2D; the polyhedron's planes, vertex count and volume in 3D
 
    Collective on the viewer
 
@@ -865,6 +1043,11 @@ PetscErrorCode SVPHDomainView(SVPHDomain dom, PetscViewer viewer)
       PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
       PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
     }
+  }
+  if (dom->dim == 3 && dom->ph.n) { /* the planes themselves for a small polyhedron only */
+    const SVPHPolyhedron *ph = &dom->ph;
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Domain polyhedron: %" PetscInt_FMT " planes, %" PetscInt_FMT " vertices, volume %.15g, in [%g, %g] x [%g, %g] x [%g, %g]%s\n", ph->n, ph->nvert, (double)ph->volume, (double)ph->lo[0], (double)ph->hi[0], (double)ph->lo[1], (double)ph->hi[1], (double)ph->lo[2], (double)ph->hi[2], ph->n <= 8 ? "; planes n . x <= c:" : ""));
+    for (PetscInt s = 0; s < ph->n && ph->n <= 8; s++) PetscCall(PetscViewerASCIIPrintf(viewer, "  plane %" PetscInt_FMT ": n = (%g, %g, %g), c = %g\n", s, (double)ph->plane[4 * s], (double)ph->plane[4 * s + 1], (double)ph->plane[4 * s + 2], (double)ph->plane[4 * s + 3]));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

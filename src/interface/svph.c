@@ -403,13 +403,13 @@ const char *const SVPHEnergySplits[] = {"owen", "pdv", "adiabatic", "SVPHEnergyS
 const char *const SVPHVoidClosures[] = {"mirror", "extrapolate", "SVPHVoidClosure", "SVPH_VOID_CLOSURE_", NULL};
 
 /* A domain error, after which TS svph retries the step with dt/2: a negative specific energy or
-   density, or a particle beyond a wall or outside the clip polygon (the tessellation of that state
+   density, or a particle beyond a wall or outside the clip polygon or polyhedron (the tessellation of that state
    would fail). The reason is kept in svph->domain_msg for the error raised if every retry fails. */
 static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBool *accept)
 {
   SVPH               svph;
   const PetscScalar *x;
-  PetscInt           dim, bs, n, npoly;
+  PetscInt           dim, bs, n, npoly, nplane;
   PetscBool          ok = PETSC_TRUE;
   PetscReal          tol;
   const PetscReal   *lo, *hi;
@@ -420,6 +420,7 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
   bs  = 2 * dim + 2;
   PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
   PetscCall(SVPHDomainGetPolygon(svph->domain, &npoly, NULL));
+  PetscCall(SVPHDomainGetPolyhedron(svph->domain, &nplane, NULL, NULL));
   PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArrayRead(X, &x));
@@ -441,6 +442,7 @@ static PetscErrorCode SVPHFunctionDomainError(TS ts, PetscReal t, Vec X, PetscBo
     PetscCall(SVPHDomainLocate(svph->domain, SVPH_REGION_DOMAIN, xi, tol, &inside, &side, &dist));
     if (inside) continue;
     if (dim == 2 && npoly) PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g) lies %g outside side %" PetscInt_FMT " of the clip polygon at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)dist, side, (double)t));
+    else if (dim == 3 && nplane) PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " at (%.17g, %.17g, %.17g) lies %g outside plane %" PetscInt_FMT " of the clip polyhedron at t = %g", svph->p->id[i], (double)xi[0], (double)xi[1], (double)xi[2], (double)dist, side, (double)t));
     else PetscCall(PetscSNPrintf(svph->domain_msg, sizeof(svph->domain_msg), "particle %" PetscInt_FMT " has crossed a wall: coordinate %" PetscInt_FMT " = %.17g outside [%g, %g] at t = %g", svph->p->id[i], side / 2, (double)xi[side / 2], (double)lo[side / 2], (double)hi[side / 2], (double)t));
     svph->domain_id = svph->p->id[i];
     ok              = PETSC_FALSE;

@@ -277,6 +277,20 @@ static inline PetscReal SVPHDomainSideDistance(const SVPHDomainSide *s, const Pe
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipSides(SVPHDomain, PetscInt *, const PetscReal **, const SVPHDomainSide **);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetClipPlanes(SVPHDomain, PetscInt *, const PetscReal **);
 
+/* A convex polyhedron given as half-spaces n . x <= c (src/interface/polyhedron.c): the unit planes and,
+   from them, the face polygon of every plane, its volume, bounding box and vertex count */
+typedef struct {
+  PetscInt   n;          /* planes (0: none) */
+  PetscReal *plane;      /* [4 n]: unit outward normal, offset */
+  PetscInt  *fstart;     /* [n + 1]: face s is the loop fx[3 fstart[s] .. 3 fstart[s + 1]) */
+  PetscReal *fx;         /* the face loops, counter-clockwise seen from outside */
+  PetscInt   fx_alloc;
+  PetscReal  volume, lo[3], hi[3];
+  PetscInt   nvert;      /* distinct vertices (Euler: 2 + edges - faces) */
+} SVPHPolyhedron;
+PETSC_INTERN PetscErrorCode SVPHPolyhedronSetUp(SVPHPolyhedron *, PetscInt, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SVPHPolyhedronReset(SVPHPolyhedron *);
+
 /* The clip grid of a 2D domain (SVPHDomainGetClipGrid()): D at the nodes lo + (i h[0], j h[1]),
    d[j n[0] + i], of the distance to the clip boundary (min over the sides of SVPHDomainSideDistance()) */
 typedef struct {
