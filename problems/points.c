@@ -15,7 +15,7 @@ static const char *const PointsDistributions[] = {"lattice", "jittered", "random
 
 #define POINTS_MAX_VERT   1024 /* vertices of -svph_points_polygon */
 #define POINTS_MAX_PLANES 256  /* planes of -svph_points_planes */
-#define POINTS_MAX_REFINE 5    /* -svph_points_ball_refine: 10 4^5 + 2 = 10242 planes */
+#define POINTS_MAX_REFINE 4    /* -svph_points_ball_refine: 10 4^4 + 2 = 2562 planes (the 3D tessellator re-clips a cube by every plane on each build: 0.7 s at L = 4, ~20 s at L = 5) */
 
 typedef struct {
   PetscInt           dim;
@@ -260,7 +260,7 @@ static PetscErrorCode SVPHProblemSetFromOptions_Points(SVPHProblem pr, SVPH svph
     ncen = 3;
     PetscCall(PetscOptionsRealArray("-svph_points_ball_center", "Centre x,y,z of the ball", "", cen, &ncen, &censet));
     PetscCall(PetscOptionsReal("-svph_points_ball_radius", "Radius R of the ball (the inradius of its circumscribed polyhedron)", "", pt->radius, &pt->radius, NULL));
-    PetscCall(PetscOptionsInt("-svph_points_ball_refine", "Level L: the ball is the polyhedron of the tangent planes at the 10 4^L + 2 vertices of the icosahedron subdivided L times (0 .. 5; it contains the ball, volume error in the report)", "", pt->refine, &pt->refine, NULL));
+    PetscCall(PetscOptionsInt("-svph_points_ball_refine", "Level L: the ball is the polyhedron of the tangent planes at the 10 4^L + 2 vertices of the icosahedron subdivided L times (0 .. 4; it contains the ball, volume error in the report)", "", pt->refine, &pt->refine, NULL));
     break;
   }
   PetscCall(PetscOptionsEnum("-svph_points_bc", "Boundary of every side: open (cells clipped at the domain, no images), wall or periodic (box only)", "", SVPHBoundaryTypes, (PetscEnum)pt->bcall, (PetscEnum *)&pt->bcall, NULL));
