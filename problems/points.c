@@ -759,11 +759,15 @@ static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
 
    Options Database Keys:
 +  -svph_points_dim <2> - 1, 2 or 3
-.  -svph_points_domain <box> - box, polygon (convex, 2D) or disk (2D)
+.  -svph_points_domain <box> - box, polygon (convex, 2D), disk (2D), polyhedron (convex, 3D) or ball (3D)
 .  -svph_points_lo <0,0>, -svph_points_hi <1,1> - the box (dim values each)
 .  -svph_points_polygon <x0,y0,x1,y1,...> - the vertices of a strictly convex polygon, either orientation
 .  -svph_points_disk_center <0,0>, -svph_points_disk_radius <1>, -svph_points_disk_sides <64> - the disk as the
    regular K-gon inscribed in the circle (vertices at angles 2 pi k/K)
+.  -svph_points_planes <nx,ny,nz,c,...> - the planes of a convex polyhedron, inside n . x <= c (at least 4;
+   bounded, every plane a face; SVPHDomainSetPolyhedron() checks them and names a bad plane)
+.  -svph_points_ball_center <0,0,0>, -svph_points_ball_radius <1>, -svph_points_ball_refine <2> - the ball as the
+   polyhedron of the tangent planes at the 10 4^L + 2 vertices of the icosahedron subdivided L times (0 .. 4)
 .  -svph_points_bc <open> - open, wall or periodic, every side; wall and periodic need the box
 .  -svph_points_bc_x, -svph_points_bc_y - per-axis overrides
 .  -svph_points_distribution <random> - lattice, jittered, random or quantised
@@ -773,14 +777,21 @@ static PetscErrorCode SVPHProblemDestroy_Points(SVPHProblem pr)
 .  -svph_points_rho0 <1>, -svph_points_p0 <1> - density and pressure
 -  -svph_points_v0 <0,0> - velocity
 
-   3D: the box only (lo, hi, v0 of 3 values; -svph_points_bc_z; the lattice nx x ny x nz with
-   -svph_points_nz, nx = ny = nz = N^(1/3) from a perfect cube -svph_problem_n); no quantised points.
+   3D: the box, a polyhedron or a ball (lo, hi, v0 of 3 values; -svph_points_bc_z; the lattice nx x ny x nz
+   with -svph_points_nz, nx = ny = nz = N^(1/3) from a perfect cube -svph_problem_n, over the bounding box);
+   no quantised points.
+
+   The ball is circumscribed, not inscribed: given as planes, every tangent plane is a face (its point of
+   tangency lies strictly inside every other plane), while the planes of the inscribed hull's triangles
+   repeat where four of the symmetric points are concyclic. It contains the ball; the report gives its
+   volume and the relative volume error (V - 4/3 pi R^3) / (4/3 pi R^3), about 4x smaller per level
+   (docs/3d.md, "Domains"). The masses use the polyhedron's volume, as the disk's use the polygon's area.
 
    Notes:
    The number of points is -svph_problem_n (default 400) for random and quantised, and for the 1D
    lattice; the 2D lattice is nx x ny with nx = ny = sqrt(-svph_problem_n) when that option is given (it
    must then be a perfect square), else -svph_points_nx x -svph_points_ny. The lattice is cell-centred on
-   the bounding box; in a polygon or disk only its points strictly inside are kept. Every distribution
+   the bounding box; in a polygon, disk, polyhedron or ball only its points strictly inside are kept. Every distribution
    gives distinct points farther than 1e-12 times the domain size from the boundary: a jittered or
    random point that would leave the domain is redrawn, never clamped. All particles have the same
    mass m = rho0 |domain| / N (the talk's m = 1/400 for 400 points in the unit square).
