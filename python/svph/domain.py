@@ -180,7 +180,8 @@ class Domain(_Handle):
     @property
     def tolerance(self):
         """The on-the-side distance of the tessellation and the domain checks (64 eps times the
-        clip polygon's diameter; 0 in 1D)."""
+        diameter of the clip polygon, of the polyhedron's bounding box or of the 3D tessellation box;
+        0 in 1D)."""
         t = PetscReal()
         _call("SVPHDomainGetTolerance", self._check(), ctypes.byref(t))
         return float(t.value)
@@ -189,11 +190,12 @@ class Domain(_Handle):
         """The point-inside test of the solver (``SVPHDomainLocate``).
 
         :arg x: a point (dim numbers).
-        :kwarg region: ``"domain"`` (the polygon, else the box at its wall sides) or
-            ``"tessellation"`` (the polygon, else the tessellation box, every side).
+        :kwarg region: ``"domain"`` (the polygon or polyhedron, else the box at its wall sides) or
+            ``"tessellation"`` (the polygon or polyhedron, else the tessellation box, every side).
         :kwarg tol: distance beyond a side still inside (default :attr:`tolerance`).
-        :returns: ``(inside, side, dist)``: the first side ``x`` lies beyond (a polygon side, else
-            ``2 axis + (0 lo, 1 hi)``; -1 if inside) and how far beyond it (0 if inside).
+        :returns: ``(inside, side, dist)``: the first side ``x`` lies beyond (a polygon side or a
+            polyhedron plane, else ``2 axis + (0 lo, 1 hi)``; -1 if inside) and how far beyond it
+            (0 if inside).
         """
         p = np.ascontiguousarray(x, dtype=_RealDtype).reshape(-1)
         inside, side, dist = PetscBool(), PetscInt(), PetscReal()
