@@ -1,24 +1,27 @@
 /* bench_tess.c - cost of the Voronoi dual against the bare CGAL Delaunay triangulation (issues 3, 12).
 
-   For the points scene (-svph_problem_type points, uniform random points in the unit square, no
-   ghosts) it times, each -repeat times on the same generators, and prints the medians as one JSON line:
-     t_delaunay_s  the CGAL triangulation alone (SVPHVoronoi2DDelaunayOnly),
-     t_pipeline_s  SVPHTessBuild: triangulation + Voronoi cells + clipping + face list + geometry +
-                   DMPlex, with the plex rebuilt from scratch every time (no topology reuse),
-     t_reuse_s     the same with an unchanged topology (the plex and its arrays reused),
-   and their ratio.
+   For the points scene (-svph_problem_type points, n uniform random points in the unit square or, with
+   -dim 3, the unit cube; open sides, no ghosts) it times, each -repeat times on the same generators, and
+   prints the medians as one JSON line:
+     t_delaunay_s  the CGAL triangulation alone (SVPHVoronoi2DDelaunayOnly / SVPHVoronoi3DDelaunayOnly),
+     t_cells_s     3D only: the tessellator alone (SVPHVoronoi3DCompute: triangulation + circumcentres +
+                   degeneracy rule + polyhedra + clipping by the six planes + face geometry + edges +
+                   cell volumes and centroids),
+     t_build_s     SVPHTessBuild alone: cells + face list + cell geometry + cell vertex lists, what a
+                   time step pays (whatever DMPlex work the build itself does included),
+     t_plex_s      SVPHTessGetPlex right after it: the DMPlex from scratch (no topology reuse), what an
+                   output step (or SVPHGetTessellation()) pays on top,
+     t_pipeline_s  t_build_s + t_plex_s (medians of the sums),
+     t_reuse_s     the build and the plex again on the same points (the plex topology reused),
+   and the ratios to t_delaunay_s ("ratio_build", "ratio" = pipeline, "ratio_reuse").
 
-   With -move d1,d2,... it also times, for each displacement d (in mean spacings), moving every
+   With -move d1,d2,... (2D) it also times, for each displacement d (in mean spacings), moving every
    generator of the bare triangulation by up to d/2 spacings per coordinate (uniform, fixed seed) with
    CGAL's move() (SVPHVoronoi2DMoveOnly) against triangulating the moved points again, one JSON line
    per d ("t_move_s", "t_rebuild_s"): whether keeping the triangulation between steps could pay.
-
-   With -dim 3 (the 3D tessellator, not yet behind SVPHTessBuild) it times, on n uniform random points
-   in the unit cube (a fixed seed), the bare CGAL Delaunay_3 (SVPHVoronoi3DDelaunayOnly) against
-   SVPHVoronoi3DCompute: triangulation + circumcentres + degeneracy rule + polyhedra + clipping by the
-   six planes of the cube + face geometry + edges + cell volumes and centroids, one JSON line with
-   "dim": 3. Run by tests/bench/bench_tess.py (make bench-tess). */
+   Run by tests/bench/bench_tess.py (make bench-tess). */
 #include <svph/private/svphimpl.h>
+#include <sys/resource.h>
 
 static int CmpReal(const void *a, const void *b)
 {
@@ -30,47 +33,6 @@ static PetscReal Median(PetscInt n, PetscReal t[])
 {
   qsort(t, (size_t)n, sizeof(PetscReal), CmpReal);
   return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
-
-/* The 3D rows: n random points in the unit cube. */
-static PetscErrorCode Bench3D(PetscInt n, PetscInt repeat)
-{
-  void              *vor;
-  PetscReal         *x, *td, *tp;
-  PetscInt          *gid;
-  PetscRandom        rnd;
-  PetscLogDouble     t0, t1;
-  SVPHVoronoi3DCells vc;
-  const PetscReal    planes[24] = {-1, 0, 0, 0, 1, 0, 0, 1, 0, -1, 0, 0, 0, 1, 0, 1, 0, 0, -1, 0, 0, 0, 1, 1};
-
-  PetscFunctionBeginUser;
-  PetscCall(PetscMalloc4(3 * n, &x, n, &gid, repeat, &td, repeat, &tp));
-  PetscCall(PetscRandomCreate(PETSC_COMM_SELF, &rnd));
-  PetscCall(PetscRandomSetSeed(rnd, 12));
-  PetscCall(PetscRandomSeed(rnd));
-  for (PetscInt i = 0; i < 3 * n; i++) PetscCall(PetscRandomGetValueReal(rnd, &x[i]));
-  for (PetscInt i = 0; i < n; i++) gid[i] = i;
-  PetscCall(PetscRandomDestroy(&rnd));
-  PetscCall(SVPHVoronoi3DCreate(&vor));
-  for (PetscInt k = 0; k < repeat; k++) {
-    PetscCall(PetscTime(&t0));
-    PetscCall(SVPHVoronoi3DDelaunayOnly(vor, n, x));
-    PetscCall(PetscTime(&t1));
-    td[k] = t1 - t0;
-    PetscCall(PetscTime(&t0));
-    PetscCall(SVPHVoronoi3DCompute(vor, n, n, x, gid, 6, planes, -1.0, &vc));
-    PetscCall(PetscTime(&t1));
-    tp[k] = t1 - t0;
-  }
-  {
-    const PetscReal d = Median(repeat, td), p = Median(repeat, tp);
-    PetscReal       V = 0.0;
-    for (PetscInt c = 0; c < n; c++) V += vc.vol[c];
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "{\"dim\": 3, \"n\": %" PetscInt_FMT ", \"t_delaunay_s\": %.6g, \"t_pipeline_s\": %.6g, \"ratio\": %.4g, \"n_faces\": %" PetscInt_FMT ", \"n_edges\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"volume_error\": %.3g, \"repeat\": %" PetscInt_FMT "}\n", n, (double)d, (double)p, (double)(p / d), vc.nface, vc.nedge, vc.nvert, (double)(V - 1.0), repeat));
-  }
-  PetscCall(SVPHVoronoi3DDestroy(&vor));
-  PetscCall(PetscFree4(x, gid, td, tp));
-  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* -move: CGAL's move() of every generator by up to d/2 spacings per coordinate against a rebuild */
@@ -126,8 +88,8 @@ int main(int argc, char **argv)
 {
   SVPH           svph;
   PetscInt       n = 100000, repeat = 5, dim = 2;
-  PetscReal     *td, *tp, *tr;
-  PetscLogDouble t0, t1;
+  PetscReal     *td, *tc, *tb, *tx, *tp, *tr;
+  PetscLogDouble t0, t1, t2;
   char           opts[512], dist[64] = "random";
   PetscReal      moves[16];
   PetscInt       nmove = 16;
@@ -137,40 +99,66 @@ int main(int argc, char **argv)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-repeat", &repeat, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-distribution", dist, sizeof(dist), NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-dim", &dim, NULL));
-  if (dim == 3) {
-    PetscCall(Bench3D(n, repeat));
-    PetscCall(PetscFinalize());
-    return 0;
-  }
-  PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_distribution %s -svph_points_bc open -svph_problem_n %" PetscInt_FMT, dist, n));
+  PetscCheck(dim == 2 || dim == 3, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-dim %" PetscInt_FMT ": the benchmark is 2D or 3D", dim);
+  PetscCall(PetscSNPrintf(opts, sizeof(opts), "-svph_problem_type points -svph_points_dim %" PetscInt_FMT " -svph_points_distribution %s -svph_points_bc open -svph_problem_n %" PetscInt_FMT, dim, dist, n));
   PetscCall(PetscOptionsInsertString(NULL, opts));
   PetscCall(PetscLogDefaultBegin()); /* the solver's report reads its log events (as build/svph starts them) */
   PetscCall(SVPHCreate(PETSC_COMM_WORLD, &svph));
   PetscCall(SVPHSetFromOptions(svph));
   PetscCall(SVPHSetUp(svph));
-  PetscCall(PetscMalloc3(repeat, &td, repeat, &tp, repeat, &tr));
+  PetscCall(PetscMalloc6(repeat, &td, repeat, &tc, repeat, &tb, repeat, &tx, repeat, &tp, repeat, &tr));
   for (PetscInt k = 0; k < repeat; k++) {
+    const PetscInt ng = svph->p->nlocal + svph->p->nghost;
     PetscCall(PetscTime(&t0));
-    PetscCall(SVPHVoronoi2DDelaunayOnly(svph->tess.vor, svph->p->nlocal + svph->p->nghost, svph->p->x));
+    if (dim == 2) PetscCall(SVPHVoronoi2DDelaunayOnly(svph->tess.vor, ng, svph->p->x));
+    else PetscCall(SVPHVoronoi3DDelaunayOnly(svph->tess.vor3, ng, svph->p->x));
     PetscCall(PetscTime(&t1));
     td[k] = t1 - t0;
-    PetscCall(DMDestroy(&svph->tess.plex));
+    tc[k] = 0.0;
+    if (dim == 3) { /* the tessellator alone, on the solver's clip planes and tolerance */
+      SVPHVoronoi3DCells vc;
+      const PetscReal   *plane;
+      PetscInt           nplane;
+      PetscReal          tol;
+      PetscCall(SVPHDomainGetClipPlanes(svph->domain, &nplane, &plane));
+      PetscCall(SVPHDomainGetTolerance(svph->domain, &tol));
+      PetscCall(PetscTime(&t0));
+      PetscCall(SVPHVoronoi3DCompute(svph->tess.vor3, ng, svph->p->nlocal, svph->p->x, svph->p->id, nplane, plane, tol, &vc));
+      PetscCall(PetscTime(&t1));
+      tc[k] = t1 - t0;
+    }
+    PetscCall(DMDestroy(&svph->tess.plex)); /* no topology to reuse: the plex from scratch */
     PetscCall(PetscTime(&t0));
     PetscCall(SVPHTessBuild(svph));
     PetscCall(PetscTime(&t1));
-    tp[k] = t1 - t0;
+    PetscCall(SVPHTessGetPlex(svph, NULL));
+    PetscCall(PetscTime(&t2));
+    tb[k] = t1 - t0;
+    tx[k] = t2 - t1;
+    tp[k] = t2 - t0;
     PetscCall(PetscTime(&t0));
     PetscCall(SVPHTessBuild(svph));
+    PetscCall(SVPHTessGetPlex(svph, NULL));
     PetscCall(PetscTime(&t1));
     tr[k] = t1 - t0;
   }
   {
-    const PetscReal d = Median(repeat, td), p = Median(repeat, tp), r = Median(repeat, tr);
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "{\"n\": %" PetscInt_FMT ", \"t_delaunay_s\": %.6g, \"t_pipeline_s\": %.6g, \"t_reuse_s\": %.6g, \"ratio\": %.4g, \"ratio_reuse\": %.4g, \"n_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"repeat\": %" PetscInt_FMT "}\n", n, (double)d, (double)p, (double)r, (double)(p / d), (double)(r / d), svph->tess.nface, svph->tess.nvert, repeat));
+    const PetscReal d = Median(repeat, td), c = Median(repeat, tc), b = Median(repeat, tb), x = Median(repeat, tx), p = Median(repeat, tp), r = Median(repeat, tr);
+    PetscReal       V;
+    PetscInt        ng, nf, ninc;
+    struct rusage   ru;
+    char            extra[256] = "";
+    PetscCall(SVPHGetTessellationStats(svph, &nf, NULL, NULL, &V));
+    ng   = svph->p->nlocal + svph->p->nghost;
+    ninc = nf; /* cell-face incidences: a face between two local cells counts for both */
+    for (PetscInt f = 0; f < nf; f++) ninc += svph->tess.fb[f] >= 0 && svph->tess.fb[f] < svph->p->nlocal;
+    getrusage(RUSAGE_SELF, &ru);
+    if (dim == 3) PetscCall(PetscSNPrintf(extra, sizeof(extra), "\"t_cells_s\": %.6g, \"ratio_cells\": %.4g, \"n_edges\": %" PetscInt_FMT ", ", (double)c, (double)(c / d), svph->tess.nedge));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "{\"dim\": %" PetscInt_FMT ", \"n\": %" PetscInt_FMT ", \"t_delaunay_s\": %.6g, %s\"t_build_s\": %.6g, \"t_plex_s\": %.6g, \"t_pipeline_s\": %.6g, \"t_reuse_s\": %.6g, \"ratio_build\": %.4g, \"ratio\": %.4g, \"ratio_reuse\": %.4g, \"n_faces\": %" PetscInt_FMT ", \"faces_per_cell\": %.4g, \"n_vertices\": %" PetscInt_FMT ", \"volume_error\": %.3g, \"peak_rss_bytes\": %.0f, \"repeat\": %" PetscInt_FMT "}\n", dim, ng, (double)d, extra, (double)b, (double)x, (double)p, (double)r, (double)(b / d), (double)(p / d), (double)(r / d), nf, (double)ninc / (double)svph->p->nlocal, svph->tess.nvert, (double)(V - 1.0), 1024.0 * (double)ru.ru_maxrss, repeat));
   }
   PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-move", moves, &nmove, NULL));
-  if (nmove) PetscCall(BenchMove(svph, nmove, moves, repeat, td, tp));
-  PetscCall(PetscFree3(td, tp, tr));
+  if (nmove && dim == 2) PetscCall(BenchMove(svph, nmove, moves, repeat, td, tp));
+  PetscCall(PetscFree6(td, tc, tb, tx, tp, tr));
   PetscCall(SVPHDestroy(&svph));
   PetscCall(PetscFinalize());
   return 0;
