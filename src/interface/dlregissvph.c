@@ -2,7 +2,7 @@
 #include <svph/private/svphimpl.h>
 
 PetscClassId  SVPH_CLASSID;
-PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL;
+PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL, SVPH_VorCircum, SVPH_VorCells, SVPH_VorGeom;
 PetscLogEvent SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force;
 PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output, SVPH_HaloExchange, SVPH_Migrate, SVPH_Checkpoint;
 PetscLogStage SVPH_StageSetup, SVPH_StageSolve, SVPH_StageOutput;
@@ -62,6 +62,9 @@ PetscErrorCode SVPHInitializePackage(void)
   PetscCall(PetscLogEventRegister("SVPHVorBuild", SVPH_CLASSID, &SVPH_VorBuild));
   PetscCall(PetscLogEventRegister("SVPHVorPlex", SVPH_CLASSID, &SVPH_VorPlex));
   PetscCall(PetscLogEventRegister("SVPHVorCGAL", SVPH_CLASSID, &SVPH_VorCGAL));
+  PetscCall(PetscLogEventRegister("SVPHVorCircum", SVPH_CLASSID, &SVPH_VorCircum)); /* 3D: circumcentres, degeneracy rule */
+  PetscCall(PetscLogEventRegister("SVPHVorCells", SVPH_CLASSID, &SVPH_VorCells));   /* 3D: polyhedra, clipping */
+  PetscCall(PetscLogEventRegister("SVPHVorGeom", SVPH_CLASSID, &SVPH_VorGeom));     /* 3D: face and cell geometry, edges */
   PetscCall(PetscLogEventRegister("SVPHNeighbors", SVPH_CLASSID, &SVPH_Neighbors));
   PetscCall(PetscLogEventRegister("SVPHSmoothing", SVPH_CLASSID, &SVPH_Smoothing));
   PetscCall(PetscLogEventRegister("SVPHEOS", SVPH_CLASSID, &SVPH_EOS));

@@ -988,8 +988,8 @@ PetscErrorCode SVPHGetSwarm(SVPH svph, DM *dm)
 .  dm - the plex, owned by the solver and valid until the next tessellation (take a reference to keep it)
 
    Notes:
-   In 2D the plex is built on the first call after a tessellation (no step reads it), and reused when the
-   topology equals that of the previous plex.
+   In 2D and 3D the plex is built on the first call after a tessellation (no step reads it), and reused when
+   the topology equals that of the previous plex.
 
    Level: intermediate
 
@@ -998,7 +998,7 @@ PetscErrorCode SVPHGetSwarm(SVPH svph, DM *dm)
 PetscErrorCode SVPHGetTessellation(SVPH svph, DM *dm)
 {
   PetscFunctionBeginUser;
-  if (svph->setupcalled) PetscCall(SVPHTessGetPlex(svph, NULL)); /* 2D builds the plex on demand */
+  if (svph->setupcalled) PetscCall(SVPHTessGetPlex(svph, NULL)); /* 2D and 3D build the plex on demand */
   *dm = svph->tess.plex;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

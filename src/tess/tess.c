@@ -380,7 +380,7 @@ PetscErrorCode SVPHTessBuild(SVPH svph)
 
 /*@C
    SVPHTessGetPlex - the DMPlex of the current tessellation, built now if the last tessellation has not
-   built it yet (2D builds it on demand: the steps read only the face list)
+   built it yet (2D and 3D build it on demand: the steps read only the face list)
 
    Output Parameter:
 .  dm - the plex (owned by the solver, valid until the next tessellation)
@@ -396,7 +396,8 @@ PetscErrorCode SVPHTessGetPlex(SVPH svph, DM *dm)
   PetscFunctionBeginUser;
   if (t->plex_stale) {
     PetscCall(PetscLogEventBegin(SVPH_VorBuild, 0, 0, 0, 0));
-    PetscCall(SVPHTessPlex_2D(svph));
+    if (t->dim == 3) PetscCall(SVPHTessPlex_3D(svph));
+    else PetscCall(SVPHTessPlex_2D(svph));
     PetscCall(PetscLogEventEnd(SVPH_VorBuild, 0, 0, 0, 0));
   }
   if (dm) *dm = t->plex;

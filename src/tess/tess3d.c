@@ -1,5 +1,5 @@
 /* tess3d.c - the 3D Voronoi dual (method.md 3.1-3.3, 3.5; toolchain.md 3): the clipped CGAL polyhedra
-   of src/tess/voronoi3d.cxx turned into the face list, the cell geometry and a DMPlex
+   of src/tess/voronoi3d.cxx turned into the face list, the cell geometry and, on demand, a DMPlex
    (cells -> polygons -> edges -> vertices, built in bulk by SVPHTessPlexFromStrata(), cell types set by
    hand).
 
@@ -17,56 +17,84 @@
    src/tess/voids.c in a second pass. */
 #include <svph/private/svphimpl.h>
 
-/* The plex: cells [0, nc), vertices [nc, nc + nv), edges [nc + nv, nc + nv + ne), polygons after them
-   (plex point of polygon f: nc + nv + ne + f). A polygon runs backwards (orientation -1) in the cell
-   that is not its fa; an edge runs backwards in a polygon whose loop walks it from ev[2e + 1]. */
-static PetscErrorCode Plex3D(SVPH svph, const SVPHVoronoi3DCells *vc)
+/* inv[k] = the local cell stored in slot k of vc (the inverse of vc->cslot): loops over the cells in slot
+   order walk the tessellator's arrays in its spatially coherent order instead of jumping about them in
+   particle order (the per-cell results do not depend on the order they are visited in) */
+static void CellsOfSlots(const SVPHVoronoi3DCells *vc, PetscInt inv[])
 {
-  SVPHTess       *t  = &svph->tess;
-  const PetscInt  nc = vc->ncell, ncf = vc->cstart[nc], nfv = vc->fstart[vc->nface];
-  PetscInt       *oc, *of;
-  SVPHTessStratum s[3];
+  for (PetscInt c = 0; c < vc->ncell; c++) inv[vc->cslot[c]] = c;
+}
+
+/*
+   SVPHTessPlex_3D - the plex of the last 3D tessellation (SVPHTessPlexFromStrata()), from the polyhedra it
+   left with the tessellator (tess.vc3): cells [0, nc), vertices [nc, nc + nv), edges [nc + nv, nc + nv + ne),
+   polygons after them (plex point of polygon f: nc + nv + ne + f). A polygon runs backwards (orientation -1)
+   in the cell that is not its fa; an edge runs backwards in a polygon whose loop walks it from ev[2e + 1].
+   Called by SVPHTessGetPlex() when the plex is stale: no step reads the plex (the hot loops use the face
+   list), so a run that never asks for it never builds it.
+*/
+PetscErrorCode SVPHTessPlex_3D(SVPH svph)
+{
+  SVPHTess                 *t  = &svph->tess;
+  const SVPHVoronoi3DCells *vc = &t->vc3;
+  const PetscInt            nc = vc->ncell, ncf = vc->cstart[nc], nfv = vc->fstart[vc->nface];
+  PetscInt                 *oc, *of, *inv;
+  SVPHTessStratum           s[3];
 
   PetscFunctionBeginUser;
   PetscCall(SVPHTessReserveOrientations(t, ncf + nfv));
-  oc = t->oscratch;
-  of = t->oscratch + ncf;
-  for (PetscInt c = 0; c < nc; c++)
-    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) oc[q] = vc->fa[vc->cface[q]] == c ? 0 : -1;
+  PetscCall(SVPHTessReserveScratch(t, nc, 0));
+  oc  = t->oscratch;
+  of  = t->oscratch + ncf;
+  inv = t->iscratch;
+  CellsOfSlots(vc, inv);
+  for (PetscInt k = 0; k < nc; k++)
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) oc[q] = vc->fa[vc->cface[q]] == inv[k] ? 0 : -1;
   for (PetscInt q = 0; q < nfv; q++) of[q] = vc->ev[2 * vc->fedge[q]] == vc->fvert[q] ? 0 : -1;
   s[0] = (SVPHTessStratum){.n = nc, .start = vc->cstart, .slot = vc->cslot, .cone = vc->cface, .ornt = oc};
   s[1] = (SVPHTessStratum){.n = vc->nface, .start = vc->fstart, .cone = vc->fedge, .ornt = of};
   s[2] = (SVPHTessStratum){.n = vc->nedge, .size = 2, .cone = vc->ev};
   PetscCall(SVPHTessPlexFromStrata(svph, 3, vc->nvert, vc->vx, s));
+  t->plex_stale = PETSC_FALSE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* The vertices of every local cell (each once, in the order of its faces' loops): the halo's
-   completeness test reads the largest vertex distance of each cell (svphstate.c) */
+   completeness test reads the largest vertex distance of each cell (svphstate.c). Gathered in slot order
+   into a staging area (the vertex bound of slot k from cstart), then copied out in particle order. */
 static PetscErrorCode CellVertices3D(SVPHTess *t, const SVPHVoronoi3DCells *vc)
 {
   const PetscInt nc = vc->ncell;
-  PetscInt       ncv = 0, *mark;
+  PetscInt       ncv = 0, *inv, *mark, *soff, *sv;
 
   PetscFunctionBeginUser;
-  for (PetscInt c = 0; c < nc; c++) /* a bound: every loop vertex of every face of the cell */
-    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]];
+  for (PetscInt q = 0; q < vc->cstart[nc]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]]; /* a bound: every loop vertex of every face of every cell */
   PetscCall(SVPHTessReserveVertices(t, nc, vc->nvert, ncv));
-  PetscCall(SVPHTessReserveScratch(t, vc->nvert, 0));
-  mark = t->iscratch;
+  PetscCall(SVPHTessReserveScratch(t, nc + vc->nvert + nc + 1 + ncv, 0));
+  inv  = t->iscratch;
+  mark = inv + nc;
+  soff = mark + vc->nvert;
+  sv   = soff + nc + 1;
+  CellsOfSlots(vc, inv);
   for (PetscInt v = 0; v < vc->nvert; v++) mark[v] = -1;
-  t->cvoff[0] = 0;
-  for (PetscInt c = 0, m = 0; c < nc; c++) {
-    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) {
+  soff[0] = 0;
+  for (PetscInt k = 0, m = 0; k < nc; k++) {
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
       const PetscInt f = vc->cface[q];
-      for (PetscInt k = vc->fstart[f]; k < vc->fstart[f + 1]; k++) {
-        const PetscInt v = vc->fvert[k];
-        if (mark[v] == c) continue;
-        mark[v]       = c;
-        t->cvert[m++] = v;
+      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) {
+        const PetscInt v = vc->fvert[l];
+        if (mark[v] == k) continue;
+        mark[v] = k;
+        sv[m++] = v;
       }
     }
-    t->cvoff[c + 1] = m;
+    soff[k + 1] = m;
+  }
+  t->cvoff[0] = 0;
+  for (PetscInt c = 0; c < nc; c++) {
+    const PetscInt k = vc->cslot[c], m = soff[k + 1] - soff[k];
+    PetscCall(PetscArraycpy(&t->cvert[t->cvoff[c]], &sv[soff[k]], m));
+    t->cvoff[c + 1] = t->cvoff[c] + m;
   }
   PetscCall(PetscArraycpy(t->vx, vc->vx, 3 * vc->nvert));
   t->nvert = vc->nvert;
@@ -126,19 +154,27 @@ static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
 }
 
 /* The largest ratio r_i / l_i over the local cells of vc (r_i the largest vertex distance of cell i from
-   its generator, l_i = h_i / n_h), and whether every cell has 2 r_i <= R_i (alpha > 0) */
-static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *ratio, PetscBool *exact)
+   its generator, l_i = h_i / n_h), and whether every cell has 2 r_i <= R_i (alpha > 0); the cells in slot
+   order (CellsOfSlots()) */
+static PetscErrorCode CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *ratio, PetscBool *exact)
 {
   const SVPHParticles p = svph->p;
-  *ratio                = 0.0;
-  *exact                = PETSC_TRUE;
-  for (PetscInt c = 0; c < vc->ncell; c++) {
-    const PetscReal *x  = &p->x[3 * c];
+  PetscInt           *inv;
+
+  PetscFunctionBeginUser;
+  PetscCall(SVPHTessReserveScratch(&svph->tess, vc->ncell, 0));
+  inv = svph->tess.iscratch;
+  CellsOfSlots(vc, inv);
+  *ratio = 0.0;
+  *exact = PETSC_TRUE;
+  for (PetscInt k = 0; k < vc->ncell; k++) {
+    const PetscInt   c = inv[k];
+    const PetscReal *x = &p->x[3 * c];
     PetscReal        r2 = 0.0, r;
-    for (PetscInt q = vc->cstart[vc->cslot[c]]; q < vc->cstart[vc->cslot[c] + 1]; q++) {
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
       const PetscInt f = vc->cface[q];
-      for (PetscInt k = vc->fstart[f]; k < vc->fstart[f + 1]; k++) {
-        const PetscReal *w = &vc->vx[3 * vc->fvert[k]];
+      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) {
+        const PetscReal *w = &vc->vx[3 * vc->fvert[l]];
         r2                 = PetscMax(r2, PetscSqr(w[0] - x[0]) + PetscSqr(w[1] - x[1]) + PetscSqr(w[2] - x[2]));
       }
     }
@@ -146,6 +182,7 @@ static void CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *rati
     *ratio = PetscMax(*ratio, r * svph->nperh / p->h[c]);
     if (svph->tess.talpha > 0.0 && !(2.0 * r <= GeneratorReach(svph, c))) *exact = PETSC_FALSE;
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* The void generators of the first-pass cells vc (SVPHTessVoidGenerators(), method.md 3.2), from the
@@ -212,7 +249,7 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
 
 /*@C
    SVPHTessBuild_3D - the clipped 3D Voronoi cells of the local particles (CGAL), their faces,
-   volumes, centroids and the DMPlex dual
+   volumes and centroids (the DMPlex dual on demand: SVPHTessPlex_3D())
 
    Notes:
    The generators are the local particles and their ghosts (wall images, periodic images, halo copies);
@@ -227,7 +264,7 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
 
    Level: developer
 
-.seealso: `SVPHTessBuild()`, `SVPHTessBuild_2D()`, `SVPHDomainGetClipPlanes()`
+.seealso: `SVPHTessBuild()`, `SVPHTessBuild_2D()`, `SVPHTessPlex_3D()`, `SVPHDomainGetClipPlanes()`
 @*/
 PetscErrorCode SVPHTessBuild_3D(SVPH svph)
 {
@@ -248,11 +285,11 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
   if (!t->vor3) PetscCall(SVPHVoronoi3DCreate(&t->vor3));
   if (nl) { /* the generators within reach (alpha of the last build); all of them if a cell outgrew it */
     for (PetscInt it = 0;; it++) {
-      PetscReal ratio;
-      PetscBool exact;
+      PetscReal ratio = 0.0;
+      PetscBool exact = PETSC_TRUE;
       PetscCall(GeneratorsWithin(svph, &t->ntgen));
       PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
-      CellReach3D(svph, &vc, &ratio, &exact);
+      PetscCall(CellReach3D(svph, &vc, &ratio, &exact));
       PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " of %" PetscInt_FMT " generators (alpha %g), cells exact %d, largest r/l %g\n", t->ntgen, n, (double)t->talpha, (int)exact, (double)ratio));
       t->talpha = 2.2 * ratio; /* 2 r with a margin for the motion of one stage */
       if (exact) break;
@@ -300,6 +337,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
     t->cellgen[c] = c;
   }
   PetscCall(CellVertices3D(t, &vc));
-  PetscCall(Plex3D(svph, &vc));
+  t->vc3        = vc; /* the plex on demand (SVPHTessGetPlex()) */
+  t->plex_stale = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -692,6 +692,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       }
   }
   /* 2. tetrahedra and circumcentres */
+  PetscCall(PetscLogEventBegin(SVPH_VorCircum, 0, 0, 0, 0));
   const PetscInt nt = (PetscInt)V.dt.number_of_finite_cells();
   V.tets.resize(nt);
   V.cc.resize(nt);
@@ -778,7 +779,9 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
         const PetscInt info = V.tets[t]->vertex(q)->info();
         if (info >= 0 && info < nl) needclip[info] = 1;
       }
+  PetscCall(PetscLogEventEnd(SVPH_VorCircum, 0, 0, 0, 0));
   /* 4-5. cells */
+  PetscCall(PetscLogEventBegin(SVPH_VorCells, 0, 0, 0, 0));
   V.vid.assign(nt, -1);
   V.lmark.assign(nt, -1);
   V.lidx.resize(nt);
@@ -968,6 +971,8 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     V.cslot[i] = nslot++;
   }
   PetscCheck(nslot == nl, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " of %" PetscInt_FMT " local cells built", nslot, nl);
+  PetscCall(PetscLogEventEnd(SVPH_VorCells, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(SVPH_VorGeom, 0, 0, 0, 0));
   /* the generators' lexicographic ranks (the order in which a cell sums its faces) */
   {
     std::vector<PetscInt> idx(n);
@@ -1055,6 +1060,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       V.cen[3 * c + 2] = xc.z + m.z / vsum;
     }
   }
+  PetscCall(PetscLogEventEnd(SVPH_VorGeom, 0, 0, 0, 0));
   out->ncell   = nl;
   out->nvert   = (PetscInt)(V.vx.size() / 3);
   out->nface   = nf;

@@ -226,6 +226,46 @@ def test_cells_tile_the_box(dist, bc):
             plex.destroy()
 
 
+def test_plex_on_demand_follows_the_steps():
+    """3D builds the DMPlex on demand (SVPHTessGetPlex()): steps that never read it leave it stale, and
+    SVPHGetTessellation() after them gives the current tessellation's plex: moved vertices, n closed
+    cells, and each cell's volume from its plex polygons, 1/3 sum_f o S_f . (x_f - x_i) (x_i the
+    generator), equal to the face list's volume to 1e-13 relative."""
+    n = 300
+    with points3d(points_bc="wall", problem_n=n, ts_max_steps=3, ts_max_time=10) as s:
+        plex = s.tessellation
+        try:
+            x0 = plex.getCoordinatesLocal().getArray(readonly=True).copy()
+        finally:
+            plex.destroy()
+        s.solve()
+        assert s.report()["steps"] == 3
+        x = s.field("x")
+        vol, _ = s.cell_geometry()
+        plex = s.tessellation
+        try:
+            xv = plex.getCoordinatesLocal().getArray(readonly=True)
+            assert xv.shape != x0.shape or np.abs(xv - x0).max() > 1e-6  # the plex is not the set-up one
+            cs, ce = plex.getHeightStratum(0)
+            fs, fe = plex.getHeightStratum(1)
+            assert ce - cs == n
+            _, fg = s.geometry()
+            a = fg.getArray(readonly=True).reshape(-1, 6)
+            worst_S = worst_V = 0.0
+            for c in range(cs, ce):
+                Sc, Vc = np.zeros(3), 0.0
+                for q, o in zip(plex.getCone(c), plex.getConeOrientation(c)):
+                    sg = 1.0 if o >= 0 else -1.0
+                    Sc += sg * a[q - fs, :3]
+                    Vc += sg * a[q - fs, :3] @ (a[q - fs, 3:] - x[c]) / 3.0
+                worst_S = max(worst_S, np.abs(Sc).max())
+                worst_V = max(worst_V, abs(Vc - vol[c]) / vol[c])
+            assert worst_S <= 1e-13, worst_S
+            assert worst_V <= 1e-13, worst_V
+        finally:
+            plex.destroy()
+
+
 @pytest.mark.parametrize("rk", [False, True])
 def test_constants_interpolated_exactly(rk):
     """f = 1 on random points in a closed box: the interpolant is 1 to 1e-13, its gradient 0 to 1e-12."""

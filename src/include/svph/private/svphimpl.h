@@ -11,7 +11,7 @@
 #define SVPH_MAX_DIM 3
 #define SVPH_REPORT_MAX_EVENTS 32 /* room for the log events of the report (src/io/report.c) */
 
-PETSC_EXTERN PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL;
+PETSC_EXTERN PetscLogEvent SVPH_StateUpdate, SVPH_Ghosts, SVPH_Halo, SVPH_VorBuild, SVPH_VorPlex, SVPH_VorCGAL, SVPH_VorCircum, SVPH_VorCells, SVPH_VorGeom;
 PETSC_EXTERN PetscLogEvent SVPH_Neighbors, SVPH_Smoothing, SVPH_EOS, SVPH_FacePressure, SVPH_Viscosity, SVPH_Force;
 PETSC_EXTERN PetscLogEvent SVPH_Density, SVPH_Energy, SVPH_Timestep, SVPH_Report, SVPH_Output, SVPH_HaloExchange, SVPH_Migrate, SVPH_Checkpoint;
 PETSC_EXTERN PetscLogStage SVPH_StageSetup, SVPH_StageSolve, SVPH_StageOutput;
@@ -186,6 +186,26 @@ typedef struct {
   PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
 } SVPHVoronoi2DCells;
 
+/* ------------------------------------------------------------------ 3D Voronoi polyhedra from CGAL (src/tess/voronoi3d.cxx)
+   Input: n generators x[3n], the first nl local; a convex clip polyhedron as nplane half-spaces
+   n . x <= c (4 numbers per plane).
+   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
+   k = cslot[c], its faces cface[cstart[k] .. cstart[k+1]). Face f is the vertex loop
+   fvert[fstart[f] .. fstart[f+1]) (starting at its lexicographically smallest vertex), counter-clockwise
+   seen from outside cell fa[f] (a local generator); fb[f] is the generator on the other side (local or
+   ghost), or -1 - s for a face on clip plane s. fedge (parallel to fvert) numbers the edge from each
+   loop vertex to the next; edge e runs ev[2e] -> ev[2e+1]. fA[3f] is the area vector (pointing from
+   fa to fb), fx[3f] the area centroid, both computed once per face in a canonical orientation. vol and
+   cen are the volume and centroid of each local cell, in particle order. tol is the on-the-plane band
+   used. Cells are stored in a spatially coherent order (cslot). */
+typedef struct {
+  PetscInt         ncell, nvert, nface, nedge;
+  const PetscInt  *cstart, *cslot, *cface, *fstart, *fvert, *fedge, *fa, *fb, *ev;
+  const PetscReal *fA, *fx, *vx, *vol, *cen;
+  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
+  PetscReal        tol;
+} SVPHVoronoi3DCells;
+
 /* ------------------------------------------------------------------ Voronoi dual geometry (ours; DMPlex holds the topology) */
 typedef struct {
   PetscInt   dim, ncell;  /* cells of the local particles */
@@ -198,8 +218,9 @@ typedef struct {
   PetscInt  *fpoint;      /* the plex point of each face (a vertex in 1D, an edge in 2D) */
   Vec        cellgeom, facegeom; /* SVPHGetGeometry(): built on demand, dropped by each tessellation */
   DM         plex;        /* cells -> faces (-> vertices): built on demand (SVPHTessGetPlex()), no hot loop reads it */
-  PetscBool  plex_stale;  /* 2D: the plex is not yet the last tessellation's, whose cells vc2 hold */
+  PetscBool  plex_stale;  /* the plex is not yet the last tessellation's, whose cells vc2 (2D) or vc3 (3D) hold */
   SVPHVoronoi2DCells vc2; /* 2D: the cells of the last build (owned by the tessellator, valid until its next compute) */
+  SVPHVoronoi3DCells vc3; /* 3D: the same */
   PetscInt  *cellgen;     /* [ncell] local particle of each plex cell */
   PetscInt  *cone, ncone, cone_alloc; /* plex cones of the last build, for topology reuse */
   PetscInt  *perm, perm_alloc;        /* scratch: sort permutation */
@@ -310,25 +331,6 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DComputeAppend(void *, PetscInt n, Petsc
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi2DMoveOnly(void *, PetscInt n, const PetscReal x[]);
 
-/* ------------------------------------------------------------------ 3D Voronoi polyhedra from CGAL (src/tess/voronoi3d.cxx)
-   Input: n generators x[3n], the first nl local; a convex clip polyhedron as nplane half-spaces
-   n . x <= c (4 numbers per plane).
-   Output (owned by the tessellator, valid until the next compute): for each local cell c, with
-   k = cslot[c], its faces cface[cstart[k] .. cstart[k+1]). Face f is the vertex loop
-   fvert[fstart[f] .. fstart[f+1]) (starting at its lexicographically smallest vertex), counter-clockwise
-   seen from outside cell fa[f] (a local generator); fb[f] is the generator on the other side (local or
-   ghost), or -1 - s for a face on clip plane s. fedge (parallel to fvert) numbers the edge from each
-   loop vertex to the next; edge e runs ev[2e] -> ev[2e+1]. fA[3f] is the area vector (pointing from
-   fa to fb), fx[3f] the area centroid, both computed once per face in a canonical orientation. vol and
-   cen are the volume and centroid of each local cell, in particle order. tol is the on-the-plane band
-   used. Cells are stored in a spatially coherent order (cslot). */
-typedef struct {
-  PetscInt         ncell, nvert, nface, nedge;
-  const PetscInt  *cstart, *cslot, *cface, *fstart, *fvert, *fedge, *fa, *fb, *ev;
-  const PetscReal *fA, *fx, *vx, *vol, *cen;
-  PetscInt         nmerged; /* Voronoi edges collapsed by the degeneracy rule */
-  PetscReal        tol;
-} SVPHVoronoi3DCells;
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
@@ -718,6 +720,7 @@ PETSC_EXTERN PetscErrorCode SVPHNeighborsLocalOrder(SVPH, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessGetPlex(SVPH, DM *);
 PETSC_EXTERN PetscErrorCode SVPHTessPlex_2D(SVPH);
+PETSC_EXTERN PetscErrorCode SVPHTessPlex_3D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_1D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_2D(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHTessBuild_3D(SVPH);
