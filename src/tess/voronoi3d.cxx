@@ -183,7 +183,7 @@ bool EquidistantPoint(const P3 *g, int ng, const Plane *const *pl, int np, P3 &p
       if (l2 > 0.0) pr[npr++] = Pair{l2, a, b};
     }
   SortFew(pr, npr, [](const Pair &x, const Pair &y) { return x.l2 < y.l2 || (x.l2 == y.l2 && (x.a < y.a || (x.a == y.a && x.b < y.b))); });
-  std::vector<char> used(npr, 0);
+  char used[120] = {0}; /* npr <= 16 * 15 / 2 */
   while (m < 3) {
     int    pick = -1, most = -1;
     double bq   = -1.0;

@@ -7,7 +7,7 @@ t_delaunay_s, t_build_s, t_plex_s, t_pipeline_s = build + plex, ratio_build, rat
 delaunay, t_reuse_s, faces_per_cell, ...). Medians of --repeat runs (--repeat-1e6 for N >= 1e6).
 
     make bench-tess                      # 2D at N = 1e4, 1e5, 1e6; 3D at N = 1e4, 1e5
-    python3 tests/bench/bench_tess.py --dims 3 --n-3d 10000 100000 --repeat 7
+    python3 tests/bench/bench_tess.py --dims 3 --n-3d 10000 100000 --repeat 7 --cpu-time
     python3 tests/bench/bench_tess.py --dims 2 --n 10000 40000 --move 0.001 0.01 0.1 0.5   # keep and move vs rebuild
 """
 import argparse
@@ -28,6 +28,7 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--repeat-1e6", type=int, default=3, help="repeats for N >= 1e6")
     ap.add_argument("--dims", type=int, nargs="+", default=[2, 3])
+    ap.add_argument("--cpu-time", action="store_true", help="time the process's CPU time, not the wall clock (a shared machine)")
     ap.add_argument("--move", type=float, nargs="+", default=[], metavar="D",
                     help="2D: also time CGAL's move() of every point by up to D/2 mean spacings against a rebuild")
     args = ap.parse_args()
@@ -39,6 +40,8 @@ def main():
         for n in (args.n if dim == 2 else args.n_3d):
             rep = args.repeat if n < 1_000_000 else args.repeat_1e6
             cmd = [str(exe), "-dim", str(dim), "-n", str(n), "-repeat", str(rep)]
+            if args.cpu_time:
+                cmd += ["-cpu_time"]
             if dim == 2 and args.move:
                 cmd += ["-move", ",".join(map(str, args.move))]
             out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
