@@ -50,12 +50,13 @@ def main():
                     continue
                 r = json.loads(line)
                 (moves if "move_spacings" in r else rows).append(r)
-    print(f"{'dim':>3} {'N':>9} {'delaunay s':>11} {'cells s':>9} {'build s':>9} {'+plex s':>9} {'build/D':>8} "
-          f"{'(+plex)/D':>9} {'reuse s':>9} {'faces/cell':>10} {'us/pt':>7}")
+    print(f"{'dim':>3} {'N':>9} {'delaunay s':>11} {'cells s':>9} {'build s':>9} {'build+plex s':>12} {'build/D':>8} "
+          f"{'(build+plex)/D':>14} {'reuse s':>9} {'faces/cell':>10} {'us/pt':>7}")
+    print(f"(medians of --repeat; {'CPU time' if args.cpu_time else 'wall clock'}; D = the bare CGAL Delaunay)")
     for r in rows:
         cells = f"{r['t_cells_s']:>9.4f}" if "t_cells_s" in r else f"{'-':>9}"
         print(f"{r['dim']:>3} {r['n']:>9} {r['t_delaunay_s']:>11.4f} {cells} {r['t_build_s']:>9.4f} "
-              f"{r['t_pipeline_s']:>9.4f} {r['ratio_build']:>8.2f} {r['ratio']:>9.2f} {r['t_reuse_s']:>9.4f} "
+              f"{r['t_pipeline_s']:>12.4f} {r['ratio_build']:>8.2f} {r['ratio']:>14.2f} {r['t_reuse_s']:>9.4f} "
               f"{r['faces_per_cell']:>10.2f} {1e6 * r['t_pipeline_s'] / r['n']:>7.2f}")
     if moves:
         print(f"\n2D: move every point by up to D/2 spacings (CGAL move()) against a rebuild\n{'N':>9} {'D':>7} {'move s':>9} {'rebuild s':>10} {'ratio':>6}")
