@@ -78,10 +78,32 @@ static inline PetscReal EnergyWeight(PetscReal ui, PetscReal uo, PetscReal mi, P
   return chi * wm + (1.0 - chi) * ws;
 }
 
+/* The positivity cap of a cooling pair's split (-svph_energy_split_cap phi; docs/stiff.md 3.10): the pair
+   loses W > 0 this step, side a pays w W and side b (1 - w) W. A side that would pay more than phi of its
+   own thermal energy U = m max(u, 0) pays phi U, the other side the rest; if that is more than phi of the
+   other side's U too, both pay the same fraction of their U (w = U_a / (U_a + U_b), the adiabatic
+   weights). w + (1 - w) = 1 either way: energy is conserved to round-off. Returns the weight of a; *capped
+   is set when it differs from w. */
+static inline PetscReal EnergyWeightCap(PetscReal w, PetscReal W, PetscReal Ua, PetscReal Ub, PetscReal ma, PetscReal mb, PetscReal phi, PetscBool *capped)
+{
+  const PetscReal Ca = phi * Ua, Cb = phi * Ub;
+  PetscReal       wc = w;
+
+  *capped = PETSC_FALSE;
+  if (w * W > Ca) wc = Ca / W;                      /* a is short: it pays its cap */
+  else if ((1.0 - w) * W > Cb) wc = 1.0 - Cb / W;   /* b is short */
+  else return w;
+  if (wc * W > Ca || (1.0 - wc) * W > Cb) wc = Ua + Ub > 0.0 ? Ua / (Ua + Ub) : ma / (ma + mb); /* both short */
+  *capped = PETSC_TRUE;
+  return wc;
+}
+
 /*@C
    SVPHCompatibleEnergy - u^{n+1} = u^n + dt sum_f w_if F_if . (v_o - v_i)^{n+1/2} / m_i with the stored
    mid-step interactions and accelerations (method.md 5.4, 7.3); books the work and impulse of wall
-   and open faces so that the reported drifts stay meaningful
+   and open faces so that the reported drifts stay meaningful. The weights w_if are Owen's (or
+   -svph_energy_split's), limited on a cooling pair by -svph_energy_split_cap (EnergyWeightCap(): no side
+   pays more than that fraction of its m u through one face in one step; docs/stiff.md 3.10)
 
    Input Parameters:
 +  svph - the solver, holding the mid-step interactions and accelerations
@@ -104,7 +126,8 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Energy, 0, 0, 0, 0));
   /* the boundary work and impulse of this attempt; TS svph books them only if the step is accepted */
-  svph->Wb_try = 0.0;
+  svph->Wb_try   = 0.0;
+  svph->ncap_try = 0;
   for (PetscInt d = 0; d < SVPH_MAX_DIM; d++) svph->Ib_try[d] = 0.0;
   for (PetscInt i = 0; i < nl; i++) {
     for (PetscInt d = 0; d < dim; d++) vh[i * dim + d] = Xn[i * bs + dim + d] + 0.5 * dt * svph->a[i * dim + d];
@@ -135,6 +158,11 @@ PetscErrorCode SVPHCompatibleEnergy(SVPH svph, PetscReal dt, const PetscReal Xn[
         const PetscReal Ua = p->m[a] * PetscMax(un[a], 0.0), Ub = p->m[b] * PetscMax(un[b], 0.0);
         w = Ua + Ub > 0.0 ? Ua / (Ua + Ub) : p->m[a] / (p->m[a] + p->m[b]);
       } else w = EnergyWeight(un[a], un[b], p->m[a], p->m[b], dua, dt);
+      if (svph->energy_cap > 0.0 && dua < 0.0) { /* a cooling pair: no side pays more than the cap of its m u */
+        PetscBool capped;
+        w = EnergyWeightCap(w, -dua * p->m[a] * dt, p->m[a] * PetscMax(un[a], 0.0), p->m[b] * PetscMax(un[b], 0.0), p->m[a], p->m[b], svph->energy_cap, &capped);
+        svph->ncap_try += capped;
+      }
       du[a] += w * dua;
       if (q >= 0) du[q] += (1.0 - w) * dua * p->m[a] / p->m[q];
       else { /* wall image: the real particle's work through the wall face */

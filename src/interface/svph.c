@@ -56,6 +56,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->visc_opening   = 0.1; /* docs/stiff.md: the 2D point-spike Sedov finishes; Sedov -15 %, the other shipped scenes within 0.3 % */
   s->void_gap_ratio = 3.0; /* docs/stiff.md: the 123 and vacuum tubes 2-4x closer to the exact solution, the shipped 1D scenes unchanged */
   s->void_closure   = SVPH_VOID_CLOSURE_EXTRAPOLATE; /* docs/stiff.md: the vacuum tube 1.17e-2 -> 6.9e-3, the 123 -7 %, the shipped scenes (no interior void) unchanged */
+  s->energy_cap     = 0.25; /* docs/stiff.md 3.10: LeBlanc completes at every resolution; off where no cold side pays */
   s->contact_ratio  = 2.0; /* the contact limiter (docs/stiff.md: LeBlanc finishes; the shipped scenes change below 1e-4) */
   s->jitter_seed    = 14892042;
   s->ckpt_step      = -1;
@@ -91,6 +92,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
 .  -svph_void_closure <extrapolate> - 1D: a cell facing an interior void closes half its inner spacing out (mirror) or half the next spacing extrapolated from the last two (extrapolate)
 .  -svph_visc_opening <0.1> - SVPH: no viscous stress on a face whose particles separate faster than this times c_f (< 0: off)
 .  -svph_energy_split <owen> - compatible energy split: owen, pdv or adiabatic
+.  -svph_energy_split_cap <0.25> - a side of a cooling pair pays at most this fraction of its thermal energy m u per face and step (0: off)
 .  -svph_mass_from_volume <false> - masses rho V from the first tessellation (uniform states exactly uniform)
 .  -svph_compatible_energy <true> - compatible energy update (svph TS type)
 .  -svph_report_json <file> - write the JSON report
@@ -215,6 +217,8 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsReal("-svph_visc_opening", "SVPH: a face whose two particles separate, (v_b - v_a).n > eps c_f, carries no viscous stress (the stencil can see compression there, and the work of that stress cools the pair); eps >= 0, < 0: off", "SVPHSetFromOptions", svph->visc_opening, &svph->visc_opening, NULL));
   PetscCall(PetscOptionsEnum("-svph_energy_split", "Weights of the compatible energy split of a pair's work: owen (Spheral 2013, method.md 5.4), pdv (in proportion to each particle's own |m du/dt| of the mid-step pdV and viscous rate) or adiabatic (owen for a pair that heats; a pair that cools: in proportion to each side's m u)", "SVPHCompatibleEnergy", SVPHEnergySplits, (PetscEnum)svph->energy_split, (PetscEnum *)&svph->energy_split, NULL));
+  PetscCall(PetscOptionsReal("-svph_energy_split_cap", "Positivity of the split: a side of a cooling pair pays at most this fraction of its own thermal energy m u per face and step, the rest goes to the other side (both short: in proportion to m u); 0: off", "SVPHCompatibleEnergy", svph->energy_cap, &svph->energy_cap, NULL));
+  PetscCheck(svph->energy_cap >= 0.0 && svph->energy_cap <= 1.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_energy_split_cap %g must lie in [0, 1] (0: off)", (double)svph->energy_cap);
   PetscCall(PetscOptionsBool("-svph_compatible_energy", "Compatible (conservative) energy update in the svph TS type", "SVPHSetFromOptions", svph->compatible, &svph->compatible, NULL));
   PetscCall(PetscOptionsString("-svph_report_json", "Write the run report as JSON to this file", "SVPHSetFromOptions", svph->report_json, svph->report_json, sizeof(svph->report_json), NULL));
   PetscCall(PetscViewerDestroy(&svph->particles_viewer));

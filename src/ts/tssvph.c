@@ -78,6 +78,7 @@ static PetscErrorCode TSStep_SVPH(TS ts)
   if (nretry) PetscCall(SVPHStallCheck(svph, PETSC_FALSE, t, dt, nretry)); /* the retries may have collapsed the step */
   if (svph->compatible) { /* book the accepted attempt's boundary work and impulse (a rejected one's are dropped) */
     svph->Wb += svph->Wb_try;
+    svph->ncap += svph->ncap_try;
     for (PetscInt d = 0; d < svph->dim; d++) svph->Ib[d] += svph->Ib_try[d];
   }
   PetscCall(VecCopy(s->Dstar, s->Dprev));

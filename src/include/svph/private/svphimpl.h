@@ -555,6 +555,7 @@ struct _p_SVPH {
   PetscBool         face_pressure_bound; /* SVPH: bound P_f by the pressures of the face's two particles */
   PetscReal         visc_opening;        /* SVPH: no viscous stress on a face whose two particles separate faster than this times c_f (< 0: off) */
   SVPHEnergySplit   energy_split;        /* weights of the compatible energy split (method.md 5.4) */
+  PetscReal         energy_cap;          /* -svph_energy_split_cap: a side of a cooling pair pays at most this fraction of its m u per face and step (0: off) */
   PetscReal         stencil_reach;       /* SVPH: face-stencil members reach at most this times kappa max(h_a, h_b) (0: off) */
   PetscReal         contact_ratio;       /* SVPH contact limiter: P_f within this factor of the face's static-contact pressure (0: off) */
   SVPHPhase         phase;
@@ -612,6 +613,7 @@ struct _p_SVPH {
   PetscReal      Wb_try, Ib_try[SVPH_MAX_DIM]; /* of the step attempt in progress (SVPHCompatibleEnergy) */
   PetscInt       hclamp, steps, retries, nreflect; /* nreflect: particles mirrored back at walls (SVPHReflectWalls) */
   PetscInt       nempty;          /* SVPH faces that no support covered (h bounded by -svph_hmax): the face's two particles served */
+  PetscInt       ncap, ncap_try;  /* pair splits changed by -svph_energy_split_cap (accepted steps; the attempt in progress) */
   /* the stall guard (src/interface/stall.c) */
   SVPHDtLimiter  dtlim;            /* the particle that set the last CFL vote (the methods' timestep ops) */
   SVPHDtLength   dt_length;        /* -svph_dt_length: the SVPH time-step length scale (docs/timestep.md) */
