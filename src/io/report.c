@@ -205,9 +205,9 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   for (PetscInt d = 0; d < dim; d++) PetscCall(Append(&buf, &len, &cap, "%s%.10g", d ? ", " : "", (double)Ib[d]));
   PetscCall(Append(&buf, &len, &cap, "], \"mass\": %.17g, \"energy\": %.17g, \"energy0\": %.17g}", (double)M, (double)E, (double)svph->E0));
   {
-    PetscInt cl[4] = {svph->hclamp, svph->nreflect, svph->nempty, svph->ncap}, cg[4];
-    PetscCall(MPIU_Allreduce(cl, cg, 4, MPIU_INT, MPI_SUM, comm));
-    PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT ", \"empty_face_stencils\": %" PetscInt_FMT ", \"energy_split_capped\": %" PetscInt_FMT ", \"state_reuses\": %" PetscInt_FMT, cg[0], svph->retries, cg[1], cg[2], cg[3], svph->state_reuses));
+    PetscInt cl[5] = {svph->hclamp, svph->nreflect, svph->nempty, svph->ncap, svph->npospred}, cg[5];
+    PetscCall(MPIU_Allreduce(cl, cg, 5, MPIU_INT, MPI_SUM, comm));
+    PetscCall(Append(&buf, &len, &cap, ", \"h_bound_activations\": %" PetscInt_FMT ", \"domain_retries\": %" PetscInt_FMT ", \"wall_reflections\": %" PetscInt_FMT ", \"empty_face_stencils\": %" PetscInt_FMT ", \"energy_split_capped\": %" PetscInt_FMT ", \"predictor_energy_tail\": %" PetscInt_FMT ", \"state_reuses\": %" PetscInt_FMT, cg[0], svph->retries, cg[1], cg[2], cg[3], cg[4], svph->state_reuses));
   }
   {
     char  *frag;

@@ -13,7 +13,26 @@ typedef struct {
   PetscInt        retries;
   PetscInt        max_rejections; /* -ts_svph_max_rejections: rejected attempts of one step before the run stops */
   TSSVPHPredictor predictor;
+  PetscBool       positive;       /* -ts_svph_positive_predictor: the predictor's u through the exponential tail */
 } TS_SVPH;
+
+/* The predictor's specific energy u* = u^n (1 + x), x = (dt/2) udot / u^n, where it would keep more than half of
+   u^n; below, the exponential tail u* = u^n (1 + x0) exp((x - x0) / (1 + x0)) with x0 = -1/2, which has the same
+   value and slope at x0 and stays positive (docs/stiff.md 3.10). The predictor only feeds the mid-step rates;
+   the end-of-step u is the compatible update's. Returns the number of particles on the tail. */
+static PetscInt PositivePredictor(PetscInt n, PetscInt bs, PetscInt iu, PetscReal hdt, const PetscScalar Xn[], const PetscScalar D[], PetscScalar Xs[])
+{
+  const PetscReal x0 = -0.5;
+  PetscInt        m  = 0;
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal un = PetscRealPart(Xn[i * bs + iu]), du = hdt * PetscRealPart(D[i * bs + iu]);
+    if (un > 0.0 && du < x0 * un) {
+      Xs[i * bs + iu] = un * (1.0 + x0) * PetscExpReal((du / un - x0) / (1.0 + x0));
+      m++;
+    }
+  }
+  return m;
+}
 
 static PetscErrorCode TSStep_SVPH(TS ts)
 {
@@ -36,6 +55,17 @@ static PetscErrorCode TSStep_SVPH(TS ts)
   for (attempt = 0; attempt < s->max_rejections; attempt++) {
     /* predictor: X* = X^n + dt/2 D^prev, tessellated and evaluated at t + dt/2 */
     PetscCall(VecWAXPY(s->Xs, 0.5 * dt, s->Dprev, s->Xn));
+    if (s->positive) {
+      const PetscScalar *xn, *d;
+      PetscScalar       *xs;
+      PetscCall(VecGetArrayRead(s->Xn, &xn));
+      PetscCall(VecGetArrayRead(s->Dprev, &d));
+      PetscCall(VecGetArray(s->Xs, &xs));
+      svph->npospred += PositivePredictor(svph->p->nlocal, 2 * svph->dim + 2, 2 * svph->dim, 0.5 * dt, xn, d, xs);
+      PetscCall(VecRestoreArray(s->Xs, &xs));
+      PetscCall(VecRestoreArrayRead(s->Dprev, &d));
+      PetscCall(VecRestoreArrayRead(s->Xn, &xn));
+    }
     PetscCall(TSFunctionDomainError(ts, t + 0.5 * dt, s->Xs, &accept));
     if (!accept) { /* e.g. a particle beyond a wall: its tessellation would fail */
       PetscCall(PetscInfo(ts, "Step %" PetscInt_FMT ": predictor domain error with dt = %g, retrying with dt/2\n", ts->steps, (double)dt));
@@ -190,6 +220,7 @@ static PetscErrorCode TSSetFromOptions_SVPH(TS ts, PetscOptionItems *PetscOption
   PetscCall(PetscOptionsEnum("-ts_svph_predictor", "Predictor rates: cheap (previous mid-step, Spheral) or midpoint (fresh rates at t^n); default: the method's choice", "TSSVPH", TSSVPHPredictors, (PetscEnum)s->predictor, (PetscEnum *)&s->predictor, NULL));
   PetscCall(PetscOptionsInt("-ts_svph_max_rejections", "Rejected attempts (domain errors, each halving dt) of one step before the run stops with an error", "TSSVPH", s->max_rejections, &s->max_rejections, NULL));
   PetscCheck(s->max_rejections >= 1, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_OUTOFRANGE, "-ts_svph_max_rejections %" PetscInt_FMT " must be >= 1", s->max_rejections);
+  PetscCall(PetscOptionsBool("-ts_svph_positive_predictor", "Predictor energies that would lose more than half of u^n follow the exponential tail u^n (1 + x0) exp((x - x0)/(1 + x0)), x0 = -1/2, x = (dt/2) udot/u^n: positive, the same value and slope at x0", "TSSVPH", s->positive, &s->positive, NULL));
   PetscOptionsHeadEnd();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -202,6 +233,7 @@ static PetscErrorCode TSView_SVPH(TS ts, PetscViewer viewer)
   PetscFunctionBeginUser;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
   if (iascii) PetscCall(PetscViewerASCIIPrintf(viewer, "  compatible predictor-corrector (method.md 7.5): %s predictor, compatible energy update; %" PetscInt_FMT " domain-error retries\n", TSSVPHPredictors[s->predictor], s->retries));
+  if (iascii && s->positive) PetscCall(PetscViewerASCIIPrintf(viewer, "  positive predictor energies (-ts_svph_positive_predictor)\n"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -210,7 +242,8 @@ static PetscErrorCode TSView_SVPH(TS ts, PetscViewer viewer)
 
    Notes:
    Per step: X* = X^n + dt/2 D^prev (D^prev: the previous step's mid-step rates; at the first step the
-   rates at t^n), rates D* at X*, X^{n+1} = X^n + dt D*, then u^{n+1} from the compatible energy update
+   rates at t^n; a predictor energy that would lose more than half of u^n follows a positive exponential
+   tail, -ts_svph_positive_predictor), rates D* at X*, X^{n+1} = X^n + dt D*, then u^{n+1} from the compatible energy update
    with the mid-step face forces, which conserves total energy to round-off. A negative energy or
    density is a domain error and the step is retried with dt/2 (up to -ts_svph_max_rejections, 10,
    times; then the run stops naming the rejected particle); an accepted step that the retries cut
@@ -218,7 +251,8 @@ static PetscErrorCode TSView_SVPH(TS ts, PetscViewer viewer)
 
    Options Database Keys:
 +  -ts_svph_predictor <default> - cheap (previous mid-step rates) or midpoint
--  -ts_svph_max_rejections <10> - rejected attempts of one step before the run stops
+.  -ts_svph_max_rejections <10> - rejected attempts of one step before the run stops
+-  -ts_svph_positive_predictor <true> - a predictor energy that would lose more than half of u^n follows the exponential tail (positive)
 
    Level: beginner
 
@@ -232,6 +266,7 @@ PetscErrorCode TSCreate_SVPH(TS ts)
   PetscCall(PetscNew(&s));
   ts->data          = s;
   s->max_rejections = 10;
+  s->positive       = PETSC_TRUE;
   ts->ops->step     = TSStep_SVPH;
   ts->ops->setup    = TSSetUp_SVPH;
   ts->ops->reset    = TSReset_SVPH;

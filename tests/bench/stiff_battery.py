@@ -13,7 +13,7 @@ from svph.runner import run  # noqa: E402
 
 SCENES = ["toro1-1d", "toro2-1d", "toro3-1d", "toro4-1d", "toro5-1d", "vacuum-1d", "leblanc-1d", "leblanc-em-1d",
           "wc-blast-1d", "noh-planar-1000-1d", "sedov-planar-point-1d", "sedov-cyl-point-2d", "blast-2d"]
-AS_IT_WAS = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1, "-svph_energy_split_cap", 0)  # before docs/stiff.md
+AS_IT_WAS = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1, "-svph_energy_split_cap", 0, "-ts_svph_positive_predictor", "false")  # before docs/stiff.md
 VARIANTS = {"svph": (), "svph, as it was": AS_IT_WAS, "sph": ("-svph_method_type", "sph")}
 
 

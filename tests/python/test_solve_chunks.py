@@ -125,7 +125,8 @@ LEBLANC = {"svph_riemann_preset": "custom", "svph_riemann_rho_l": 1, "svph_riema
            "svph_riemann_xmax": 9, "svph_riemann_x0": 3, "svph_eos_gamma": 1.6666666666666667, "ts_max_time": 6,
            "svph_riemann_equal_mass": 0,
            # the method before docs/stiff.md's fixes: the stall guard stops it (tests/regression/test_stall_guard.py)
-           "svph_contact_limiter": 0, "svph_void_gap_ratio": 0, "svph_visc_opening": -1, "svph_energy_split_cap": 0}
+           "svph_contact_limiter": 0, "svph_void_gap_ratio": 0, "svph_visc_opening": -1, "svph_energy_split_cap": 0,
+           "ts_svph_positive_predictor": "false"}
 
 
 def test_diverged_error_carries_particle_time_and_step():

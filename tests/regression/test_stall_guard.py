@@ -19,7 +19,7 @@ LEBLANC = ("-svph_riemann_preset", "custom", "-svph_riemann_rho_l", 1, "-svph_ri
            "-svph_riemann_xmax", 9, "-svph_riemann_x0", 3, "-svph_eos_gamma", 1.6666666666666667,
            "-ts_max_time", 6, "-svph_riemann_equal_mass", 0)
 # the method as it was (docs/stiff.md), with its time step (Spheral's l = V^{1/nu}/2 and cheap predictor, docs/timestep.md)
-OLD = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1, "-svph_energy_split_cap", 0, "-svph_dt_length", "spheral")
+OLD = ("-svph_contact_limiter", 0, "-svph_void_gap_ratio", 0, "-svph_visc_opening", -1, "-svph_energy_split_cap", 0, "-ts_svph_positive_predictor", "false", "-svph_dt_length", "spheral")
 
 
 def test_leblanc_unlimited_stops_on_progress(run_svph):

@@ -27,7 +27,7 @@ MEASURED = {
     "toro4-1d": (1.020e-2, 3.010e-2),
     "toro5-1d": (8.384e-2, 7.963e-2),
     "vacuum-1d": (6.881e-3, 9.539e-3),
-    "leblanc-1d": (5.150e-3, 3.332e-3),  # with the energy split cap (docs/stiff.md 3.10; 5.045e-3, 3.438e-3 before)
+    "leblanc-1d": (3.371e-3, 3.298e-3),  # with the energy split cap and the positive predictor (docs/stiff.md 3.10; 5.045e-3, 3.438e-3 before)
     "leblanc-em-1d": (5.263e-3, 4.132e-3),
     "sedov-planar-point-1d": (2.578e-2, 2.036e-1),
     "noh-planar-1000-1d": (5.695e-3, 7.225e-2),

@@ -10,6 +10,9 @@ import pytest
 from svph.runner import max_rel_diff
 
 
+NO_POSITIVITY = ("-svph_energy_split_cap", 0, "-ts_svph_positive_predictor", "false")  # docs/stiff.md 3.10 off
+
+
 def _l1(r):
     return r.report["errors"]["rho"]["L1"]
 
@@ -90,11 +93,11 @@ def test_empty_stencil_fallback_counted(run_svph):
 def test_point_spike_sedov_2d(run_svph):
     """sedov-cyl-point-2d at 20 x 20: with the viscosity switched off on separating faces the run
     finishes (measured 189 steps, L1(rho) 0.359, no domain retry); without (the method as it was plus the
-    contact limiter, no energy split cap) a cold particle near the evacuated centre goes negative and the stall guard stops it."""
+    contact limiter, no energy split cap or positive predictor) a cold particle near the evacuated centre goes negative and the stall guard stops it."""
     r = run_svph("sedov-cyl-point-2d.opts", "-svph_sedov_nx", 20, timeout=300)
     assert r.report["domain_retries"] == 0 and r.report["conservation"]["energy_rel"] <= 1e-12
     assert _l1(r) < 1.25 * 0.359, _l1(r)
-    r = run_svph("sedov-cyl-point-2d.opts", "-svph_sedov_nx", 20, "-svph_visc_opening", -1, "-svph_energy_split_cap", 0, check=False, timeout=300)
+    r = run_svph("sedov-cyl-point-2d.opts", "-svph_sedov_nx", 20, "-svph_visc_opening", -1, *NO_POSITIVITY, check=False, timeout=300)
     assert r.returncode != 0 and "SVPH stall guard" in r.error_message, r.error_message
 
 
@@ -153,29 +156,47 @@ def test_stencil_reach_checked(run_svph):
     assert r.returncode != 0 and "-svph_stencil_reach" in r.stderr
 
 
+
+
 @pytest.mark.parametrize("n", [200, 600])
-def test_energy_split_cap_leblanc(run_svph, n):
-    """-svph_energy_split_cap (default 0.25; docs/stiff.md 3.10) on the published LeBlanc tube, equally
-    spaced, at 200 and 600 particles: without the cap Owen's weights make the first light particle (u 1e-7
-    before the shock reaches it) pay a share of its dense neighbour's expansion work that exceeds its
-    own energy, and the run stops within 25 steps (measured t = 0.19 and 0.064: "rejected 10 times ...
-    u = -1e-06"). With the cap it reaches t = 6 (measured L1(rho) 7.65e-3 and 4.15e-3; SPH on the same
-    particles 5.37e-3, 2.57e-3), energy to round-off, the capped pair splits counted."""
+def test_positivity_leblanc(run_svph, n):
+    """The energy split cap and the positive predictor (docs/stiff.md 3.10) on the published LeBlanc tube,
+    equally spaced, at 200 and 600 particles. Without them the first light particle (u 1e-7 until the
+    shock reaches it) goes negative within 25 steps (measured t = 0.19 and 0.064: "rejected 10 times ...
+    u = -1e-06"). With them the run reaches t = 6 (measured L1(rho) 7.27e-3 and 2.75e-3; SPH on the same
+    particles 5.37e-3 and 2.58e-3), energy to round-off, both counted in the report; at 600 the cap alone
+    takes L1(rho) from 3.99e-3 (predictor only) to 2.75e-3."""
     r = run_svph("leblanc-1d.opts", "-svph_problem_n", n, timeout=300)
-    assert r.report["t_final"] == pytest.approx(6.0, rel=1e-12)
-    assert r.report["energy_split_capped"] > 0 and r.report["conservation"]["energy_rel"] <= 1e-13
-    assert _l1(r) < {200: 7.65e-3, 600: 4.15e-3}[n] * 1.02, _l1(r)
-    off = run_svph("leblanc-1d.opts", "-svph_problem_n", n, "-svph_energy_split_cap", 0, check=False, timeout=300)
+    rep = r.report
+    assert rep["t_final"] == pytest.approx(6.0, rel=1e-12)
+    assert rep["energy_split_capped"] > 0 and rep["predictor_energy_tail"] > 0 and rep["conservation"]["energy_rel"] <= 1e-13
+    assert _l1(r) < {200: 7.27e-3, 600: 2.75e-3}[n] * 1.02, _l1(r)
+    off = run_svph("leblanc-1d.opts", "-svph_problem_n", n, *NO_POSITIVITY, check=False, timeout=300)
     assert off.returncode != 0 and "rejected 10 times" in off.error_message and "has u = -" in off.error_message, off.error_message
+    if n == 600:
+        nocap = run_svph("leblanc-1d.opts", "-svph_problem_n", n, "-svph_energy_split_cap", 0, timeout=300)
+        assert nocap.report["energy_split_capped"] == 0 and _l1(r) < 0.8 * _l1(nocap), (_l1(r), _l1(nocap))
 
 
-def test_energy_split_cap_idle_is_bitwise(run_svph):
-    """Where no side of a cooling pair would pay more than the cap, the split is Owen's, bit for bit: the
-    talk's Sod and the planar Noh with the cap at its default and off."""
+def test_positive_predictor_leblanc_equal_mass(run_svph):
+    """The equal-mass LeBlanc at 800 particles: without the positive predictor a dense particle next to the
+    near-vacuum (rho 0.33) is predicted to u < 0 at any step and the run stops at t = 0.36 (measured); with it
+    the run reaches t = 6 (measured L1(rho) 6.28e-3)."""
+    r = run_svph("leblanc-em-1d.opts", "-svph_problem_n", 800, timeout=300)
+    assert r.report["t_final"] == pytest.approx(6.0, rel=1e-12) and r.report["predictor_energy_tail"] > 0
+    assert r.report["conservation"]["energy_rel"] <= 1e-13 and _l1(r) < 6.28e-3 * 1.02, _l1(r)
+    off = run_svph("leblanc-em-1d.opts", "-svph_problem_n", 800, "-ts_svph_positive_predictor", "false", check=False, timeout=300)
+    assert off.returncode != 0 and "rejected 10 times" in off.error_message, off.error_message
+
+
+def test_positivity_idle_is_bitwise(run_svph):
+    """Where neither acts (no side of a cooling pair would pay more than the cap, no predictor energy would
+    lose half of u^n), the step is the one without them, bit for bit: the talk's Sod and the planar Noh."""
     for opts in ("sod-talk-1d.opts", "noh-planar-1d.opts"):
         a = run_svph(opts, csv=True)
-        b = run_svph(opts, "-svph_energy_split_cap", 0, csv=True)
-        assert a.report["energy_split_capped"] == 0 and b.report["energy_split_capped"] == 0
+        b = run_svph(opts, *NO_POSITIVITY, csv=True)
+        for r in (a, b):
+            assert r.report["energy_split_capped"] == 0 and r.report["predictor_energy_tail"] == 0
         pa, pb = a.particles(), b.particles()
         for k in ("x", "vx", "rho", "eps"):
             assert np.array_equal(pa[k], pb[k]), (opts, k)

@@ -614,6 +614,7 @@ struct _p_SVPH {
   PetscInt       hclamp, steps, retries, nreflect; /* nreflect: particles mirrored back at walls (SVPHReflectWalls) */
   PetscInt       nempty;          /* SVPH faces that no support covered (h bounded by -svph_hmax): the face's two particles served */
   PetscInt       ncap, ncap_try;  /* pair splits changed by -svph_energy_split_cap (accepted steps; the attempt in progress) */
+  PetscInt       npospred;        /* predictor energies on the positive tail of TS svph (-ts_svph_positive_predictor; every attempt) */
   /* the stall guard (src/interface/stall.c) */
   SVPHDtLimiter  dtlim;            /* the particle that set the last CFL vote (the methods' timestep ops) */
   SVPHDtLength   dt_length;        /* -svph_dt_length: the SVPH time-step length scale (docs/timestep.md) */
