@@ -7,11 +7,6 @@
 
 #define PH_PASSES 5 /* frame squares of half-size 4 S, 4e3 S, ... (S the largest |c|) before "unbounded" */
 
-static inline PetscReal PhDot(const PetscReal a[], const PetscReal b[])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 static inline void PhCross(const PetscReal a[], const PetscReal b[], PetscReal c[])
 {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -25,14 +20,14 @@ static inline void PhCross(const PetscReal a[], const PetscReal b[], PetscReal c
 static void PhSquare(const PetscReal pl[], const PetscReal r[], PetscReal H, PetscReal x[], PetscBool fr[], PetscInt *m)
 {
   const PetscReal s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-  PetscReal       e[3] = {0, 0, 0}, u[3], w[3], q[3], d = pl[3] - PhDot(pl, r), l;
+  PetscReal       e[3] = {0, 0, 0}, u[3], w[3], q[3], d = pl[3] - SVPHDot(3, pl, r), l;
   PetscInt        a = 0;
 
   for (PetscInt k = 1; k < 3; k++)
     if (PetscAbsReal(pl[k]) < PetscAbsReal(pl[a])) a = k;
   e[a] = 1.0;
   PhCross(pl, e, u);
-  l = PetscSqrtReal(PhDot(u, u));
+  l = PetscSqrtReal(SVPHDot(3, u, u));
   for (PetscInt k = 0; k < 3; k++) u[k] /= l;
   PhCross(pl, u, w);
   for (PetscInt k = 0; k < 3; k++) q[k] = r[k] + d * pl[k];
@@ -49,7 +44,7 @@ static void PhClip(const PetscReal pl[], PetscInt m, const PetscReal x[], const 
 {
   PetscInt o = 0;
 
-  for (PetscInt k = 0; k < m; k++) dist[k] = pl[3] - PhDot(pl, &x[3 * k]);
+  for (PetscInt k = 0; k < m; k++) dist[k] = pl[3] - SVPHDot(3, pl, &x[3 * k]);
   for (PetscInt k = 0; k < m; k++) {
     const PetscInt  b = (k + 1) % m;
     const PetscReal da = dist[k], db = dist[b];
@@ -154,7 +149,7 @@ PetscErrorCode SVPHPolyhedronSetUp(SVPHPolyhedron *ph, PetscInt n, const PetscRe
   for (PetscInt s = 0; s < n; s++)
     for (PetscInt j = s + 1; j < n; j++) {
       const PetscReal *a = &ph->plane[4 * s], *b = &ph->plane[4 * j];
-      PetscCheck(!(PhDot(a, b) >= 1.0 - 64.0 * PETSC_MACHINE_EPSILON && PetscAbsReal(a[3] - b[3]) <= 64.0 * PETSC_MACHINE_EPSILON * PetscMax(1.0, S)), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Clip polyhedron plane %" PetscInt_FMT " (n = (%g, %g, %g), c = %g) repeats plane %" PetscInt_FMT, j, (double)b[0], (double)b[1], (double)b[2], (double)b[3], s);
+      PetscCheck(!(SVPHDot(3, a, b) >= 1.0 - 64.0 * PETSC_MACHINE_EPSILON && PetscAbsReal(a[3] - b[3]) <= 64.0 * PETSC_MACHINE_EPSILON * PetscMax(1.0, S)), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Clip polyhedron plane %" PetscInt_FMT " (n = (%g, %g, %g), c = %g) repeats plane %" PetscInt_FMT, j, (double)b[0], (double)b[1], (double)b[2], (double)b[3], s);
     }
   PetscCall(PetscMalloc3(6 * (n + 4), &bx, 2 * (n + 4), &bf, n + 4, &dist));
   /* 1. frames of growing size about the origin until no face reaches its frame */
@@ -219,7 +214,7 @@ PetscErrorCode SVPHPolyhedronSetUp(SVPHPolyhedron *ph, PetscInt n, const PetscRe
       const PetscReal *p  = &ph->plane[4 * s];
       PetscReal        A[3], q[3];
       PhArea(mk >= 3 ? mk : 0, &ph->fx[3 * k0], A, q);
-      PetscCheck(e > b && mk >= 3 && PhDot(A, p) > tol * PetscSqrtReal(diam2), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Clip polyhedron plane %" PetscInt_FMT " (n = (%g, %g, %g), c = %g) is not a face of the polyhedron (face area %g): the other planes' region lies inside it, or touches it only in an edge or a vertex", s, (double)p[0], (double)p[1], (double)p[2], (double)p[3], (double)(e > b ? PhDot(A, p) : 0.0));
+      PetscCheck(e > b && mk >= 3 && SVPHDot(3, A, p) > tol * PetscSqrtReal(diam2), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Clip polyhedron plane %" PetscInt_FMT " (n = (%g, %g, %g), c = %g) is not a face of the polyhedron (face area %g): the other planes' region lies inside it, or touches it only in an edge or a vertex", s, (double)p[0], (double)p[1], (double)p[2], (double)p[3], (double)(e > b ? SVPHDot(3, A, p) : 0.0));
     }
   }
   ph->fstart[n] = nkeep;
@@ -231,7 +226,7 @@ PetscErrorCode SVPHPolyhedronSetUp(SVPHPolyhedron *ph, PetscInt n, const PetscRe
     PetscReal A[3], q[3];
     PhArea(ph->fstart[s + 1] - ph->fstart[s], &ph->fx[3 * ph->fstart[s]], A, q);
     for (PetscInt d = 0; d < 3; d++) q[d] -= m[d];
-    ph->volume += PhDot(q, A) / 3.0;
+    ph->volume += SVPHDot(3, q, A) / 3.0;
   }
   PetscCheck(ph->volume > tol * diam2, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The %" PetscInt_FMT " clip polyhedron planes bound a region without interior (volume %g)", n, (double)ph->volume);
   ph->nvert = 2 + nkeep / 2 - n;
