@@ -391,7 +391,7 @@ PetscErrorCode SVPHIdealHSmoothing(SVPH svph, SVPHIdealH ih)
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Smoothing, 0, 0, 0, 0));
   PetscCall(Reserve(ih, nl, dd));
-  if (!ih->started || (svph->phase == SVPH_PHASE_SETUP && svph->ghost_reach != ih->reach)) { /* startup */
+  if (!ih->started || (svph->phase == SVPH_PHASE_SETUP && svph->ghost_reach > ih->reach)) { /* startup (again with a wider ghost layer) */
     for (PetscInt i = 0; i < nl; i++) {
       const PetscReal dx = p->m[i] / p->rho[i];
       PetscReal       h  = svph->nperh * (dim == 1 ? dx : PetscPowReal(dx, 1.0 / dim));
@@ -412,7 +412,7 @@ PetscErrorCode SVPHIdealHSmoothing(SVPH svph, SVPHIdealH ih)
     ih->commit_due = PETSC_FALSE;
     ih->reach      = svph->ghost_reach;
     for (PetscInt i = 0; i < nl; i++) ih->rhon[i] = p->rho[i];
-  } else if (svph->ghost_reach != ih->reach) { /* same commit with the widened ghost layer */
+  } else if (svph->ghost_reach > ih->reach) { /* same commit with the widened ghost layer (a narrowed one holds every support: SVPHStateUpdate()) */
     PetscCall(Commit(svph, ih, 1));
     ih->reach = svph->ghost_reach;
   } else if (ih->final) {

@@ -92,6 +92,10 @@ PetscErrorCode SVPHStateLoad(SVPH svph, Vec X)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* A ghost layer wider than this times the need of the state narrows to 1.25 times the need
+   (SVPHStateUpdate(); the margin of a widening, so that a need that keeps growing widens it as before) */
+#define GHOST_SHRINK 2.5
+
 /* The ghost reach the current state needs on one rank, and on N ranks for a method that does not
    tessellate: kappa max h + 2 max cell size over all ranks (every kernel support and one Voronoi layer) */
 static PetscErrorCode GhostReach(SVPH svph, PetscReal *reach)
@@ -350,7 +354,7 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   if (keepH) PetscCall(SmoothingSave(svph, PETSC_TRUE));
   for (PetscInt it = 0;; it++) {
-    PetscReal need;
+    PetscReal need = 0.0;
     PetscBool redo;
     if (keepH && it > 0) PetscCall(SmoothingSave(svph, PETSC_FALSE)); /* a rebuild places the voids as the first build did */
     PetscCall(GhostsUpdate(svph));
@@ -367,6 +371,10 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
     PetscCall(GhostReach(svph, &need));
     if (need <= svph->ghost_reach || it == 3) {
       PetscCheck(need <= svph->ghost_reach, PetscObjectComm((PetscObject)svph), PETSC_ERR_PLIB, "Ghost reach did not settle (%g > %g)", (double)need, (double)svph->ghost_reach);
+      /* the layer follows a need that fell well below it (for the next update): the first cells of a
+         free surface, before its void generators exist, are cut by the far box and set a reach of the
+         box's size, which would image every particle across every wall for the whole run */
+      if (svph->ghost_reach > GHOST_SHRINK * need) svph->ghost_reach = 1.25 * need;
       break;
     }
     svph->ghost_reach = 1.25 * need; /* smoothing scales grew: widen the ghost layer and redo */

@@ -413,6 +413,7 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(VecDestroy(&t->facegeom));
   PetscCall(PetscFree(t->cone));
   PetscCall(PetscFree2(t->xgen, t->ggen));
+  PetscCall(PetscFree2(t->treach, t->treach_id));
   PetscCall(PetscFree(t->r1));
   PetscCall(PetscFree(t->vx));
   PetscCall(PetscFree(t->cvoff));

@@ -102,26 +102,58 @@ static PetscErrorCode CellVertices3D(SVPHTess *t, const SVPHVoronoi3DCells *vc)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The reach R_i = alpha l_i of local i, l_i = h_i / n_h (about V_i^{1/3}; alpha from the last build) */
+/* The generator reach R_i of local i: its own from the last build (2.2 r_i, r_i the largest vertex
+   distance of its first-pass cell: twice the cell's reach with a margin for the motion of a stage), or,
+   for a particle the last build did not see (the first build, a migration, a restart), alpha l_i with
+   l_i = h_i / n_h (about V_i^{1/3}) and alpha = 2.2 max_k r_k / l_k of the last build; 0 while that is
+   unknown (every generator then). */
 static inline PetscReal GeneratorReach(SVPH svph, PetscInt i)
 {
-  return svph->tess.talpha * svph->p->h[i] / svph->nperh;
+  const SVPHTess *t = &svph->tess;
+  if (i < t->treach_n && t->treach_id[i] == svph->p->id[i]) return t->treach[i];
+  return t->talpha * svph->p->h[i] / svph->nperh;
+}
+
+/* Which cells a ghost of this rank's images can shape (GeneratorsWithin()): IMAGE_ANY every local cell
+   (periodic images, halo copies), IMAGE_OWN only its source's (the mirror of a local across one wall),
+   IMAGE_NONE none (every other image with a reflection) */
+enum { IMAGE_ANY, IMAGE_OWN, IMAGE_NONE };
+
+static PetscInt ImageKind(SVPHParticles p, PetscInt k)
+{
+  PetscInt nm = 0, nt = 0;
+  if (k >= p->nimage || p->periodic[k]) return IMAGE_ANY;
+  for (PetscInt e = 0; e < p->dim; e++) {
+    if (p->sgn[k * p->dim + e] < 0) nm++;
+    else if (p->off[k * p->dim + e] != 0.0) nt++;
+  }
+  return nm == 1 && nt == 0 ? IMAGE_OWN : IMAGE_NONE;
 }
 
 /* The generators that can shape a local cell: the locals and the ghosts within R_i of some local x_i
-   (all of them while alpha is 0), into t->xgen / t->ggen, with t->perm[k] the particle of generator k
-   (generators in particle order). A cell whose vertices lie within r_i of its generator is exact if
-   2 r_i <= R_i: a generator g left out lies farther than R_i >= 2 r_i from x_i, so for every point y of
-   the cell |y - g| > 2 r_i - r_i >= |y - x_i| and g cuts nothing (and leaving generators out only grows
-   a cell, so the test on the cell computed without them is sound). The search uses the solver's
-   neighbour bins, rebuilt here over the generators (NeighborsUpdate() rebuilds them after the
-   tessellation). */
+   (all of them if some R_i is unknown), into t->xgen / t->ggen, with t->perm[k] the particle of
+   generator k (generators in particle order). A cell whose vertices lie within r_i of its generator is
+   exact if 2 r_i <= R_i: a generator g left out lies farther than R_i >= 2 r_i from x_i, so for every
+   point y of the cell |y - g| > 2 r_i - r_i >= |y - x_i| and g cuts nothing (and leaving generators out
+   only grows a cell, so the test on the cell computed without them is sound).
+   Of the wall images only the mirror of x_i across one wall counts for cell i (its face on the wall):
+   a point y of the domain lies on the side of the wall of x_j, so |y - x_j'| >= |y - x_j| for the
+   mirror x_j' of x_j, and y is nearer x_i than x_j' wherever it is nearer x_i than x_j (in reach if x_j'
+   is); an image with a second reflection or a translation is the mirror of another image (of x_i
+   across the other wall, or of its periodic image) across a wall, so the same holds. Leaving them out
+   changes no cell, only which co-spherical tetrahedra the wall vertices are computed from (round-off);
+   the wall images are most of the generators of a scene with walls, and all of their tetrahedra are
+   co-spherical (a point, its neighbour and their mirrors), which CGAL resolves in exact arithmetic.
+   The search uses the solver's neighbour bins, rebuilt here over the generators (NeighborsUpdate()
+   rebuilds them after the tessellation). */
 static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
 {
   SVPHParticles  p  = svph->p;
   SVPHTess      *t  = &svph->tess;
   const PetscInt nl = p->nlocal, n = p->nlocal + p->nghost;
-  PetscInt      *mark, k = 0;
+  PetscInt      *mark, *kind, k = 0;
+  PetscReal      Rmax = 0.0;
+  PetscBool      all  = PETSC_FALSE;
 
   PetscFunctionBeginUser;
   if (3 * n > t->gen_alloc) {
@@ -129,17 +161,25 @@ static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
     t->gen_alloc = 3 * n + 3 * (n / 4) + 64;
     PetscCall(PetscMalloc2(t->gen_alloc, &t->xgen, t->gen_alloc / 3, &t->ggen));
   }
-  PetscCall(SVPHTessReserveScratch(t, n, 0));
+  PetscCall(SVPHTessReserveScratch(t, 2 * n, 0));
   mark = t->iscratch;
-  for (PetscInt i = 0; i < n; i++) mark[i] = i < nl || t->talpha == 0.0;
-  if (t->talpha > 0.0 && n > nl) {
-    PetscReal Rmax = 0.0;
-    for (PetscInt i = 0; i < nl; i++) Rmax = PetscMax(Rmax, GeneratorReach(svph, i));
+  kind = t->iscratch + n;
+  for (PetscInt i = nl; i < n; i++) kind[i] = ImageKind(p, i - nl);
+  for (PetscInt i = 0; i < nl && !all; i++) {
+    const PetscReal R = GeneratorReach(svph, i);
+    if (R > 0.0) Rmax = PetscMax(Rmax, R);
+    else all = PETSC_TRUE;
+  }
+  for (PetscInt i = 0; i < n; i++) mark[i] = i < nl || (all && kind[i] != IMAGE_NONE);
+  if (!all && n > nl) {
     PetscCall(SVPHCellListBuild(&svph->cl, 3, n, p->x, Rmax));
     for (PetscInt i = 0; i < nl; i++) {
-      PetscInt  m, *idx;
+      PetscInt m, *idx;
       PetscCall(SVPHNeighbors(svph, &p->x[3 * i], GeneratorReach(svph, i), &m, &idx));
-      for (PetscInt q = 0; q < m; q++) mark[idx[q]] = 1;
+      for (PetscInt q = 0; q < m; q++) {
+        const PetscInt g = idx[q];
+        if (g < nl || kind[g] == IMAGE_ANY || (kind[g] == IMAGE_OWN && p->src[g - nl] == i)) mark[g] = 1;
+      }
     }
   }
   for (PetscInt i = 0; i < n; i++) {
@@ -153,23 +193,32 @@ static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The largest ratio r_i / l_i over the local cells of vc (r_i the largest vertex distance of cell i from
-   its generator, l_i = h_i / n_h), and whether every cell has 2 r_i <= R_i (alpha > 0); the cells in slot
-   order (CellsOfSlots()) */
-static PetscErrorCode CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscReal *ratio, PetscBool *exact)
+/* Whether every local cell of vc is exact for the reach it was built with (2 r_i <= R_i, GeneratorsWithin()),
+   then the reach of the next build: R_i = 2.2 r_i per local, alpha = 2.2 max_i r_i / l_i for the others
+   (r_i the largest vertex distance of cell i from its generator, l_i = h_i / n_h); the cells in slot order
+   (CellsOfSlots()) */
+static PetscErrorCode CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscBool *exact)
 {
   const SVPHParticles p = svph->p;
+  SVPHTess           *t = &svph->tess;
+  const PetscInt      nl = vc->ncell;
   PetscInt           *inv;
+  PetscReal           ratio = 0.0;
 
   PetscFunctionBeginUser;
-  PetscCall(SVPHTessReserveScratch(&svph->tess, vc->ncell, 0));
-  inv = svph->tess.iscratch;
+  PetscCall(SVPHTessReserveScratch(t, nl, 0));
+  inv = t->iscratch;
   CellsOfSlots(vc, inv);
-  *ratio = 0.0;
+  if (nl > t->treach_alloc) {
+    PetscCall(PetscFree2(t->treach, t->treach_id));
+    t->treach_alloc = nl + nl / 4 + 16;
+    PetscCall(PetscMalloc2(t->treach_alloc, &t->treach, t->treach_alloc, &t->treach_id));
+    t->treach_n = 0;
+  }
   *exact = PETSC_TRUE;
-  for (PetscInt k = 0; k < vc->ncell; k++) {
+  for (PetscInt k = 0; k < nl; k++) {
     const PetscInt   c = inv[k];
-    const PetscReal *x = &p->x[3 * c];
+    const PetscReal *x = &p->x[3 * c], R = GeneratorReach(svph, c);
     PetscReal        r2 = 0.0, r;
     for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
       const PetscInt f = vc->cface[q];
@@ -178,10 +227,15 @@ static PetscErrorCode CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, Petsc
         r2                 = PetscMax(r2, PetscSqr(w[0] - x[0]) + PetscSqr(w[1] - x[1]) + PetscSqr(w[2] - x[2]));
       }
     }
-    r      = PetscSqrtReal(r2);
-    *ratio = PetscMax(*ratio, r * svph->nperh / p->h[c]);
-    if (svph->tess.talpha > 0.0 && !(2.0 * r <= GeneratorReach(svph, c))) *exact = PETSC_FALSE;
+    r = PetscSqrtReal(r2);
+    if (R > 0.0 && !(2.0 * r <= R)) *exact = PETSC_FALSE;
+    ratio = PetscMax(ratio, r * svph->nperh / p->h[c]);
+    t->treach[c] = 2.2 * r; /* twice the cell's reach, with a margin for the motion of one stage */
   }
+  for (PetscInt c = 0; c < nl; c++) t->treach_id[c] = p->id[c];
+  t->treach_n = nl;
+  t->talpha   = 2.2 * ratio;
+  PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " generators, cells exact %d, largest r/l %g\n", t->ntgen, (int)*exact, (double)ratio));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -285,15 +339,15 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
   if (!t->vor3) PetscCall(SVPHVoronoi3DCreate(&t->vor3));
   if (nl) { /* the generators within reach (alpha of the last build); all of them if a cell outgrew it */
     for (PetscInt it = 0;; it++) {
-      PetscReal ratio = 0.0;
       PetscBool exact = PETSC_TRUE;
       PetscCall(GeneratorsWithin(svph, &t->ntgen));
       PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
-      PetscCall(CellReach3D(svph, &vc, &ratio, &exact));
-      PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " of %" PetscInt_FMT " generators (alpha %g), cells exact %d, largest r/l %g\n", t->ntgen, n, (double)t->talpha, (int)exact, (double)ratio));
-      t->talpha = 2.2 * ratio; /* 2 r with a margin for the motion of one stage */
+      PetscCall(CellReach3D(svph, &vc, &exact));
       if (exact) break;
-      if (it) t->talpha = 0.0; /* outgrown twice: every generator */
+      if (it) { /* outgrown twice (cannot happen: a cell computed from more generators is no larger): every generator */
+        t->talpha   = 0.0;
+        t->treach_n = 0;
+      }
     }
   } else { /* a rank without particles (N ranks): no cells, but it takes part in the gathering of the voids */
     static const PetscInt zero = 0;
@@ -304,7 +358,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
   t->nvoid = 0;
   if (svph->voids) { /* the second pass with the void generators */
     PetscCall(VoidGenerators3D(svph, &vc, nplane, tol));
-    if (t->nvoid && nl) PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen + t->nvoid, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
+    if (t->nvoid && nl) PetscCall(SVPHVoronoi3DComputeAppend(t->vor3, t->ntgen + t->nvoid, nl, t->ntgen, t->xgen, t->ggen, nplane, plane, tol, &vc)); /* insert the voids only */
   }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 3D tessellation needs CGAL");

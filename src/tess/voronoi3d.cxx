@@ -413,6 +413,11 @@ struct Vor3D {
   std::vector<Cell>                      tets;
   std::vector<P3>                        cc;     /* per tetrahedron: circumcentre; the group's point at its root */
   std::vector<double>                    qual;   /* per tetrahedron: normalised volume (Circumcentre()) */
+  /* per tetrahedron: its own circumcentre and its generators (as stored), of this compute and of the
+     last (an appending compute takes over the circumcentre of a tetrahedron that survived the insertion) */
+  std::vector<P3>                        ccown, ccown0;
+  std::vector<double>                    qual0;
+  std::vector<std::array<PetscInt, 4>>   tgen, tgen0;
   std::vector<PetscInt>                  parent; /* union-find over tetrahedra */
   std::vector<char>                      tout;   /* per tetrahedron: its point lies beyond a clip plane */
   std::vector<PetscInt>                  vid;    /* per root: vertex number, or -1 */
@@ -588,6 +593,22 @@ void Triangulate(Vor3D &V, PetscInt n, const PetscReal x[], const double blo[3],
   V.dt.insert(V.pts.begin(), V.pts.end());
 }
 
+/* Insert the generators x[3 nkeep ..) into the triangulation of the first nkeep (the last Triangulate()
+   or Append(), whose frame must enclose them): the frame points move behind the new generators in gx. */
+void Append(Vor3D &V, PetscInt nkeep, PetscInt n, const PetscReal x[])
+{
+  const std::vector<P3> frame(V.gx.begin() + nkeep, V.gx.begin() + nkeep + 8);
+  V.gx.resize(n + 8);
+  V.pts.resize(n - nkeep);
+  for (PetscInt i = nkeep; i < n; i++) {
+    V.pts[i - nkeep] = std::make_pair(Point(x[3 * i], x[3 * i + 1], x[3 * i + 2]), i);
+    V.gx[i]          = P3{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+  }
+  for (int k = 0; k < 8; k++) V.gx[n + k] = frame[k];
+  V.ngen = n;
+  V.dt.insert(V.pts.begin(), V.pts.end());
+}
+
 /* Canonical face geometry: the loop fvert[b .. b+m) as stored (for cell fa), traversed backwards if
    flip, from its lexicographically smallest vertex; S (negated back if flip) and the area centroid. */
 void FaceGeometry(const Vor3D &V, const PetscInt *loop, PetscInt m, bool flip, PetscReal *S, PetscReal *xf)
@@ -637,7 +658,7 @@ void FaceGeometry(const Vor3D &V, const PetscInt *loop, PetscInt m, bool flip, P
   }
 }
 
-PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *out)
+PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *out)
 {
   PetscFunctionBeginUser;
   PetscCheck(nplane >= 4, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The 3D tessellation needs a clip polyhedron of at least 4 planes, got %" PetscInt_FMT, nplane);
@@ -677,7 +698,10 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   }
   /* 1. triangulate */
   PetscCall(PetscLogEventBegin(SVPH_VorCGAL, 0, 0, 0, 0));
-  Triangulate(V, n, x, lo, hi);
+  if (nkeep > 0) {
+    PetscCheck(nkeep == V.ngen && nkeep <= n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Appending to a triangulation of %" PetscInt_FMT " generators, not %" PetscInt_FMT, V.ngen, nkeep);
+    Append(V, nkeep, n, x);
+  } else Triangulate(V, n, x, lo, hi);
   PetscCall(PetscLogEventEnd(SVPH_VorCGAL, 0, 0, 0, 0));
   if ((PetscInt)V.dt.number_of_vertices() != n + 8) { /* duplicates: name the first pair */
     std::vector<char> seen(n, 0);
@@ -694,20 +718,41 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   /* 2. tetrahedra and circumcentres */
   PetscCall(PetscLogEventBegin(SVPH_VorCircum, 0, 0, 0, 0));
   const PetscInt nt = (PetscInt)V.dt.number_of_finite_cells();
+  if (nkeep > 0) { /* the last compute's circumcentres, by the info its tetrahedra still hold */
+    V.ccown0.swap(V.ccown);
+    V.tgen0.swap(V.tgen);
+    V.qual0.swap(V.qual);
+  } else {
+    V.ccown0.clear();
+    V.tgen0.clear();
+    V.qual0.clear();
+  }
   V.tets.resize(nt);
   V.cc.resize(nt);
   V.qual.resize(nt);
   V.parent.resize(nt);
+  V.ccown.resize(nt);
+  V.tgen.resize(nt);
   {
-    PetscInt k = 0;
+    const PetscInt nt0 = (PetscInt)V.tgen0.size();
+    PetscInt       k   = 0;
     for (auto c = V.dt.finite_cells_begin(); c != V.dt.finite_cells_end(); ++c, ++k) {
+      const PetscInt                k0 = c->info();
+      const std::array<PetscInt, 4> g{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
       c->info()   = k;
       V.tets[k]   = c;
       V.parent[k] = k;
-      P3 p[4];
-      for (int q = 0; q < 4; q++) p[q] = V.Gen(c->vertex(q)->info());
-      Sort4(p);
-      V.cc[k] = Circumcentre(p, &V.qual[k]);
+      V.tgen[k]   = g;
+      if (k0 >= 0 && k0 < nt0 && V.tgen0[k0] == g) { /* the same four generators: the same bits */
+        V.ccown[k] = V.ccown0[k0];
+        V.qual[k]  = V.qual0[k0];
+      } else {
+        P3 p[4];
+        for (int q = 0; q < 4; q++) p[q] = V.Gen(g[q]);
+        Sort4(p);
+        V.ccown[k] = Circumcentre(p, &V.qual[k]);
+      }
+      V.cc[k] = V.ccown[k];
     }
     for (auto c = V.dt.all_cells_begin(); c != V.dt.all_cells_end(); ++c)
       if (V.dt.is_infinite(c)) c->info() = -1;
@@ -1136,7 +1181,30 @@ PetscErrorCode SVPHVoronoi3DCompute(void *ctx, PetscInt n, PetscInt nl, const Pe
 {
   PetscFunctionBeginUser;
   try {
-    PetscCall(Compute(*static_cast<Vor3D *>(ctx), n, nl, x, gid, nplane, plane, tol, cells));
+    PetscCall(Compute(*static_cast<Vor3D *>(ctx), n, nl, 0, x, gid, nplane, plane, tol, cells));
+  } catch (const std::exception &e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "3D Voronoi tessellation (CGAL) failed: %s", e.what());
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHVoronoi3DComputeAppend - as SVPHVoronoi3DCompute(), for generators whose first nkeep are those of
+   the previous compute on the same tessellator, unchanged (the void generators' second pass): only
+   x[3 nkeep ..) are inserted into the kept triangulation, and a tetrahedron the insertion left in place
+   keeps its circumcentre. The frame of the previous call must still enclose them (points inside its
+   clip polyhedron do). The cells are those of SVPHVoronoi3DCompute() on all n points, bit for bit; their
+   numbering follows the triangulation's storage order, which differs.
+
+   Level: developer
+
+.seealso: `SVPHVoronoi3DCompute()`
+@*/
+PetscErrorCode SVPHVoronoi3DComputeAppend(void *ctx, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *cells)
+{
+  PetscFunctionBeginUser;
+  try {
+    PetscCall(Compute(*static_cast<Vor3D *>(ctx), n, nl, nkeep, x, gid, nplane, plane, tol, cells));
   } catch (const std::exception &e) {
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "3D Voronoi tessellation (CGAL) failed: %s", e.what());
   }

@@ -246,8 +246,10 @@ typedef struct {
   /* 3D: the tessellator (src/tess/voronoi3d.cxx), the cone orientations of a plex build, and the
      geometry of every plex face (periodic copies too; owned by the tessellator, valid until the next build) */
   void            *vor3;
-  PetscReal        talpha; /* 3D: a generator farther than talpha h_i / n_h from every local x_i shapes no local cell (0: unknown, take all) */
-  PetscInt         ntgen;  /* 3D: generators of the last build (locals, then the ghosts within treach) */
+  PetscReal        talpha; /* 3D: the reach of a local without its own (treach): talpha h_i / n_h (0: unknown, take all) */
+  PetscReal       *treach; /* 3D: [treach_n] the generator reach R_i of local i (2.2 r_i of its last first-pass cell), valid while treach_id[i] is its id */
+  PetscInt        *treach_id, treach_n, treach_alloc;
+  PetscInt         ntgen; /* 3D: generators of the last build (locals, then the ghosts within reach) */
   PetscInt        *oscratch, oscratch_alloc;
   const PetscReal *pfA, *pfx;
   /* void generators of the last build (SVPHTessVoidGenerators()): positions, ids void_id0 + k */
@@ -350,6 +352,7 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DMoveOnly(void *, PetscInt n, const Pets
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
 /* ------------------------------------------------------------------ uniform-bin neighbour search (src/particles/celllist.c) */
