@@ -5,7 +5,7 @@ import ctypes
 
 import numpy as np
 
-from .capi import (Error, PetscInt, PetscReal, _IntDtype, _RealDtype, _Voronoi2DCells, _Voronoi3DCells, _call, _pInt,
+from .capi import (Error, PetscBool, PetscInt, PetscReal, _IntDtype, _RealDtype, _Voronoi2DCells, _Voronoi3DCells, _call, _pInt,
                    _pReal, _vp)
 from .domain import Domain
 
@@ -93,7 +93,7 @@ def box_planes(lo=(0.0, 0.0, 0.0), hi=(1.0, 1.0, 1.0)):
     return p
 
 
-def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None):
+def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None, append=None):
     """The clipped 3D Voronoi polyhedra of a point set, straight from the tessellator of the solver
     (``SVPHVoronoi3DCompute``, src/tess/voronoi3d.cxx), without a scene: for tests and plots.
 
@@ -105,6 +105,9 @@ def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None):
     :kwarg gid: ids used in error messages (default 0..n-1).
     :kwarg tol: on-the-plane band of the clipping (default 64 eps times the diagonal of the
         polyhedron's bounding box).
+    :kwarg append: compute the cells of the first ``append`` points, then insert the others into the
+        kept triangulation (``SVPHVoronoi3DComputeAppend``, the solver's pass with the void generators;
+        ``append`` must be at least ``nlocal``); the cells are those of all the points.
     :returns: a dict: ``faces`` (list of vertex-index loops, counter-clockwise seen from outside cell
         ``fa[f]``), ``fa``/``fb`` (the cell each face is oriented for, and the generator on the other
         side or ``-1 - s`` for clip plane s), ``cells`` (per cell the array of its face numbers),
@@ -134,8 +137,14 @@ def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None):
     _call("SVPHVoronoi3DCreate", ctypes.byref(ctx))
     try:
         out = _Voronoi3DCells()
-        _call("SVPHVoronoi3DCompute", ctx, PetscInt(n), PetscInt(nl), x.ctypes.data_as(_pReal), g.ctypes.data_as(_pInt),
-              PetscInt(len(pl)), pl.ctypes.data_as(_pReal), PetscReal(-1.0 if tol is None else tol), ctypes.byref(out))
+        args = (x.ctypes.data_as(_pReal), g.ctypes.data_as(_pInt), PetscInt(len(pl)), pl.ctypes.data_as(_pReal),
+                PetscReal(-1.0 if tol is None else tol), ctypes.byref(out))
+        if append is None:
+            _call("SVPHVoronoi3DCompute", ctx, PetscInt(n), PetscInt(nl), *args)
+        else:
+            _call("SVPHVoronoi3DSetAppendable", ctx, PetscBool(True))
+            _call("SVPHVoronoi3DCompute", ctx, PetscInt(int(append)), PetscInt(nl), *args)
+            _call("SVPHVoronoi3DComputeAppend", ctx, PetscInt(n), PetscInt(nl), PetscInt(int(append)), *args)
         nc, nv, nf, ne = int(out.ncell), int(out.nvert), int(out.nface), int(out.nedge)
         cp = lambda ptr, k, dt: np.ctypeslib.as_array(ptr, shape=(k,)).astype(dt, copy=True) if k else np.empty(0, dt)
         cstart = cp(out.cstart, nc + 1, _IntDtype)

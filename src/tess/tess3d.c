@@ -337,6 +337,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
   PetscCall(SVPHTessReserveCells(t, nl, n));
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor3) PetscCall(SVPHVoronoi3DCreate(&t->vor3));
+  PetscCall(SVPHVoronoi3DSetAppendable(t->vor3, svph->voids));
   if (nl) { /* the generators within reach (alpha of the last build); all of them if a cell outgrew it */
     for (PetscInt it = 0;; it++) {
       PetscBool exact = PETSC_TRUE;

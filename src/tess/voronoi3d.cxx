@@ -415,6 +415,7 @@ struct Vor3D {
   std::vector<double>                    qual;   /* per tetrahedron: normalised volume (Circumcentre()) */
   /* per tetrahedron: its own circumcentre and its generators (as stored), of this compute and of the
      last (an appending compute takes over the circumcentre of a tetrahedron that survived the insertion) */
+  bool                                   appendable = false; /* SVPHVoronoi3DSetAppendable() */
   std::vector<P3>                        ccown, ccown0;
   std::vector<double>                    qual0;
   std::vector<std::array<PetscInt, 4>>   tgen, tgen0;
@@ -718,23 +719,26 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
   /* 2. tetrahedra and circumcentres */
   PetscCall(PetscLogEventBegin(SVPH_VorCircum, 0, 0, 0, 0));
   const PetscInt nt = (PetscInt)V.dt.number_of_finite_cells();
-  if (nkeep > 0) { /* the last compute's circumcentres, by the info its tetrahedra still hold */
+  /* the tetrahedra of a compute that an append may follow keep their own circumcentres and generators;
+     an appending compute reads them by the info its surviving tetrahedra still hold */
+  const bool store = nkeep == 0 && V.appendable;
+  if (nkeep > 0) {
     V.ccown0.swap(V.ccown);
     V.tgen0.swap(V.tgen);
     V.qual0.swap(V.qual);
-  } else {
-    V.ccown0.clear();
-    V.tgen0.clear();
-    V.qual0.clear();
   }
+  V.ccown.clear();
+  V.tgen.clear();
   V.tets.resize(nt);
   V.cc.resize(nt);
   V.qual.resize(nt);
   V.parent.resize(nt);
-  V.ccown.resize(nt);
-  V.tgen.resize(nt);
+  if (store) {
+    V.ccown.resize(nt);
+    V.tgen.resize(nt);
+  }
   {
-    const PetscInt nt0 = (PetscInt)V.tgen0.size();
+    const PetscInt nt0 = nkeep > 0 ? (PetscInt)V.tgen0.size() : 0;
     PetscInt       k   = 0;
     for (auto c = V.dt.finite_cells_begin(); c != V.dt.finite_cells_end(); ++c, ++k) {
       const PetscInt                k0 = c->info();
@@ -742,17 +746,19 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
       c->info()   = k;
       V.tets[k]   = c;
       V.parent[k] = k;
-      V.tgen[k]   = g;
       if (k0 >= 0 && k0 < nt0 && V.tgen0[k0] == g) { /* the same four generators: the same bits */
-        V.ccown[k] = V.ccown0[k0];
-        V.qual[k]  = V.qual0[k0];
+        V.cc[k]   = V.ccown0[k0];
+        V.qual[k] = V.qual0[k0];
       } else {
         P3 p[4];
         for (int q = 0; q < 4; q++) p[q] = V.Gen(g[q]);
         Sort4(p);
-        V.ccown[k] = Circumcentre(p, &V.qual[k]);
+        V.cc[k] = Circumcentre(p, &V.qual[k]);
       }
-      V.cc[k] = V.ccown[k];
+      if (store) {
+        V.ccown[k] = V.cc[k];
+        V.tgen[k]  = g;
+      }
     }
     for (auto c = V.dt.all_cells_begin(); c != V.dt.all_cells_end(); ++c)
       if (V.dt.is_infinite(c)) c->info() = -1;
@@ -1189,10 +1195,27 @@ PetscErrorCode SVPHVoronoi3DCompute(void *ctx, PetscInt n, PetscInt nl, const Pe
 }
 
 /*@C
+   SVPHVoronoi3DSetAppendable - whether an SVPHVoronoi3DComputeAppend() may follow the computes of this
+   tessellator (default no): a compute then keeps its tetrahedra's circumcentres (about 50 bytes per
+   tetrahedron) for the append to take over
+
+   Level: developer
+
+.seealso: `SVPHVoronoi3DComputeAppend()`
+@*/
+PetscErrorCode SVPHVoronoi3DSetAppendable(void *ctx, PetscBool flg)
+{
+  PetscFunctionBeginUser;
+  static_cast<Vor3D *>(ctx)->appendable = flg;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHVoronoi3DComputeAppend - as SVPHVoronoi3DCompute(), for generators whose first nkeep are those of
    the previous compute on the same tessellator, unchanged (the void generators' second pass): only
    x[3 nkeep ..) are inserted into the kept triangulation, and a tetrahedron the insertion left in place
-   keeps its circumcentre. The frame of the previous call must still enclose them (points inside its
+   keeps its circumcentre (if the tessellator is appendable, SVPHVoronoi3DSetAppendable(); else every
+   circumcentre is computed again). The frame of the previous call must still enclose them (points inside its
    clip polyhedron do). The cells are those of SVPHVoronoi3DCompute() on all n points, bit for bit; their
    numbering follows the triangulation's storage order, which differs.
 

@@ -38,12 +38,16 @@ CASES = [  # name, options file, extra options
     ("kh", "kh-2d.opts", ["-ts_max_steps", "10"]),
     ("blast", "blast-2d.opts", ["-ts_max_steps", "20"]),
     ("points", "points-2d.opts", []),  # the t = 0 set (the file does not step: its open sides let particles leave)
-    ("sedov-cache", "sedov-cyl-2d.opts", ["-ts_max_steps", "40", "-svph_stencil_cache", "1"]),
-    ("triple-cache", "triple-point-2d.opts", ["-ts_max_steps", "20", "-svph_stencil_cache", "1"]),
-    ("noh-paved-cache", "noh-cyl-2d-paved.opts", ["-svph_noh_nr", "20", "-svph_stencil_cache", "1"]),
+    ("sedov-nocache", "sedov-cyl-2d.opts", ["-ts_max_steps", "40", "-svph_stencil_cache", "0"]),
+    ("triple-nocache", "triple-point-2d.opts", ["-ts_max_steps", "20", "-svph_stencil_cache", "0"]),
+    ("noh-paved-nocache", "noh-cyl-2d-paved.opts", ["-svph_noh_nr", "20", "-svph_stencil_cache", "0"]),
     ("noh-sph", "noh-cyl-2d-lattice.opts", ["-ts_max_steps", "40", "-svph_method_type", "sph"]),
     ("noh-asph", "noh-cyl-2d-lattice.opts", ["-ts_max_steps", "40", "-svph_method_type", "asph"]),
     ("sod-1d", "sod-1d.opts", []),
+    ("noh-3d", "noh-sph-3d.opts", ["-svph_noh_nr", "10", "-ts_max_steps", "15"]),
+    ("sod-3d", "sod-3d.opts", ["-svph_riemann_nx", "40", "-ts_max_steps", "10"]),
+    ("sedov-3d", "sedov-sph-3d.opts", ["-svph_sedov_nx", "10", "-ts_max_steps", "10"]),
+    ("noh-3d-sph", "noh-sph-3d.opts", ["-svph_noh_nr", "10", "-ts_max_steps", "15", "-svph_method_type", "sph"]),
 ]
 VOLATILE = ("wall_s", "timings", "timings_mean", "event_counts", "particle_steps_per_s", "memory")
 

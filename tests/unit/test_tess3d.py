@@ -373,6 +373,67 @@ def test_order_independent_with_ghosts():
     assert canonical_cells(v1, gp, full) == canonical_cells(v0, g)
 
 
+@pytest.mark.parametrize("case", ["random", "lattice", "jittered", "shell"])
+def test_append_equals_full_compute(case):
+    """The void pass inserts its points into the kept triangulation (SVPHVoronoi3DComputeAppend, the
+    circumcentres of the tetrahedra the insertion left in place taken over): the cells of the locals
+    are those of one compute over all the points, bit for bit. The appended points lie where void
+    generators do, beyond the locals and among them (a lattice: degenerate)."""
+    if case == "random":
+        x = random_in(UNIT, 300, seed=21)
+        extra = random_in(UNIT, 40, seed=22)
+    elif case == "lattice":
+        x = lattice(6)
+        x = x[np.linalg.norm(x, axis=1) < 0.8]
+        extra = lattice(6)[np.linalg.norm(lattice(6), axis=1) >= 0.8][::3]
+    elif case == "jittered":
+        x = lattice(6, jitter=0.2, seed=4)
+        keep = x[:, 0] < 0.6
+        x, extra = x[keep], x[~keep][::2]
+    else:
+        x = np.vstack([sphere_points(60, 3), [[0.5, 0.5, 0.5]]])
+        extra = sphere_points(40, 4, radius=0.45)
+    pts = np.vstack([x, extra])
+    nl = len(x)
+    full = svph.voronoi3d(pts, nlocal=nl)
+    app = svph.voronoi3d(pts, nlocal=nl, append=nl)
+    assert canonical_cells(app, pts) == canonical_cells(full, pts)
+    assert app["merged"] == full["merged"]
+    # and a first pass with a few of the others too (the solver's first pass holds ghosts)
+    app2 = svph.voronoi3d(pts, nlocal=nl, append=nl + len(extra) // 2)
+    assert canonical_cells(app2, pts) == canonical_cells(full, pts)
+
+
+def test_wall_images_beyond_the_own_change_no_cell():
+    """The solver triangulates, of the wall images, only each local's own mirror across one wall
+    (src/tess/tess3d.c, GeneratorsWithin()): a point of the domain is nearer a generator than that
+    generator's mirror, so the other images (of other particles, across two walls) shape no cell.
+    Against all seven images of every point (three walls of a corner): the same cells, the same
+    neighbours among the locals, face by face to round-off (the wall vertices come from other
+    tetrahedra), on random and lattice points."""
+    for x in (random_in(UNIT, 200, seed=31), lattice(5), lattice(5, jitter=0.1, seed=2)):
+        nl = len(x)
+        signs = [np.array(s) for s in ((-1, 1, 1), (1, -1, 1), (1, 1, -1), (-1, -1, 1), (-1, 1, -1), (1, -1, -1), (-1, -1, -1))]
+        allimg = np.vstack([x] + [x * s for s in signs])
+        own = np.vstack([x] + [x * s for s in signs[:3]])  # the single mirrors (a local's own)
+        va = svph.voronoi3d(allimg, nlocal=nl)  # clipped to the unit cube: walls x, y, z = 0
+        vo = svph.voronoi3d(own, nlocal=nl)
+        np.testing.assert_allclose(vo["volumes"], va["volumes"], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(vo["cell_centroids"], va["cell_centroids"], rtol=0, atol=1e-14)
+        for k in range(nl):
+            def faces(v, ximg):
+                out = {}
+                for f, sg, j in zip(v["cells"][k], v["signs"][k], v["neighbours"][k]):
+                    key = tuple(np.round(ximg[j], 12)) if j >= 0 else int(j)
+                    out[key] = sg * v["areas"][f]
+                return out
+            fa, fo = faces(va, allimg), faces(vo, own)
+            big = {q for q, A in fa.items() if np.linalg.norm(A) > 1e-13}
+            assert big == {q for q, A in fo.items() if np.linalg.norm(A) > 1e-13}
+            for q in big:
+                np.testing.assert_allclose(fo[q], fa[q], rtol=0, atol=1e-14)
+
+
 def test_duplicate_points_are_an_error():
     x = random_in(UNIT, 20, seed=2)
     x = np.vstack([x, x[7]])

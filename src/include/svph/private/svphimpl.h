@@ -352,6 +352,7 @@ PETSC_EXTERN PetscErrorCode SVPHVoronoi2DMoveOnly(void *, PetscInt n, const Pets
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCreate(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDestroy(void **);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DCompute(void *, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
+PETSC_EXTERN PetscErrorCode SVPHVoronoi3DSetAppendable(void *, PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DComputeAppend(void *, PetscInt n, PetscInt nl, PetscInt nkeep, const PetscReal x[], const PetscInt gid[], PetscInt nplane, const PetscReal plane[], PetscReal tol, SVPHVoronoi3DCells *);
 PETSC_EXTERN PetscErrorCode SVPHVoronoi3DDelaunayOnly(void *, PetscInt n, const PetscReal x[]);
 
