@@ -110,6 +110,7 @@ struct Vor2D {
   PetscInt                               nlcc = -1; /* the local generators of the compute that set cc */
   std::vector<PetscInt>                  parent;  /* union-find over faces */
   std::vector<PetscInt>                  vid;     /* per merged face: vertex id, or -1 */
+  std::vector<PetscInt>                  merged, gnext, groots; /* the degeneracy rule's groups (kept: no allocation per build) */
   std::vector<PV>                        poly, tmp;
   std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
   /* output */
@@ -346,7 +347,8 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   V.nlcc = nl;
   /* 3. degeneracy rule: collapse the short Voronoi edges around local generators */
   V.nmerged = 0;
-  std::vector<PetscInt> merged; /* faces whose group has more than one member */
+  std::vector<PetscInt> &merged = V.merged; /* faces whose group has more than one member (with repeats) */
+  merged.clear();
   for (PetscInt f = 0; f < nf; f++) {
     DT::Face_handle fh = V.faces[f];
     for (int e = 0; e < 3; e++) {
@@ -367,21 +369,48 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       }
     }
   }
-  if (!merged.empty()) { /* the point of a merged group: circumcentre of its 3 smallest generators */
-    std::unordered_map<PetscInt, std::vector<Pt>> gen;
-    for (PetscInt f : merged) {
-      std::vector<Pt> &g = gen[V.Find(f)];
-      for (int k = 0; k < 3; k++) {
-        const Point &q = V.faces[f]->vertex(k)->point();
-        g.push_back(Pt{q.x(), q.y()});
-      }
+  if (!merged.empty()) {
+    /* the point of a merged group: the circumcentre of the three lexicographically smallest distinct
+       generators of its faces. The faces are bucketed by root (a list through gnext, heads in vid, which
+       the cells reset below), and the three points kept sorted as the faces stream by: a lattice has a
+       group per square, so no per-group container. */
+    std::vector<PetscInt> &head = V.vid, &next = V.gnext, &roots = V.groots;
+    head.assign(nf, -1);
+    next.resize(merged.size());
+    roots.clear();
+    for (size_t q = 0; q < merged.size(); q++) {
+      const PetscInt r = V.Find(merged[q]);
+      if (head[r] < 0) roots.push_back(r);
+      next[q] = head[r];
+      head[r] = (PetscInt)q;
     }
-    for (auto &kv : gen) {
-      std::vector<Pt> &g = kv.second;
-      std::sort(g.begin(), g.end(), LexLess);
-      g.erase(std::unique(g.begin(), g.end(), [](const Pt &a, const Pt &b) { return a.x == b.x && a.y == b.y; }), g.end());
-      V.ccraw.emplace_back(kv.first, V.cc[kv.first]);
-      V.cc[kv.first] = Circumcentre(g[0], g[1], g[2]);
+    for (PetscInt r : roots) {
+      Pt  best[3];
+      int nb = 0;
+      for (PetscInt q = head[r]; q >= 0; q = next[q]) {
+        for (int k = 0; k < 3; k++) {
+          const Point &pq = V.faces[merged[q]]->vertex(k)->point();
+          const Pt     u{pq.x(), pq.y()};
+          int          at = nb;
+          bool         dup = false;
+          for (int m = 0; m < nb; m++) {
+            if (u.x == best[m].x && u.y == best[m].y) {
+              dup = true;
+              break;
+            }
+            if (LexLess(u, best[m])) {
+              at = m;
+              break;
+            }
+          }
+          if (dup || at >= 3) continue;
+          for (int m = std::min(nb, 2); m > at; m--) best[m] = best[m - 1];
+          best[at] = u;
+          nb       = std::min(nb + 1, 3);
+        }
+      }
+      V.ccraw.emplace_back(r, V.cc[r]);
+      V.cc[r] = Circumcentre(best[0], best[1], best[2]);
     }
   }
   /* 4-5. cells */
