@@ -166,7 +166,9 @@ static PetscBool SVPHProblemInErrorRegion_Sedov(SVPHProblem pr, PetscInt dim, co
   Problem_Sedov  *sd = (Problem_Sedov *)pr->data;
   const PetscReal r = PetscSqrtReal(SVPHDot(dim, x, x)), rs = SVPHSedovExactShockRadius(&sd->ex, t);
 
-  return (PetscBool)(r >= 0.1 * rs && r <= PetscMax(1.25 * rs, 0.1));
+  /* the blast region; at early times at least the particles of the lattice cell at the centre (r <= 0.1, or
+     sqrt(dim) dx on a coarse lattice, where 0.1 holds no particle: an 8^3 octant at t = 0) */
+  return (PetscBool)(r >= 0.1 * rs && r <= PetscMax(1.25 * rs, PetscMax(0.1, PetscSqrtReal((PetscReal)dim) * sd->dx)));
 }
 
 /* The shock radius of a binned density profile (bin k: volume V[k], sum V rho VR[k], sum V r Vr[k]):

@@ -108,6 +108,12 @@ RESOLUTION = {
                                 readback=_param("nx")),
     ("triplepoint", 2, None): Resolution("-svph_triplepoint_refine", "particles across the height 3 (60 at refine 1)",
                                          value=lambda n: repr(n / 60.0), readback=_param("refine")),
+    ("riemann", 3, None): Resolution("-svph_riemann_nx", "lattice columns along x (the slab: n x ny x ny)",
+                                     readback=_param("nx")),
+    ("noh", 3, "spherical"): Resolution("-svph_noh_nr", "lattice cells along the radius of the ball octant, dr = R/n",
+                                        readback=_param("nr")),
+    ("sedov", 3, "spherical"): Resolution("-svph_sedov_nx", "particles along a side (n^3 lattice of the octant)",
+                                          readback=_param("nx")),
 }
 """The one table of the study's resolution knob: ``(problem, dim, geometry) -> Resolution``
 (``geometry`` is ``problem_params.geometry`` where the problem has several, else ``None``). ``--n``

@@ -93,7 +93,7 @@ def box_planes(lo=(0.0, 0.0, 0.0), hi=(1.0, 1.0, 1.0)):
     return p
 
 
-def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None, append=None):
+def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None, append=None, appendable=True):
     """The clipped 3D Voronoi polyhedra of a point set, straight from the tessellator of the solver
     (``SVPHVoronoi3DCompute``, src/tess/voronoi3d.cxx), without a scene: for tests and plots.
 
@@ -108,6 +108,9 @@ def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None, append=None)
     :kwarg append: compute the cells of the first ``append`` points, then insert the others into the
         kept triangulation (``SVPHVoronoi3DComputeAppend``, the solver's pass with the void generators;
         ``append`` must be at least ``nlocal``); the cells are those of all the points.
+    :kwarg appendable: with ``append``, whether the first compute keeps its tetrahedra's circumcentres for
+        the append to take over (``SVPHVoronoi3DSetAppendable``, as the solver with ``-svph_voids``); False
+        computes them all again.
     :returns: a dict: ``faces`` (list of vertex-index loops, counter-clockwise seen from outside cell
         ``fa[f]``), ``fa``/``fb`` (the cell each face is oriented for, and the generator on the other
         side or ``-1 - s`` for clip plane s), ``cells`` (per cell the array of its face numbers),
@@ -142,7 +145,7 @@ def voronoi3d(points, planes=None, nlocal=None, gid=None, tol=None, append=None)
         if append is None:
             _call("SVPHVoronoi3DCompute", ctx, PetscInt(n), PetscInt(nl), *args)
         else:
-            _call("SVPHVoronoi3DSetAppendable", ctx, PetscBool(True))
+            _call("SVPHVoronoi3DSetAppendable", ctx, PetscBool(bool(appendable)))
             _call("SVPHVoronoi3DCompute", ctx, PetscInt(int(append)), PetscInt(nl), *args)
             _call("SVPHVoronoi3DComputeAppend", ctx, PetscInt(n), PetscInt(nl), PetscInt(int(append)), *args)
         nc, nv, nf, ne = int(out.ncell), int(out.nvert), int(out.nface), int(out.nedge)

@@ -26,6 +26,7 @@ STUDIES = {
     "sod-2d": ["--options", "sod-2d.opts", "--n", "50", "100", "200", "--methods", "svph", "sph"],
     "gresho-2d": ["--options", "gresho-2d.opts", "--n", "20", "30", "40", "60", "--methods", "svph", "sph",
                   "--pareto-field", "v"],
+    "noh-sph-3d": ["--options", "noh-sph-3d.opts", "--n", "10", "15", "20", "30", "--methods", "svph", "sph"],
 }
 __doc__ += ", ".join(STUDIES) + "."
 

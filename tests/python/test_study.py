@@ -229,13 +229,13 @@ def test_compare_flags_an_injected_regression(issue_study, tmp_path, capsys):
 SCENES = [("sod-1d.opts", 30, 30), ("noh-planar-1d.opts", 30, 30), ("sod-2d.opts", 40, None),
           ("noh-cyl-2d-paved.opts", 10, None), ("noh-cyl-2d-lattice.opts", 10, None), ("sedov-cyl-2d.opts", 12, 144),
           ("points-2d.opts", 12, 144), ("triple-point-2d.opts", 30, 1300), ("gresho-2d.opts", 12, 144),
-          ("kh-2d.opts", 16, 256)]
+          ("kh-2d.opts", 16, 256), ("sod-3d.opts", 20, 180), ("noh-sph-3d.opts", 8, None), ("sedov-sph-3d.opts", 8, 512)]
 
 
 @pytest.mark.parametrize("opts,n,n_particles", SCENES, ids=[s[0] for s in SCENES])
 def test_one_resolution_knob_for_every_scene(tmp_path, opts, n, n_particles):
     """--n (particles along the scene's reference length) reaches every scene through RESOLUTION, and
-    the report confirms the resolution the run used; every options file of a 1D/2D scene is listed."""
+    the report confirms the resolution the run used; every options file of a 1D/2D/3D scene is listed."""
     probe = runner.run("-ts_max_steps", 0, options_file=opts, cwd=tmp_path, tag="probe", timeout=300).report
     res = study.resolution_for(probe)
     r = runner.run(*res.args(n), "-ts_max_steps", 0, options_file=opts, cwd=tmp_path, tag="n", timeout=300).report
@@ -245,22 +245,23 @@ def test_one_resolution_knob_for_every_scene(tmp_path, opts, n, n_particles):
     assert r["n_particles"] < probe["n_particles"]  # the files' own resolutions are finer
 
 
-def test_every_2d_scene_file_has_a_knob(tmp_path):
-    """Each shipped 2D options file's problem (the stiff battery's included) maps to a RESOLUTION entry."""
+@pytest.mark.parametrize("dim", [2, 3])
+def test_every_scene_file_has_a_knob(tmp_path, dim):
+    """Each shipped 2D and 3D options file's problem (the stiff battery's included) maps to a RESOLUTION entry."""
     import glob
     problems = set()
-    for f in sorted(glob.glob(str(runner.ROOT / "options" / "*-2d*.opts"))):
+    for f in sorted(glob.glob(str(runner.ROOT / "options" / f"*-{dim}d*.opts"))):
         text = pathlib.Path(f).read_text()
         m = re.search(r"^-svph_problem_type\s+(\S+)", text, re.M)
         if m:
             problems.add(m.group(1))
-    keys = {k[0] for k in study.RESOLUTION if k[1] == 2}
+    keys = {k[0] for k in study.RESOLUTION if k[1] == dim}
     assert problems and problems <= keys, problems - keys
 
 
 def test_a_scene_without_a_knob_is_named():
-    with pytest.raises(ValueError, match="no resolution knob for problem 'noh' in 3D"):
-        study.resolution_for({"problem": "noh", "dim": 3, "problem_params": {}})
+    with pytest.raises(ValueError, match="no resolution knob for problem 'gresho' in 3D"):
+        study.resolution_for({"problem": "gresho", "dim": 3, "problem_params": {}})
 
 
 def test_flags_are_checked():

@@ -174,16 +174,19 @@ def test_bad_rebalance_threshold(tmp_path):
 @pytest.mark.mpi
 def test_asph_sod2d_amplifies_roundoff(runs, tmp_path):
     """ASPH on the Sod 2D lattice is the known lattice instability (docs/known-limits.md): round-off grows
-    by ~1e13 in 81 steps, so N ranks cannot agree with one rank to 1e-10 there, and neither does one rank
-    with itself. Measured at t = 0.05: a jitter of 1e-15 spacings on one rank moves the particles by
-    1.2e-2 (relative), 2 ranks by 1.5e-2 (the order of the sums). Asserted: the one-rank sensitivity is
-    there (> 1e-3), and 2 ranks differ by no more than it (x 4), with conservation as on one rank."""
+    by many orders in 81 steps, so N ranks cannot agree with one rank to 1e-10 there, and neither does one
+    rank with itself. Measured at t = 0.05 (main at d8c4ed3): a jitter of 1e-15 spacings on one rank moves
+    the particles by 1.3e-4 (relative; 6.9e-3 for 1e-14), 2 ranks by 9e-6 (the order of the sums); SVPH and
+    SPH on the same scene move by 3e-12 and 6e-11. (Before the one-rank ghost layer followed the need,
+    41fe343, the images and hence the sums differed: 1.2e-2 and 1.5e-2.) Asserted: the amplification is
+    there (more than 1e9 times the jitter, 30x above SPH's), and 2 ranks differ by no more than it (x 4),
+    with conservation as on one rank."""
     opts = ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "asph")
     one = runner.run(*opts[1:], options_file=opts[0], cwd=tmp_path, tag="one", csv=True, timeout=600)
     jit = runner.run(*opts[1:], "-svph_jitter", 1e-15, options_file=opts[0], cwd=tmp_path, tag="jit", csv=True, timeout=600)
     two = runner.run(*opts[1:], options_file=opts[0], np=2, cwd=tmp_path, tag="two", csv=True, timeout=600)
     sens, diff = max_rel_diff(one, jit), max_rel_diff(one, two)
-    assert sens > 1e-3, sens
+    assert sens > 1e-6, sens
     assert diff <= 4 * sens, (diff, sens)
     c = two.report["conservation"]
     assert c["mass_rel"] <= 1e-13 and c["momentum_abs"] <= 1e-14 and c["energy_rel"] <= 1e-13, c

@@ -399,6 +399,9 @@ def test_append_equals_full_compute(case):
     app = svph.voronoi3d(pts, nlocal=nl, append=nl)
     assert canonical_cells(app, pts) == canonical_cells(full, pts)
     assert app["merged"] == full["merged"]
+    # without the kept circumcentres (a tessellator that is not appendable: every one computed again)
+    app0 = svph.voronoi3d(pts, nlocal=nl, append=nl, appendable=False)
+    assert canonical_cells(app0, pts) == canonical_cells(full, pts)
     # and a first pass with a few of the others too (the solver's first pass holds ghosts)
     app2 = svph.voronoi3d(pts, nlocal=nl, append=nl + len(extra) // 2)
     assert canonical_cells(app2, pts) == canonical_cells(full, pts)
