@@ -411,14 +411,15 @@ def test_noh_3d_ranks_agree(runs, nranks):
     assert two.report["tessellation"]["volume"] == pytest.approx(one.report["tessellation"]["volume"], rel=1e-12)
 
 
-NOH3D_MEASURED = {"sph": (0.2508, 34.45, 0.0117), "svph": (0.2612, 25.79, 0.0042)}  # nr 20, t 0.6: shock radius, plateau mean, sector spread
+# the file (C_l = C_q = 0.5) at t 0.6: shock radius, plateau mean, sector spread
+NOH3D_MEASURED = {("sph", 20): (0.2213, 47.90, 0.0201), ("svph", 30): (0.1981, 63.20, 0.0026)}
 
 
-def check_noh3d(r, method):
-    """The shock radius, plateau and sector spread of the file's resolution within 3 % (radius), 10 %
-    (plateau) and 1.5x (spread) of the measured ones; energy to 1e-12."""
+def check_noh3d(r, method, nr):
+    """The shock radius, plateau and sector spread within 3 % (radius), 10 % (plateau) and 1.5x (spread)
+    of the measured ones; energy to 1e-12."""
     d, c = r["diagnostics"], r["conservation"]
-    rs, plateau, spread = NOH3D_MEASURED[method]
+    rs, plateau, spread = NOH3D_MEASURED[(method, nr)]
     assert d["shock_radius_exact"] == pytest.approx(0.2, rel=1e-9) and d["plateau_exact"] == pytest.approx(64.0)
     assert abs(d["shock_radius"] / rs - 1.0) <= 0.03, d["shock_radius"]
     assert abs(d["plateau_mean"] / plateau - 1.0) <= 0.10, d["plateau_mean"]
@@ -427,14 +428,18 @@ def check_noh3d(r, method):
 
 
 def test_noh_3d_file_sph(runs):
-    """options/noh-sph-3d.opts with SPH (6 s): measured shock radius 0.251 (exact 0.2), plateau 34.5
-    (exact 64), spread 0.012 at 20^3 -- far from the exact values at 2.5 spacings to the shock; a
-    regression bound, not a convergence claim."""
-    check_noh3d(noh3d(runs, "sph", 20).report, "sph")
+    """options/noh-sph-3d.opts with SPH at 20^3 (7 s): measured shock radius 0.221 (exact 0.2), plateau 47.9
+    (exact 64), spread 0.020; a regression bound."""
+    check_noh3d(noh3d(runs, "sph", 20).report, "sph", 20)
 
 
 @pytest.mark.slow
 def test_noh_3d_file_svph(runs):
-    """options/noh-sph-3d.opts as it is (SVPH, 354 s on a loaded machine): measured shock radius 0.261,
-    plateau 25.8, spread 0.0042 (three times more symmetric than SPH), 89 voids."""
-    check_noh3d(noh3d(runs, "svph", 20).report, "svph")
+    """options/noh-sph-3d.opts as it is (SVPH, 30^3, about 5 min): issue 12's targets, the shock radius within
+    5 % of 0.2 and the plateau within 15 % of 64 (measured 0.198 and 63.2, spread 0.0026), and the regression
+    bounds above."""
+    r = runs("noh3d-file", "noh-sph-3d.opts").report
+    assert r["problem_params"]["nr"] == 30 and r["method"] == "svph"
+    assert abs(r["diagnostics"]["shock_radius"] / 0.2 - 1.0) <= 0.05, r["diagnostics"]
+    assert abs(r["diagnostics"]["plateau_mean"] / 64.0 - 1.0) <= 0.15, r["diagnostics"]
+    check_noh3d(r, "svph", 30)
