@@ -368,10 +368,13 @@ def test_sedov_3d_quick(runs, method, nx):
 @pytest.mark.slow
 @pytest.mark.parametrize("method", METHODS)
 def test_sedov_3d_file(runs, method):
-    """The scene as the file has it (16^3 = 4096 particles; SVPH 134 s, SPH 9 s on a loaded machine):
-    peak radius 0.782 (2.2 % inside the exact 0.8) for both, half-height radius 0.865 / 0.870, sector
-    spread 0.069 / 0.041."""
-    check_sedov3d(sedov3d(runs, method, 16), method, 16)
+    """The scene as the file has it (16^3 = 4096 particles; SVPH 63 s, SPH 9 s): issue 12's target, the
+    shock (the density peak, where the similarity solution has its jump) within 3 % of the exact 0.8:
+    measured 0.782 (2.2 % inside) for both; the half-height radius of the front smeared over two spacings
+    0.865 / 0.870, sector spread 0.069 / 0.041."""
+    r = sedov3d(runs, method, 16)
+    assert abs(r["diagnostics"]["peak_radius"] / 0.8 - 1.0) <= 0.03, r["diagnostics"]["peak_radius"]
+    check_sedov3d(r, method, 16)
 
 
 # ------------------------------------------------------------------ spherical Noh in the ball octant
