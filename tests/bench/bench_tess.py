@@ -6,7 +6,7 @@ build/svph_bench_tess once per N and dimension; prints a table and one JSON line
 t_delaunay_s, t_build_s, t_plex_s, t_pipeline_s = build + plex, ratio_build, ratio = pipeline /
 delaunay, t_reuse_s, faces_per_cell, ...). Medians of --repeat runs (--repeat-1e6 for N >= 1e6).
 
-    make bench-tess                      # 2D at N = 1e4, 1e5, 1e6; 3D at N = 1e4, 1e5
+    make bench-tess                      # 2D and 3D at N = 1e4, 1e5, 1e6
     python3 tests/bench/bench_tess.py --dims 3 --n-3d 10000 100000 --repeat 7 --cpu-time
     python3 tests/bench/bench_tess.py --dims 2 --n 10000 40000 --move 0.001 0.01 0.1 0.5   # keep and move vs rebuild
 """
@@ -24,7 +24,7 @@ BUILD = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build"))
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, nargs="+", default=[10_000, 100_000, 1_000_000], help="N of the 2D rows")
-    ap.add_argument("--n-3d", type=int, nargs="+", default=[10_000, 100_000], help="N of the 3D rows")
+    ap.add_argument("--n-3d", type=int, nargs="+", default=[10_000, 100_000, 1_000_000], help="N of the 3D rows (10^6: about 7 GB, a minute)")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--repeat-1e6", type=int, default=3, help="repeats for N >= 1e6")
     ap.add_argument("--dims", type=int, nargs="+", default=[2, 3])
