@@ -46,3 +46,40 @@ def module_runs(tmp_path_factory):
         return cache[key]
 
     return _run
+
+
+def _plex_as_petsc_builds_it(dm):
+    """Assert that the supports and the depth strata of the solver's plex dm (built in bulk by
+    SVPHTessPlexFromStrata()) are what PETSc's own DMPlexSymmetrize() and DMPlexStratify() give for the
+    same cones: a fresh plex is given dm's chart and cones, symmetrised and stratified by PETSc, and
+    every point's support (in order) and every depth stratum are compared."""
+    from petsc4py import PETSc
+
+    p0, p1 = dm.getChart()
+    ref = PETSc.DMPlex().create(comm=PETSc.COMM_SELF)
+    try:
+        ref.setDimension(dm.getDimension())
+        ref.setChart(p0, p1)
+        for p in range(p0, p1):
+            ref.setConeSize(p, dm.getConeSize(p))
+        ref.setUp()
+        for p in range(p0, p1):
+            if dm.getConeSize(p):
+                ref.setCone(p, dm.getCone(p), dm.getConeOrientation(p))
+        ref.symmetrize()
+        ref.stratify()
+        assert dm.getDepth() == ref.getDepth() == dm.getDimension()
+        for d in range(ref.getDepth() + 1):
+            assert dm.getDepthStratum(d) == ref.getDepthStratum(d), d
+            assert dm.getHeightStratum(d) == ref.getHeightStratum(d), d
+        bad = [p for p in range(p0, p1) if list(dm.getSupport(p)) != list(ref.getSupport(p))]
+        assert not bad, f"{len(bad)} points with supports other than DMPlexSymmetrize()'s, the first {bad[0]}: {list(dm.getSupport(bad[0]))} vs {list(ref.getSupport(bad[0]))}"
+        assert dm.getMaxSizes() == ref.getMaxSizes()
+    finally:
+        ref.destroy()
+
+
+@pytest.fixture
+def plex_as_petsc_builds_it():
+    """plex_as_petsc_builds_it(dm): the bulk-built plex's supports and depth strata equal PETSc's."""
+    return _plex_as_petsc_builds_it

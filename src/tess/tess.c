@@ -227,8 +227,10 @@ static inline PetscInt StratumCone(const SVPHTessStratum *s, PetscInt k, PetscIn
 
 /*
    SVPHTessPlexFromStrata - the DMPlex of a dim-dimensional dual from its strata, built in bulk (cones
-   written straight into the plex's arrays, cell types set by hand in one stratum IS per type), or
-   reused when the topology equals the previous build's (only the vertices move)
+   written straight into the plex's arrays, the supports transposed from the strata and the depth
+   label set as one stride per stratum instead of DMPlexSymmetrize() and DMPlexStratify(), cell types
+   set by hand in one stratum IS per type), or reused when the topology equals the previous build's
+   (only the vertices move)
 
    Input Parameters:
 +  svph - the solver (its tess.plex is replaced or reused)
@@ -247,7 +249,7 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
 {
   SVPHTess      *t  = &svph->tess;
   const PetscInt nc = s[0].n;
-  PetscInt       base[SVPH_MAX_DIM], npt = nc + nv, nsig = 2 + dim, *sig;
+  PetscInt       base[SVPH_MAX_DIM], npt = nc + nv, nsig = 2 + dim, ncone = 0, *sig;
   PetscBool      reuse = PETSC_FALSE;
 
   PetscFunctionBeginUser;
@@ -258,8 +260,12 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     npt += s[k].n;
   }
   for (PetscInt k = 0; k < dim; k++)
-    for (PetscInt j = 0, off; j < s[k].n; j++) nsig += 1 + StratumCone(&s[k], j, &off);
-  PetscCall(SVPHTessReserveScratch(t, nsig + npt, 0));
+    for (PetscInt j = 0, off, m; j < s[k].n; j++) {
+      m = StratumCone(&s[k], j, &off);
+      nsig += 1 + m;
+      ncone += m;
+    }
+  PetscCall(SVPHTessReserveScratch(t, nsig + PetscMax(npt, npt + 1 + ncone), 0));
   sig    = t->iscratch;
   sig[0] = dim;
   sig[1] = nv;
@@ -279,10 +285,11 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
   }
   if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
   if (!reuse) {
-    DM           dm;
-    PetscSection cs;
-    PetscInt    *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids = t->iscratch + nsig;
-    DMLabel      label;
+    DM             dm;
+    PetscSection   cs;
+    PetscInt      *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids = t->iscratch + nsig, *soff = ids, *sup = soff + npt + 1, coff = 0, nstored;
+    DMLabel        label;
+    const PetscInt chart[SVPH_MAX_DIM] = {0, dim - 1, dim - 2}; /* the strata with cones in chart order: the cells, then (after the vertices) the edges, then the polygons */
     PetscCall(DMDestroy(&t->plex));
     PetscCall(DMPlexCreate(PETSC_COMM_SELF, &t->plex));
     dm = t->plex;
@@ -290,25 +297,63 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     PetscCall(PetscObjectSetOptionsPrefix((PetscObject)dm, "vor_"));
     PetscCall(DMSetDimension(dm, dim));
     PetscCall(DMPlexSetChart(dm, 0, npt));
-    for (PetscInt k = 0; k < dim; k++)
-      for (PetscInt j = 0, off; j < s[k].n; j++) PetscCall(DMPlexSetConeSize(dm, base[k] + j, StratumCone(&s[k], j, &off)));
-    PetscCall(DMSetUp(dm));
+    /* supports: the transpose of the cones, counted from the strata (soff[p + 1] = the size of p's) */
+    PetscCall(PetscArrayzero(soff, npt + 1));
+    for (PetscInt k = 0; k < dim; k++) {
+      const PetscInt below = k + 1 < dim ? base[k + 1] : nc; /* the stratum the cones point into */
+      for (PetscInt j = 0, off, m; j < s[k].n; j++) {
+        m = StratumCone(&s[k], j, &off);
+        PetscCall(DMPlexSetConeSize(dm, base[k] + j, m));
+        for (PetscInt q = 0; q < m; q++) soff[below + s[k].cone[off + q] + 1]++;
+      }
+    }
+    for (PetscInt p = 0; p < npt; p++) {
+      if (soff[p + 1]) PetscCall(DMPlexSetSupportSize(dm, p, soff[p + 1]));
+      soff[p + 1] += soff[p];
+    }
+    PetscCall(DMSetUp(dm)); /* allocates the cones and, their sizes set, the supports */
     PetscCall(DMPlexGetConeSection(dm, &cs));
     PetscCall(DMPlexGetCones(dm, &cones));
     PetscCall(DMPlexGetConeOrientations(dm, &ornt));
-    for (PetscInt k = 0; k < dim; k++) {
-      const PetscInt below = k + 1 < dim ? base[k + 1] : nc; /* the stratum the cones point into */
-      for (PetscInt j = 0, off, po; j < s[k].n; j++) {
+    PetscCall(PetscSectionGetStorageSize(cs, &nstored));
+    PetscCheck(nstored == ncone, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The plex holds %" PetscInt_FMT " cone points, the strata %" PetscInt_FMT, nstored, ncone);
+    /* the cones in chart order (a section's offsets are the running sums of its sizes in point order),
+       and each cone point's supports in increasing order, as DMPlexSymmetrize() gives them: every
+       stratum's supports lie in the one stratum above it, visited in point order */
+    for (PetscInt c = 0; c < dim; c++) {
+      const PetscInt k = chart[c], below = k + 1 < dim ? base[k + 1] : nc;
+      if (s[k].n) {
+        PetscInt po;
+        PetscCall(PetscSectionGetOffset(cs, base[k], &po));
+        PetscCheck(po == coff, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cone offset %" PetscInt_FMT " of point %" PetscInt_FMT ", not the running sum %" PetscInt_FMT, po, base[k], coff);
+      }
+      for (PetscInt j = 0, off; j < s[k].n; j++) {
         const PetscInt m = StratumCone(&s[k], j, &off);
-        PetscCall(PetscSectionGetOffset(cs, base[k] + j, &po));
         for (PetscInt q = 0; q < m; q++) {
-          cones[po + q] = below + s[k].cone[off + q];
-          ornt[po + q]  = s[k].ornt ? s[k].ornt[off + q] : 0;
+          const PetscInt b = below + s[k].cone[off + q];
+          cones[coff + q]  = b;
+          ornt[coff + q]   = s[k].ornt ? s[k].ornt[off + q] : 0;
+          sup[soff[b]++]   = base[k] + j;
         }
+        coff += m;
       }
     }
-    PetscCall(DMPlexSymmetrize(dm));
-    PetscCall(DMPlexStratify(dm));
+    for (PetscInt p = 0; p < npt; p++) { /* soff[p] is now the end of p's supports, the start of p + 1's */
+      const PetscInt b = p ? soff[p - 1] : 0;
+      if (soff[p] > b) PetscCall(DMPlexSetSupport(dm, p, sup + b));
+    }
+    /* the depth label, one stride per stratum (what DMPlexStratify() would find: the cells at depth dim,
+       stratum k at dim - k, the vertices at 0) */
+    PetscCall(DMCreateLabel(dm, "depth"));
+    PetscCall(DMPlexGetDepthLabel(dm, &label));
+    for (PetscInt d = 0; d <= dim; d++) {
+      const PetscInt k = dim - d, p0 = d == 0 ? nc : (k == 0 ? 0 : base[k]), np = d == 0 ? nv : s[k].n;
+      IS             is;
+      if (!np) continue;
+      PetscCall(ISCreateStride(PETSC_COMM_SELF, np, p0, 1, &is));
+      PetscCall(DMLabelSetStratumIS(label, d, is));
+      PetscCall(ISDestroy(&is));
+    }
     PetscCall(DMCreateLabel(dm, "celltype")); /* first, so that no lazy computation runs (toolchain.md 3) */
     PetscCall(DMPlexGetCellTypeLabel(dm, &label));
     /* cell types in bulk: a counting sort of the points by type, one stratum IS per type */

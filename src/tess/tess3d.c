@@ -59,49 +59,6 @@ PetscErrorCode SVPHTessPlex_3D(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The vertices of every local cell (each once, in the order of its faces' loops): the halo's
-   completeness test reads the largest vertex distance of each cell (svphstate.c). Gathered in slot order
-   into a staging area (the vertex bound of slot k from cstart), then copied out in particle order. */
-static PetscErrorCode CellVertices3D(SVPHTess *t, const SVPHVoronoi3DCells *vc)
-{
-  const PetscInt nc = vc->ncell;
-  PetscInt       ncv = 0, *inv, *mark, *soff, *sv;
-
-  PetscFunctionBeginUser;
-  for (PetscInt q = 0; q < vc->cstart[nc]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]]; /* a bound: every loop vertex of every face of every cell */
-  PetscCall(SVPHTessReserveVertices(t, nc, vc->nvert, ncv));
-  PetscCall(SVPHTessReserveScratch(t, nc + vc->nvert + nc + 1 + ncv, 0));
-  inv  = t->iscratch;
-  mark = inv + nc;
-  soff = mark + vc->nvert;
-  sv   = soff + nc + 1;
-  CellsOfSlots(vc, inv);
-  for (PetscInt v = 0; v < vc->nvert; v++) mark[v] = -1;
-  soff[0] = 0;
-  for (PetscInt k = 0, m = 0; k < nc; k++) {
-    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
-      const PetscInt f = vc->cface[q];
-      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) {
-        const PetscInt v = vc->fvert[l];
-        if (mark[v] == k) continue;
-        mark[v] = k;
-        sv[m++] = v;
-      }
-    }
-    soff[k + 1] = m;
-  }
-  t->cvoff[0] = 0;
-  for (PetscInt c = 0; c < nc; c++) {
-    const PetscInt k = vc->cslot[c], m = soff[k + 1] - soff[k];
-    PetscCall(PetscArraycpy(&t->cvert[t->cvoff[c]], &sv[soff[k]], m));
-    t->cvoff[c + 1] = t->cvoff[c] + m;
-  }
-  PetscCall(PetscArraycpy(t->vx, vc->vx, 3 * vc->nvert));
-  t->nvert = vc->nvert;
-  t->nedge = vc->nedge;
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
 /* The generator reach R_i of local i: its own from the last build (2.2 r_i, r_i the largest vertex
    distance of its first-pass cell: twice the cell's reach with a margin for the motion of a stage), or,
    for a particle the last build did not see (the first build, a migration, a restart), alpha l_i with
@@ -112,6 +69,81 @@ static inline PetscReal GeneratorReach(SVPH svph, PetscInt i)
   const SVPHTess *t = &svph->tess;
   if (i < t->treach_n && t->treach_id[i] == svph->p->id[i]) return t->treach[i];
   return t->talpha * svph->p->h[i] / svph->nperh;
+}
+
+/* The vertices of every local cell of vc (each once, in the order of its faces' loops), and with reach
+   whether every cell is exact for the reach it was built with (2 r_i <= R_i, GeneratorsWithin()) and the
+   reach of the next build: R_i = 2.2 r_i per local, alpha = 2.2 max_i r_i / l_i for the others (r_i the
+   largest distance of a vertex of cell i from its generator, l_i = h_i / n_h), in one pass over the
+   faces' loops. The halo's completeness test reads the vertex lists (svphstate.c), so do the tensor
+   H update and the VTU output. Gathered in slot order (CellsOfSlots(): the tessellator's spatially
+   coherent order) into a staging area (the vertex bound of slot k from cstart), then copied out in
+   particle order. lists PETSC_FALSE: the reach only (the first pass of a build with voids). */
+static PetscErrorCode CellVertices3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscBool lists, PetscBool reach, PetscBool *exact)
+{
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nc = vc->ncell;
+  PetscInt       ncv = 0, *inv, *mark, *soff, *sv;
+  PetscReal      ratio = 0.0;
+
+  PetscFunctionBeginUser;
+  if (reach && nc > t->treach_alloc) {
+    PetscCall(PetscFree2(t->treach, t->treach_id));
+    t->treach_alloc = nc + nc / 4 + 16;
+    PetscCall(PetscMalloc2(t->treach_alloc, &t->treach, t->treach_alloc, &t->treach_id));
+    t->treach_n = 0;
+  }
+  if (exact) *exact = PETSC_TRUE;
+  for (PetscInt q = 0; q < vc->cstart[nc]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]]; /* a bound: every loop vertex of every face of every cell */
+  if (lists) PetscCall(SVPHTessReserveVertices(t, nc, vc->nvert, ncv));
+  PetscCall(SVPHTessReserveScratch(t, nc + vc->nvert + nc + 1 + ncv, 0));
+  inv  = t->iscratch;
+  mark = inv + nc;
+  soff = mark + vc->nvert;
+  sv   = soff + nc + 1;
+  CellsOfSlots(vc, inv);
+  for (PetscInt v = 0; v < vc->nvert; v++) mark[v] = -1;
+  soff[0] = 0;
+  for (PetscInt k = 0, m = 0; k < nc; k++) {
+    const PetscInt   c = inv[k];
+    const PetscReal *x = &svph->p->x[3 * c];
+    PetscReal        r2 = 0.0;
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
+      const PetscInt f = vc->cface[q];
+      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) {
+        const PetscInt   v = vc->fvert[l];
+        const PetscReal *w = &vc->vx[3 * v];
+        if (mark[v] == k) continue;
+        mark[v] = k;
+        sv[m++] = v;
+        r2      = PetscMax(r2, PetscSqr(w[0] - x[0]) + PetscSqr(w[1] - x[1]) + PetscSqr(w[2] - x[2]));
+      }
+    }
+    soff[k + 1] = m;
+    if (reach) {
+      const PetscReal R = GeneratorReach(svph, c), r = PetscSqrtReal(r2);
+      if (R > 0.0 && !(2.0 * r <= R)) *exact = PETSC_FALSE;
+      ratio        = PetscMax(ratio, r * svph->nperh / svph->p->h[c]);
+      t->treach[c] = 2.2 * r; /* twice the cell's reach, with a margin for the motion of one stage */
+    }
+  }
+  if (reach) {
+    for (PetscInt c = 0; c < nc; c++) t->treach_id[c] = svph->p->id[c];
+    t->treach_n = nc;
+    t->talpha   = 2.2 * ratio;
+    PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " generators, cells exact %d, largest r/l %g\n", t->ntgen, (int)*exact, (double)ratio));
+  }
+  if (!lists) PetscFunctionReturn(PETSC_SUCCESS);
+  t->cvoff[0] = 0;
+  for (PetscInt c = 0; c < nc; c++) {
+    const PetscInt k = vc->cslot[c], m = soff[k + 1] - soff[k];
+    PetscCall(PetscArraycpy(&t->cvert[t->cvoff[c]], &sv[soff[k]], m));
+    t->cvoff[c + 1] = t->cvoff[c] + m;
+  }
+  PetscCall(PetscArraycpy(t->vx, vc->vx, 3 * vc->nvert));
+  t->nvert = vc->nvert;
+  t->nedge = vc->nedge;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* Which cells a ghost of this rank's images can shape (GeneratorsWithin()): IMAGE_ANY every local cell
@@ -190,52 +222,6 @@ static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
     k++;
   }
   *ng = k;
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
-/* Whether every local cell of vc is exact for the reach it was built with (2 r_i <= R_i, GeneratorsWithin()),
-   then the reach of the next build: R_i = 2.2 r_i per local, alpha = 2.2 max_i r_i / l_i for the others
-   (r_i the largest vertex distance of cell i from its generator, l_i = h_i / n_h); the cells in slot order
-   (CellsOfSlots()) */
-static PetscErrorCode CellReach3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscBool *exact)
-{
-  const SVPHParticles p = svph->p;
-  SVPHTess           *t = &svph->tess;
-  const PetscInt      nl = vc->ncell;
-  PetscInt           *inv;
-  PetscReal           ratio = 0.0;
-
-  PetscFunctionBeginUser;
-  PetscCall(SVPHTessReserveScratch(t, nl, 0));
-  inv = t->iscratch;
-  CellsOfSlots(vc, inv);
-  if (nl > t->treach_alloc) {
-    PetscCall(PetscFree2(t->treach, t->treach_id));
-    t->treach_alloc = nl + nl / 4 + 16;
-    PetscCall(PetscMalloc2(t->treach_alloc, &t->treach, t->treach_alloc, &t->treach_id));
-    t->treach_n = 0;
-  }
-  *exact = PETSC_TRUE;
-  for (PetscInt k = 0; k < nl; k++) {
-    const PetscInt   c = inv[k];
-    const PetscReal *x = &p->x[3 * c], R = GeneratorReach(svph, c);
-    PetscReal        r2 = 0.0, r;
-    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++) {
-      const PetscInt f = vc->cface[q];
-      for (PetscInt l = vc->fstart[f]; l < vc->fstart[f + 1]; l++) {
-        const PetscReal *w = &vc->vx[3 * vc->fvert[l]];
-        r2                 = PetscMax(r2, PetscSqr(w[0] - x[0]) + PetscSqr(w[1] - x[1]) + PetscSqr(w[2] - x[2]));
-      }
-    }
-    r = PetscSqrtReal(r2);
-    if (R > 0.0 && !(2.0 * r <= R)) *exact = PETSC_FALSE;
-    ratio = PetscMax(ratio, r * svph->nperh / p->h[c]);
-    t->treach[c] = 2.2 * r; /* twice the cell's reach, with a margin for the motion of one stage */
-  }
-  for (PetscInt c = 0; c < nl; c++) t->treach_id[c] = p->id[c];
-  t->treach_n = nl;
-  t->talpha   = 2.2 * ratio;
-  PetscCall(PetscInfo(NULL, "3D tessellation: %" PetscInt_FMT " generators, cells exact %d, largest r/l %g\n", t->ntgen, (int)*exact, (double)ratio));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -343,7 +329,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
       PetscBool exact = PETSC_TRUE;
       PetscCall(GeneratorsWithin(svph, &t->ntgen));
       PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
-      PetscCall(CellReach3D(svph, &vc, &exact));
+      PetscCall(CellVertices3D(svph, &vc, (PetscBool)!svph->voids, PETSC_TRUE, &exact)); /* without voids these cells are the final ones */
       if (exact) break;
       if (it) { /* outgrown twice (cannot happen: a cell computed from more generators is no larger): every generator */
         t->talpha   = 0.0;
@@ -391,7 +377,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
     for (PetscInt d = 0; d < 3; d++) t->cen[3 * c + d] = vc.cen[3 * c + d];
     t->cellgen[c] = c;
   }
-  PetscCall(CellVertices3D(t, &vc));
+  if (svph->voids || !nl) PetscCall(CellVertices3D(svph, &vc, PETSC_TRUE, PETSC_FALSE, NULL));
   t->vc3        = vc; /* the plex on demand (SVPHTessGetPlex()) */
   t->plex_stale = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);

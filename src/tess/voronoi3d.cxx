@@ -441,6 +441,8 @@ struct Vor3D {
   std::vector<PetscInt>                  rank;   /* per generator (+ frame): its place in lexicographic order */
   /* output */
   std::vector<PetscInt>  cstart, cslot, cface, fstart, fvert, fedge, fa, fb, ev;
+  std::vector<PetscInt>  cnbr; /* parallel to cface: the generator on the face's other side */
+  std::vector<char>      cown; /* parallel to cface: the cell is the face's fa (its area vector points out of it) */
   std::vector<PetscReal> vx, fA, fx, vol, cen;
   PetscInt               nmerged = 0;
 
@@ -611,14 +613,12 @@ void Append(Vor3D &V, PetscInt nkeep, PetscInt n, const PetscReal x[])
 }
 
 /* Canonical face geometry: the loop fvert[b .. b+m) as stored (for cell fa), traversed backwards if
-   flip, from its lexicographically smallest vertex; S (negated back if flip) and the area centroid. */
+   flip, from its lexicographically smallest vertex (the first: new_face() of Compute() starts every loop
+   there); S (negated back if flip) and the area centroid. */
 void FaceGeometry(const Vor3D &V, const PetscInt *loop, PetscInt m, bool flip, PetscReal *S, PetscReal *xf)
 {
-  PetscInt s0 = 0;
-  auto     X  = [&](PetscInt k) { return P3{V.vx[3 * loop[k]], V.vx[3 * loop[k] + 1], V.vx[3 * loop[k] + 2]}; };
-  for (PetscInt k = 1; k < m; k++)
-    if (LexLess(X(k), X(s0))) s0 = k;
-  auto at = [&](PetscInt k) { return X(flip ? (s0 - k + m) % m : (s0 + k) % m); };
+  auto X  = [&](PetscInt k) { return P3{V.vx[3 * loop[k]], V.vx[3 * loop[k] + 1], V.vx[3 * loop[k] + 2]}; };
+  auto at = [&](PetscInt k) { return X(flip ? (m - k) % m : k); };
   P3   q{0, 0, 0};
   for (PetscInt k = 0; k < m; k++) q = Add(q, at(k));
   q = Scale(1.0 / (double)m, q);
@@ -751,7 +751,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
         V.qual[k] = V.qual0[k0];
       } else {
         P3 p[4];
-        for (int q = 0; q < 4; q++) p[q] = V.Gen(g[q]);
+        for (int q = 0; q < 4; q++) p[q] = ToP3(c->vertex(q)->point()); /* = V.Gen(g[q]), from the vertex already in cache */
         Sort4(p);
         V.cc[k] = Circumcentre(p, &V.qual[k]);
       }
@@ -779,7 +779,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
           const PetscInt info = c->vertex(q)->info();
           local               = local || (info >= 0 && info < nl);
           frame               = frame || info <= FRAME;
-          p[m++]              = V.Gen(info);
+          p[m++]              = ToP3(c->vertex(q)->point()); /* = V.Gen(info) */
         }
       if (!local) continue;
       const double s2 = std::min(Norm2(Sub(p[0], p[1])), std::min(Norm2(Sub(p[1], p[2])), Norm2(Sub(p[2], p[0]))));
@@ -844,6 +844,8 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
   V.cstart.assign(1, 0);
   V.cslot.assign(nl, -1);
   V.cface.clear();
+  V.cnbr.clear();
+  V.cown.clear();
   V.fstart.assign(1, 0);
   V.fvert.clear();
   V.fa.clear();
@@ -880,14 +882,19 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
     V.fb.push_back(b);
     return (PetscInt)V.fa.size() - 1;
   };
-  /* the face of built local cell j whose other side is i, or -1 */
+  /* the face of built local cell j whose other side is i, or -1 (from j's own lists: a face of j with i
+     on its other side has fa j, since i is being built after j) */
   auto find_face = [&](PetscInt j, PetscInt i) -> PetscInt {
     const PetscInt k = V.cslot[j];
-    for (PetscInt q = V.cstart[k]; q < V.cstart[k + 1]; q++) {
-      const PetscInt f = V.cface[q];
-      if (V.fa[f] == j && V.fb[f] == i) return f;
-    }
+    for (PetscInt q = V.cstart[k]; q < V.cstart[k + 1]; q++)
+      if (V.cnbr[q] == i) return V.cface[q];
     return -1;
+  };
+  /* face f of the cell being built, j on its other side, own if the cell is its fa */
+  auto add_face = [&](PetscInt f, PetscInt j, bool own) {
+    V.cface.push_back(f);
+    V.cnbr.push_back(j);
+    V.cown.push_back((char)own);
   };
   /* the ring of (merged) tetrahedra around the edge (vh, w) of tetrahedron c, area vector from vh to w */
   auto walk = [&](Cell c, Vert vh, Vert w) {
@@ -968,13 +975,15 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
       bool frame = false;
       each_neighbour([&](Cell c, Vert w, PetscInt j) {
         PetscInt f = -1;
-        frame      = frame || j <= FRAME;
+        bool     own = false;
+        frame        = frame || j <= FRAME;
         if (j >= 0 && j < nl && V.cslot[j] >= 0) f = find_face(j, i);
         if (f < 0) {
           walk(c, vh, w);
           if (V.ring.size() >= 3) f = new_face(i, j, V.ring.data(), (PetscInt)V.ring.size());
+          own = true;
         }
-        if (f >= 0) V.cface.push_back(f);
+        if (f >= 0) add_face(f, j, own);
       });
       PetscCheck(!frame, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The unclipped Voronoi cell of particle %" PetscInt_FMT " at (%g, %g, %g) borders the tessellation frame", gid[i], xi.x, xi.y, xi.z);
     } else { /* the whole polyhedron, clipped plane by plane */
@@ -1007,15 +1016,17 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
         const PetscInt j = P.fl[f];
         PetscCheck(j > FRAME, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The clipped cell of particle %" PetscInt_FMT " at (%g, %g, %g) borders the tessellation frame", gid[i], xi.x, xi.y, xi.z);
         PetscInt g = -1;
+        bool     own = false;
         if (j >= 0 && j < nl && V.cslot[j] >= 0) {
           g = find_face(j, i);
           PetscCheck(g >= 0 && V.fstart[g + 1] - V.fstart[g] == P.fs[f + 1] - P.fs[f], PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi face between particles %" PetscInt_FMT " and %" PetscInt_FMT " differs between the two cells", gid[j], gid[i]);
         } else {
           refs.clear();
           for (int k = P.fs[f]; k < P.fs[f + 1]; k++) refs.push_back(P.lv[P.fv[k]].ref);
-          g = new_face(i, j, refs.data(), (PetscInt)refs.size());
+          g   = new_face(i, j, refs.data(), (PetscInt)refs.size());
+          own = true;
         }
-        V.cface.push_back(g);
+        add_face(g, j, own);
       }
     }
     V.cstart.push_back((PetscInt)V.cface.size());
@@ -1083,21 +1094,23 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
   V.vol.resize(nl);
   V.cen.resize(3 * nl);
   {
-    std::vector<std::pair<PetscInt, PetscInt>> ord; /* (key, face): generators by rank, then planes */
+    std::vector<std::pair<PetscInt, PetscInt>> ord; /* (key, face q of the cell): generators by rank, then planes */
     for (PetscInt c = 0; c < nl; c++) {
       const PetscInt k = V.cslot[c];
       const P3      &xc = V.gx[c];
       ord.clear();
       for (PetscInt q = V.cstart[k]; q < V.cstart[k + 1]; q++) {
-        const PetscInt f = V.cface[q], o = V.fa[f] == c ? V.fb[f] : V.fa[f];
-        ord.push_back(std::make_pair(o >= 0 ? V.rank[o] : n - 1 - o, f));
+        const PetscInt o = V.cnbr[q], f = V.cface[q];
+        ord.push_back(std::make_pair(o >= 0 ? V.rank[o] : n - 1 - o, q));
+        __builtin_prefetch(&V.fA[3 * f]); /* the faces lie all over the arrays: fetch them while sorting */
+        __builtin_prefetch(&V.fx[3 * f]);
       }
       SortFew(ord.data(), (int)ord.size(), [](const std::pair<PetscInt, PetscInt> &a, const std::pair<PetscInt, PetscInt> &b) { return a.first < b.first; });
       double vsum = 0.0;
       P3     m{0, 0, 0};
-      for (const auto &kf : ord) {
-        const PetscInt f  = kf.second;
-        const double   sg = V.fa[f] == c ? 1.0 : -1.0;
+      for (const auto &kq : ord) {
+        const PetscInt f  = V.cface[kq.second];
+        const double   sg = V.cown[kq.second] ? 1.0 : -1.0;
         const P3     S{sg * V.fA[3 * f], sg * V.fA[3 * f + 1], sg * V.fA[3 * f + 2]};
         const P3     r = Sub(P3{V.fx[3 * f], V.fx[3 * f + 1], V.fx[3 * f + 2]}, xc);
         const double v = Dot(S, r) / 3.0;

@@ -17,6 +17,8 @@ code paths as 1D/2D.
   generators on the open outer sphere).
 * Spherical Sedov in the octant (options/sedov-sph-3d.opts) and spherical Noh (options/noh-sph-3d.opts):
   the measured shock radii, plateaus and symmetry as regression bounds (docs/3d.md)."""
+import ctypes
+
 import numpy as np
 import pytest
 
@@ -183,7 +185,7 @@ def test_equal_masses_do_move():
 
 @pytest.mark.parametrize("dist", ["random", "lattice", "jittered"])
 @pytest.mark.parametrize("bc", ["wall", "periodic", "open"])
-def test_cells_tile_the_box(dist, bc):
+def test_cells_tile_the_box(dist, bc, plex_as_petsc_builds_it):
     """The unit box: volumes sum to 1 to 1e-12; every cell is closed, sum_f S_f = 0 to 1e-13, from the
     face list (walls and open sides) and from the DMPlex (cells -> polygons -> edges -> vertices: each
     cell's cone with its orientations, the face geometry Vec); open faces only on an open box, tagged by
@@ -223,6 +225,8 @@ def test_cells_tile_the_box(dist, bc):
             assert worst <= 1e-13, worst
             es, ee = plex.getHeightStratum(2)
             assert all(plex.getConeSize(e) == 2 for e in range(es, ee))
+            plex_as_petsc_builds_it(plex)  # supports and depth strata as PETSc's Symmetrize / Stratify give them
+            assert svph.lib.DMPlexCheckSymmetry(ctypes.c_void_p(plex.handle)) == 0
         finally:
             plex.destroy()
 

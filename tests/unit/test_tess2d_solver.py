@@ -41,10 +41,12 @@ def solver(request):
         yield request.param, s
 
 
-def test_plex_checks(solver):
-    """DMPlexCheckSymmetry and DMPlexCheckSkeleton pass; the chart is cells, vertices, edges."""
+def test_plex_checks(solver, plex_as_petsc_builds_it):
+    """DMPlexCheckSymmetry and DMPlexCheckSkeleton pass; the chart is cells, vertices, edges; the
+    supports and depth strata (set in bulk) are DMPlexSymmetrize()'s and DMPlexStratify()'s."""
     _, s = solver
     dm = s.tessellation
+    plex_as_petsc_builds_it(dm)
     # petsc4py 3.18 does not wrap the checks: call the C functions on the DM's handle
     assert svph.lib.DMPlexCheckSymmetry(ctypes.c_void_p(dm.handle)) == 0
     assert svph.lib.DMPlexCheckSkeleton(ctypes.c_void_p(dm.handle), svph.PetscInt(0)) == 0
