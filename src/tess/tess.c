@@ -225,6 +225,34 @@ static inline PetscInt StratumCone(const SVPHTessStratum *s, PetscInt k, PetscIn
   }
 }
 
+/* The stratum (index into s of SVPHTessPlexFromStrata()) of the c-th group of points with cones in
+   chart order: the cells, then (after the vertices) the edges, then (3D) the polygons */
+static inline PetscInt ChartStratum(PetscInt dim, PetscInt c)
+{
+  return c == 0 ? 0 : dim - c;
+}
+
+/* Whether the signature sig of the last plex (SVPHTessPlexFromStrata(): dim, nv, the stratum sizes,
+   then per point with a cone, in chart order, its size and its cone points with their orientations,
+   2 q + 1 for a reversed one) is that of these strata; stops at the first difference */
+static PetscBool SameSignature(const PetscInt sig[], PetscInt dim, PetscInt nv, const SVPHTessStratum s[])
+{
+  PetscInt o = 2 + dim;
+  if (sig[0] != dim || sig[1] != nv) return PETSC_FALSE;
+  for (PetscInt k = 0; k < dim; k++)
+    if (sig[2 + k] != s[k].n) return PETSC_FALSE;
+  for (PetscInt c = 0; c < dim; c++) {
+    const PetscInt k = ChartStratum(dim, c);
+    for (PetscInt j = 0, off; j < s[k].n; j++) {
+      const PetscInt m = StratumCone(&s[k], j, &off);
+      if (sig[o++] != m) return PETSC_FALSE;
+      for (PetscInt q = 0; q < m; q++)
+        if (sig[o++] != 2 * s[k].cone[off + q] + (s[k].ornt && s[k].ornt[off + q] ? 1 : 0)) return PETSC_FALSE;
+    }
+  }
+  return PETSC_TRUE;
+}
+
 /*
    SVPHTessPlexFromStrata - the DMPlex of a dim-dimensional dual from its strata, built in bulk (cones
    written straight into the plex's arrays, the supports transposed from the strata and the depth
@@ -265,31 +293,26 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
       nsig += 1 + m;
       ncone += m;
     }
-  PetscCall(SVPHTessReserveScratch(t, nsig + PetscMax(npt, npt + 1 + ncone), 0));
-  sig    = t->iscratch;
-  sig[0] = dim;
-  sig[1] = nv;
-  {
-    PetscInt o = 2 + dim;
-    for (PetscInt k = 0; k < dim; k++) {
-      sig[2 + k] = s[k].n;
-      for (PetscInt j = 0, off; j < s[k].n; j++) {
-        const PetscInt m = StratumCone(&s[k], j, &off);
-        sig[o++]         = m;
-        for (PetscInt q = 0; q < m; q++) { /* the cone point and its orientation (0 or -1) in one entry */
-          PetscAssert(!s[k].ornt || s[k].ornt[off + q] == 0 || s[k].ornt[off + q] == -1, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Orientation %" PetscInt_FMT " is not 0 or -1", s[k].ornt[off + q]);
-          sig[o++] = 2 * s[k].cone[off + q] + (s[k].ornt && s[k].ornt[off + q] ? 1 : 0);
-        }
-      }
-    }
-  }
-  if (t->plex && t->ncone == nsig) PetscCall(PetscArraycmp(t->cone, sig, nsig, &reuse));
+  if (t->plex && t->ncone == nsig) reuse = SameSignature(t->cone, dim, nv, s);
   if (!reuse) {
-    DM             dm;
-    PetscSection   cs;
-    PetscInt      *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids = t->iscratch + nsig, *soff = ids, *sup = soff + npt + 1, coff = 0, nstored;
-    DMLabel        label;
-    const PetscInt chart[SVPH_MAX_DIM] = {0, dim - 1, dim - 2}; /* the strata with cones in chart order: the cells, then (after the vertices) the edges, then the polygons */
+    DM        dm;
+    PetscSection cs;
+    PetscInt *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids, *soff, *sup, coff = 0, o = 2 + dim, nstored;
+    DMLabel   label;
+    PetscCall(SVPHTessReserveScratch(t, npt + 1 + ncone, 0));
+    ids  = t->iscratch; /* the cell types' point lists, once the supports are set */
+    soff = t->iscratch;
+    sup  = soff + npt + 1;
+    if (nsig > t->cone_alloc) {
+      PetscCall(PetscFree(t->cone));
+      t->cone_alloc = nsig + nsig / 4;
+      PetscCall(PetscMalloc1(t->cone_alloc, &t->cone));
+    }
+    t->ncone = 0; /* until the new signature is complete */
+    sig      = t->cone;
+    sig[0]   = dim;
+    sig[1]   = nv;
+    for (PetscInt k = 0; k < dim; k++) sig[2 + k] = s[k].n;
     PetscCall(DMDestroy(&t->plex));
     PetscCall(DMPlexCreate(PETSC_COMM_SELF, &t->plex));
     dm = t->plex;
@@ -318,10 +341,10 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     PetscCall(PetscSectionGetStorageSize(cs, &nstored));
     PetscCheck(nstored == ncone, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The plex holds %" PetscInt_FMT " cone points, the strata %" PetscInt_FMT, nstored, ncone);
     /* the cones in chart order (a section's offsets are the running sums of its sizes in point order),
-       and each cone point's supports in increasing order, as DMPlexSymmetrize() gives them: every
-       stratum's supports lie in the one stratum above it, visited in point order */
+       each cone point's supports in increasing order, as DMPlexSymmetrize() gives them (every
+       stratum's supports lie in the one stratum above it, visited in point order), and the signature */
     for (PetscInt c = 0; c < dim; c++) {
-      const PetscInt k = chart[c], below = k + 1 < dim ? base[k + 1] : nc;
+      const PetscInt k = ChartStratum(dim, c), below = k + 1 < dim ? base[k + 1] : nc;
       if (s[k].n) {
         PetscInt po;
         PetscCall(PetscSectionGetOffset(cs, base[k], &po));
@@ -329,11 +352,14 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
       }
       for (PetscInt j = 0, off; j < s[k].n; j++) {
         const PetscInt m = StratumCone(&s[k], j, &off);
+        sig[o++]         = m;
         for (PetscInt q = 0; q < m; q++) {
-          const PetscInt b = below + s[k].cone[off + q];
-          cones[coff + q]  = b;
-          ornt[coff + q]   = s[k].ornt ? s[k].ornt[off + q] : 0;
-          sup[soff[b]++]   = base[k] + j;
+          const PetscInt b = below + s[k].cone[off + q], r = s[k].ornt ? s[k].ornt[off + q] : 0;
+          PetscAssert(r == 0 || r == -1, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Orientation %" PetscInt_FMT " of cone point %" PetscInt_FMT " of plex point %" PetscInt_FMT " is not 0 or -1", r, q, base[k] + j);
+          cones[coff + q] = b;
+          ornt[coff + q]  = r;
+          sup[soff[b]++]  = base[k] + j;
+          sig[o++]        = 2 * s[k].cone[off + q] + (r ? 1 : 0);
         }
         coff += m;
       }
@@ -373,12 +399,7 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
       PetscCall(DMLabelSetStratumIS(label, (PetscInt)y, is));
       PetscCall(ISDestroy(&is));
     }
-    if (nsig > t->cone_alloc) {
-      PetscCall(PetscFree(t->cone));
-      t->cone_alloc = 2 * nsig;
-      PetscCall(PetscMalloc1(t->cone_alloc, &t->cone));
-    }
-    PetscCall(PetscArraycpy(t->cone, sig, nsig));
+    PetscCheck(o == nsig, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Plex signature of %" PetscInt_FMT " entries, expected %" PetscInt_FMT, o, nsig);
     t->ncone = nsig;
   }
   PetscCall(SVPHTessPlexSetCoordinates(t, dim, nc, nv, vx, reuse));

@@ -424,7 +424,8 @@ struct Vor3D {
   std::vector<PetscInt>                  vid;    /* per root: vertex number, or -1 */
   std::vector<PetscInt>                  lmark, lidx; /* per tetrahedron: the cell (stamp) and local vertex in it */
   std::vector<PetscInt>                  seen;   /* per generator (+ frame): the cell (stamp) that saw it */
-  std::vector<Cell>                      inc;
+  std::vector<Cell>                      inc, istack; /* the tetrahedra around a vertex (IncidentCells()) and its search stack */
+  std::vector<PetscInt>                  incmark;     /* per tetrahedron: the vertex (stamp) whose incident tetrahedra hold it */
   std::vector<PetscInt>                  ring;
   std::unordered_map<std::array<PetscInt, 3>, PetscInt, KeyHash> special; /* clip vertex (edge ends, plane) -> index */
   std::vector<P3>                        specp;
@@ -500,6 +501,44 @@ struct Vor3D {
     return EquidistantPoint(g, ng, pl, np, p, &q);
   }
   PetscInt  SeenSlot(PetscInt info) const { return info >= 0 ? info : ngen + (FRAME - info); }
+  /* The tetrahedra around the vertex vh of local generator i into inc, in the order of CGAL's
+     finite_incident_cells() (Triangulation_data_structure_3::incident_cells_3() of CGAL 5.5: depth
+     first from vh->cell(), a tetrahedron listed when first reached, the neighbours across the faces
+     through vh in index order): the cells are built in that order, so it fixes the face and vertex
+     numbering. Our own marks (incmark, stamped i) and stack instead of CGAL's flags, deque and second
+     pass. A local generator lies inside the frame, so no tetrahedron around it is infinite; if one
+     were, CGAL's own routine gives the list. */
+  void IncidentCells(Vert vh, PetscInt i)
+  {
+    const Cell d = vh->cell();
+    inc.clear();
+    istack.clear();
+    if (d->info() < 0) {
+      dt.finite_incident_cells(vh, std::back_inserter(inc));
+      return;
+    }
+    incmark[d->info()] = i;
+    inc.push_back(d);
+    istack.push_back(d);
+    while (!istack.empty()) {
+      const Cell c = istack.back();
+      istack.pop_back();
+      for (int q = 0; q < 4; q++) {
+        if (c->vertex(q) == vh) continue;
+        const Cell     nx = c->neighbor(q);
+        const PetscInt k  = nx->info();
+        if (k < 0) { /* an infinite tetrahedron (never around a local generator) */
+          inc.clear();
+          dt.finite_incident_cells(vh, std::back_inserter(inc));
+          return;
+        }
+        if (incmark[k] == i) continue;
+        incmark[k] = i;
+        istack.push_back(nx);
+        inc.push_back(nx);
+      }
+    }
+  }
 };
 
 /* The clip polyhedron {x : n_k . x <= c_k}: checked bounded and non-empty; its vertex bounding box and
@@ -835,6 +874,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
   PetscCall(PetscLogEventBegin(SVPH_VorCells, 0, 0, 0, 0));
   V.vid.assign(nt, -1);
   V.lmark.assign(nt, -1);
+  V.incmark.assign(nt, -1);
   V.lidx.resize(nt);
   V.seen.assign(n + 8, -1);
   V.special.clear();
@@ -955,8 +995,7 @@ PetscErrorCode Compute(Vor3D &V, PetscInt n, PetscInt nl, PetscInt nkeep, const 
     const PetscInt i = vh->info();
     if (i < 0 || i >= nl) continue;
     const P3 &xi = V.gx[i];
-    V.inc.clear();
-    V.dt.finite_incident_cells(vh, std::back_inserter(V.inc));
+    V.IncidentCells(vh, i);
     /* each Delaunay neighbour w (generator j) of i once, with a tetrahedron c of the edge: fn(c, w, j) */
     auto each_neighbour = [&](auto fn) {
       for (const Cell c : V.inc) {

@@ -231,6 +231,48 @@ def test_cells_tile_the_box(dist, bc, plex_as_petsc_builds_it):
             plex.destroy()
 
 
+def _object_id(obj):
+    """PETSc's id of an object (PetscObjectGetId(): a new object, a new id, whatever its address)."""
+    i = ctypes.c_int64()
+    assert svph.lib.PetscObjectGetId(ctypes.c_void_p(obj.handle), ctypes.byref(i)) == 0
+    return i.value
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("moving", [False, True], ids=["at-rest", "moving"])
+def test_plex_reused_only_while_the_topology_holds(dim, moving, plex_as_petsc_builds_it):
+    """SVPHTessPlexFromStrata() keeps the plex (the same object, its vertices moved) when the new
+    tessellation's cones and orientations equal the last one's, and builds a new one otherwise: a
+    uniform state at rest on random points (masses rho V, periodic) moves by round-off and keeps its
+    Delaunay graph; with equal masses the points move (0.06-0.1 in two steps) and the graph changes.
+    Either way the plex after the steps is the current tessellation's: its vertices are the cell
+    vertices, and its supports and depth strata are PETSc's for its cones."""
+    opts = {"svph_problem_type": "points", "svph_points_dim": dim, "svph_problem_n": 300,
+            "svph_points_distribution": "random", "svph_points_bc": "periodic",
+            "svph_mass_from_volume": 0 if moving else 1, "ts_max_steps": 100, "ts_max_time": 10}
+    with svph.Solver(opts) as s:
+        s.solve(steps=1)
+        plex = s.tessellation
+        try:
+            id0, cones0 = _object_id(plex), [list(plex.getCone(p)) for p in range(*plex.getChart())]
+        finally:
+            plex.destroy()
+        s.solve(steps=2)
+        assert s.steps == 3
+        vmax = np.abs(s.field("v")).max()
+        assert (vmax > 1e-2) if moving else (vmax < 1e-13), vmax
+        vx, _ = s.cell_polyhedra() if dim == 3 else s.cell_polygons()
+        plex = s.tessellation
+        try:
+            cones = [list(plex.getCone(p)) for p in range(*plex.getChart())]
+            assert (_object_id(plex) == id0) == (not moving) and (cones == cones0) == (not moving)
+            assert np.array_equal(plex.getCoordinatesLocal().getArray(readonly=True).reshape(-1, dim), vx)
+            plex_as_petsc_builds_it(plex)
+            assert svph.lib.DMPlexCheckSymmetry(ctypes.c_void_p(plex.handle)) == 0
+        finally:
+            plex.destroy()
+
+
 def test_plex_on_demand_follows_the_steps():
     """3D builds the DMPlex on demand (SVPHTessGetPlex()): steps that never read it leave it stale, and
     SVPHGetTessellation() after them gives the current tessellation's plex: moved vertices, n closed
