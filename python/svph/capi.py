@@ -177,6 +177,7 @@ PROTOTYPES = {
     "TSSetFromOptions": [_vp],
     "DMPlexCheckSymmetry": [_vp],
     "DMPlexCheckSkeleton": [_vp, PetscInt],
+    "PetscObjectGetId": [_vp, ctypes.POINTER(ctypes.c_int64)],  # PetscObjectId is a PetscInt64
 }
 """The C functions the package calls, by name: their argument types (each returns a ``PetscErrorCode``)."""
 _missing = []
