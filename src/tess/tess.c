@@ -295,10 +295,10 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     }
   if (t->plex && t->ncone == nsig) reuse = SameSignature(t->cone, dim, nv, s);
   if (!reuse) {
-    DM        dm;
+    DM           dm;
     PetscSection cs;
-    PetscInt *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids, *soff, *sup, coff = 0, o = 2 + dim, nstored;
-    DMLabel   label;
+    PetscInt    *cones, *ornt, cnt[DM_NUM_POLYTOPES] = {0}, start[DM_NUM_POLYTOPES + 1], *ids, *soff, *sup, coff = 0, o = 2 + dim, nstored;
+    DMLabel      label;
     PetscCall(SVPHTessReserveScratch(t, npt + 1 + ncone, 0));
     ids  = t->iscratch; /* the cell types' point lists, once the supports are set */
     soff = t->iscratch;
@@ -391,11 +391,11 @@ PetscErrorCode SVPHTessPlexFromStrata(SVPH svph, PetscInt dim, PetscInt nv, cons
     for (PetscInt v = 0; v < nv; v++) ids[start[DM_POLYTOPE_POINT]++] = nc + v;
     for (PetscInt k = 0; k < dim; k++)
       for (PetscInt j = 0, off; j < s[k].n; j++) ids[start[StratumPolytope(dim - k, StratumCone(&s[k], j, &off))]++] = base[k] + j;
-    for (PetscInt y = 0, o = 0; y < DM_NUM_POLYTOPES; o += cnt[y], y++) {
+    for (PetscInt y = 0, at = 0; y < DM_NUM_POLYTOPES; at += cnt[y], y++) {
       IS is;
       if (!cnt[y]) continue;
-      PetscCall(PetscSortInt(cnt[y], ids + o));
-      PetscCall(ISCreateGeneral(PETSC_COMM_SELF, cnt[y], ids + o, PETSC_USE_POINTER, &is));
+      PetscCall(PetscSortInt(cnt[y], ids + at));
+      PetscCall(ISCreateGeneral(PETSC_COMM_SELF, cnt[y], ids + at, PETSC_USE_POINTER, &is));
       PetscCall(DMLabelSetStratumIS(label, (PetscInt)y, is));
       PetscCall(ISDestroy(&is));
     }

@@ -115,6 +115,7 @@ struct Vor2D {
   std::unordered_map<std::array<PetscInt, 4>, PetscInt, KeyHash> special; /* clip points, corners */
   /* output */
   std::vector<PetscInt>  cstart, cslot, cedge, ev, ea, eb;
+  std::vector<PetscInt>  cnbr; /* parallel to cedge: the label (generator or side) across the edge from the cell */
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
   PetscInt               ntri    = 0; /* generators in dt (the frame not counted) */
@@ -418,6 +419,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   V.special.clear();
   V.cstart.assign(1, 0);
   V.cedge.clear();
+  V.cnbr.clear();
   V.ev.clear();
   V.ea.clear();
   V.eb.clear();
@@ -471,11 +473,9 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       const PetscInt j = V.poly[k].label;
       PetscInt       e = -1;
       PetscCheck(j > FRAME, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The clipped cell of particle %" PetscInt_FMT " at (%g, %g) borders the tessellation frame", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
-      if (j >= 0 && j < nl && V.cslot[j] >= 0) { /* created by cell j: find it */
-        for (PetscInt q = V.cstart[V.cslot[j]]; q < V.cstart[V.cslot[j] + 1] && e < 0; q++) {
-          const PetscInt ee = V.cedge[q];
-          if (V.ea[ee] == j && V.eb[ee] == i) e = ee;
-        }
+      if (j >= 0 && j < nl && V.cslot[j] >= 0) { /* created by cell j: find it in j's lists (an edge of j with i across it has ea j: i is built after j) */
+        for (PetscInt q = V.cstart[V.cslot[j]]; q < V.cstart[V.cslot[j] + 1] && e < 0; q++)
+          if (V.cnbr[q] == i) e = V.cedge[q];
         PetscCheck(e >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi face between particles %" PetscInt_FMT " and %" PetscInt_FMT " is seen by one cell only", gid[j], gid[i]);
       } else {
         e = (PetscInt)V.ea.size();
@@ -485,6 +485,7 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
         V.eb.push_back(j);
       }
       V.cedge.push_back(e);
+      V.cnbr.push_back(j);
     }
     V.cstart.push_back((PetscInt)V.cedge.size());
     V.cslot[i] = nslot++;
