@@ -71,19 +71,20 @@ static inline PetscReal GeneratorReach(SVPH svph, PetscInt i)
   return t->talpha * svph->p->h[i] / svph->nperh;
 }
 
-/* The vertices of every local cell of vc (each once, in the order of its faces' loops), and with reach
-   whether every cell is exact for the reach it was built with (2 r_i <= R_i, GeneratorsWithin()) and the
+/* The vertices of every local cell of vc (each once, in the order of its faces' loops), and with exact
+   (not NULL) whether every cell is exact for the reach it was built with (2 r_i <= R_i, GeneratorsWithin()) and the
    reach of the next build: R_i = 2.2 r_i per local, alpha = 2.2 max_i r_i / l_i for the others (r_i the
    largest distance of a vertex of cell i from its generator, l_i = h_i / n_h), in one pass over the
    faces' loops. The halo's completeness test reads the vertex lists (svphstate.c), so do the tensor
    H update and the VTU output. Gathered in slot order (CellsOfSlots(): the tessellator's spatially
    coherent order) into a staging area (the vertex bound of slot k from cstart), then copied out in
    particle order. lists PETSC_FALSE: the reach only (the first pass of a build with voids). */
-static PetscErrorCode CellVertices3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscBool lists, PetscBool reach, PetscBool *exact)
+static PetscErrorCode CellVertices3D(SVPH svph, const SVPHVoronoi3DCells *vc, PetscBool lists, PetscBool *exact)
 {
   SVPHTess      *t  = &svph->tess;
   const PetscInt nc = vc->ncell;
   PetscInt       ncv = 0, *inv, *mark, *soff, *sv;
+  const PetscBool reach = (PetscBool)(exact != NULL);
   PetscReal      ratio = 0.0;
 
   PetscFunctionBeginUser;
@@ -93,7 +94,7 @@ static PetscErrorCode CellVertices3D(SVPH svph, const SVPHVoronoi3DCells *vc, Pe
     PetscCall(PetscMalloc2(t->treach_alloc, &t->treach, t->treach_alloc, &t->treach_id));
     t->treach_n = 0;
   }
-  if (exact) *exact = PETSC_TRUE;
+  if (reach) *exact = PETSC_TRUE;
   for (PetscInt q = 0; q < vc->cstart[nc]; q++) ncv += vc->fstart[vc->cface[q] + 1] - vc->fstart[vc->cface[q]]; /* a bound: every loop vertex of every face of every cell */
   if (lists) PetscCall(SVPHTessReserveVertices(t, nc, vc->nvert, ncv));
   PetscCall(SVPHTessReserveScratch(t, nc + vc->nvert + nc + 1 + ncv, 0));
@@ -329,7 +330,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
       PetscBool exact = PETSC_TRUE;
       PetscCall(GeneratorsWithin(svph, &t->ntgen));
       PetscCall(SVPHVoronoi3DCompute(t->vor3, t->ntgen, nl, t->xgen, t->ggen, nplane, plane, tol, &vc));
-      PetscCall(CellVertices3D(svph, &vc, (PetscBool)!svph->voids, PETSC_TRUE, &exact)); /* without voids these cells are the final ones */
+      PetscCall(CellVertices3D(svph, &vc, (PetscBool)!svph->voids, &exact)); /* without voids these cells are the final ones */
       if (exact) break;
       if (it) { /* outgrown twice (cannot happen: a cell computed from more generators is no larger): every generator */
         t->talpha   = 0.0;
@@ -377,7 +378,7 @@ PetscErrorCode SVPHTessBuild_3D(SVPH svph)
     for (PetscInt d = 0; d < 3; d++) t->cen[3 * c + d] = vc.cen[3 * c + d];
     t->cellgen[c] = c;
   }
-  if (svph->voids || !nl) PetscCall(CellVertices3D(svph, &vc, PETSC_TRUE, PETSC_FALSE, NULL));
+  if (svph->voids || !nl) PetscCall(CellVertices3D(svph, &vc, PETSC_TRUE, NULL));
   t->vc3        = vc; /* the plex on demand (SVPHTessGetPlex()) */
   t->plex_stale = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -24,7 +24,7 @@ BUILD = pathlib.Path(os.environ.get("SVPH_BUILD_DIR", ROOT / "build"))
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, nargs="+", default=[10_000, 100_000, 1_000_000], help="N of the 2D rows")
-    ap.add_argument("--n-3d", type=int, nargs="+", default=[10_000, 100_000, 1_000_000], help="N of the 3D rows (10^6: about 7 GB, a minute)")
+    ap.add_argument("--n-3d", type=int, nargs="+", default=[10_000, 100_000, 1_000_000], help="N of the 3D rows (10^6: 7.1 GB, about 70 s CPU per repeat)")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--repeat-1e6", type=int, default=3, help="repeats for N >= 1e6")
     ap.add_argument("--dims", type=int, nargs="+", default=[2, 3])

@@ -179,8 +179,8 @@ def test_asph_sod2d_amplifies_roundoff(runs, tmp_path):
     the particles by 1.3e-4 (relative; 6.9e-3 for 1e-14), 2 ranks by 9e-6 (the order of the sums); SVPH and
     SPH on the same scene move by 3e-12 and 6e-11. (Before the one-rank ghost layer followed the need,
     41fe343, the images and hence the sums differed: 1.2e-2 and 1.5e-2.) Asserted: the amplification is
-    there (more than 1e9 times the jitter, 30x above SPH's), and 2 ranks differ by no more than it (x 4),
-    with conservation as on one rank."""
+    there (the bound 1e-6 is 1e9 times the jitter and 1.7e4 times SPH's 6e-11; measured 130 times above
+    it), and 2 ranks differ by no more than it (x 4), with conservation as on one rank."""
     opts = ("sod-2d.opts", "-ts_max_time", 0.05, "-svph_method_type", "asph")
     one = runner.run(*opts[1:], options_file=opts[0], cwd=tmp_path, tag="one", csv=True, timeout=600)
     jit = runner.run(*opts[1:], "-svph_jitter", 1e-15, options_file=opts[0], cwd=tmp_path, tag="jit", csv=True, timeout=600)
