@@ -48,10 +48,33 @@ struct FaceInfo {
 };
 
 typedef CGAL::Exact_predicates_inexact_constructions_kernel        K;
-typedef CGAL::Triangulation_vertex_base_with_info_2<PetscInt, K>   Vb;
-typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>     Fb;
-typedef CGAL::Triangulation_data_structure_2<Vb, Fb>               Tds;
-typedef CGAL::Delaunay_triangulation_2<K, Tds>                     DT;
+
+/* The kernel with one predicate answered before CGAL's filters: four points that are the corners of
+   an axis-parallel rectangle (each x and each y value taken by exactly two of them) are co-circular in
+   exact arithmetic, whatever the rounding of their coordinates (the circle is centred on the
+   rectangle's centre). On a square lattice every cell of the triangulation is such a rectangle;
+   CGAL's static and interval filters cannot certify a zero there and evaluate the determinant in
+   multi-precision (Mpzf), about a tenth of a Sedov run. The answer is the exact one, so the
+   triangulation (and every result) is the same; any other quadruple goes to CGAL's predicate. */
+struct Kernel : K {
+  struct Side_of_oriented_circle_2 {
+    typedef CGAL::Oriented_side result_type;
+    static int Pairs(double a, double b, double c, double d) { return (a == b) + (a == c) + (a == d) + (b == c) + (b == d) + (c == d); }
+    result_type operator()(const K::Point_2 &p, const K::Point_2 &q, const K::Point_2 &r, const K::Point_2 &t) const
+    {
+      /* exactly two equal pairs among four values: the pattern {a, a, b, b} (one pair is {a, a, a, b}'s
+         three or {a, a, b, c}'s one); with four distinct points both patterns make the four corners */
+      if (Pairs(p.x(), q.x(), r.x(), t.x()) == 2 && Pairs(p.y(), q.y(), r.y(), t.y()) == 2) return CGAL::ON_ORIENTED_BOUNDARY;
+      return K().side_of_oriented_circle_2_object()(p, q, r, t);
+    }
+  };
+  Side_of_oriented_circle_2 side_of_oriented_circle_2_object() const { return Side_of_oriented_circle_2(); }
+};
+
+typedef CGAL::Triangulation_vertex_base_with_info_2<PetscInt, Kernel> Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel>   Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb>                  Tds;
+typedef CGAL::Delaunay_triangulation_2<Kernel, Tds>                   DT;
 typedef K::Point_2                                                 Point;
 
 const double SVPH_VOR_MERGE = 1e-12; /* relative length below which a Voronoi edge is collapsed */
