@@ -92,13 +92,28 @@ def test_empty_stencil_fallback_counted(run_svph):
 
 def test_point_spike_sedov_2d(run_svph):
     """sedov-cyl-point-2d at 20 x 20: with the viscosity switched off on separating faces the run
-    finishes (measured 189 steps, L1(rho) 0.359, no domain retry); without (the method as it was plus the
-    contact limiter, no energy split cap or positive predictor) a cold particle near the evacuated centre goes negative and the stall guard stops it."""
+    finishes (the file's -svph_visc_opening 0: measured 104 steps, L1(rho) 0.343, no domain retry; 0.359 with
+    the default 0.1); without (the method as it was plus the contact limiter, no energy split cap or positive
+    predictor) a cold particle near the evacuated centre goes negative and the stall guard stops it."""
     r = run_svph("sedov-cyl-point-2d.opts", "-svph_sedov_nx", 20, timeout=300)
     assert r.report["domain_retries"] == 0 and r.report["conservation"]["energy_rel"] <= 1e-12
-    assert _l1(r) < 1.25 * 0.359, _l1(r)
+    assert _l1(r) < 1.25 * 0.343, _l1(r)
     r = run_svph("sedov-cyl-point-2d.opts", "-svph_sedov_nx", 20, "-svph_visc_opening", -1, *NO_POSITIVITY, check=False, timeout=300)
     assert r.returncode != 0 and "SVPH stall guard" in r.error_message, r.error_message
+
+
+def test_visc_opening_shocks_against_shear(run_svph):
+    """The opening threshold trades the 2D shock scenes against the shear flows (docs/stiff.md 3.3): the
+    lattice Noh at 25 rings is better with no viscous stress on any separating face (the file's 0: L1(rho)
+    1.219, measured; 1.352 with 0.1), the Gresho vortex at 20 x 20 with the code's default 0.1 (L1(v) 0.0918;
+    0.1347 with 0). Both run to their final time with energy to round-off."""
+    noh = {e: run_svph("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 25, "-svph_visc_opening", e) for e in (0, 0.1)}
+    gre = {e: run_svph("gresho-2d.opts", "-svph_gresho_nx", 20, "-svph_visc_opening", e) for e in (0, 0.1)}
+    for r in (*noh.values(), *gre.values()):
+        assert r.report["conservation"]["energy_rel"] <= 1e-12
+    assert _l1(noh[0]) < 0.95 * _l1(noh[0.1]), (_l1(noh[0]), _l1(noh[0.1]))
+    lv = {e: r.report["errors"]["v"]["L1"] for e, r in gre.items()}
+    assert lv[0.1] < 0.8 * lv[0], lv
 
 
 def test_adiabatic_split_leblanc(run_svph):

@@ -4,6 +4,10 @@
    face-summed Voronoi density (5.3), XSVPH and centroidal motion (5.6), mesh ideal H (2.5). */
 #include <svph/private/smoothingimpl.h>
 
+/* relative round-off margin of the opening switch (-svph_visc_opening): far above the round-off of the
+   velocities that N ranks accumulate differently, far below any physical separation speed */
+#define SVPH_OPENING_ROUNDOFF 1e-10
+
 /* faces per batched stencil search (one log event per batch; 64 and up measured alike) */
 #define SVPH_FACE_BATCH 64
 
@@ -448,10 +452,16 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
         }
         if (svph->visc_opening >= 0.0 && !open) {
           /* a face whose two particles separate faster than eps c_f carries no viscous stress (the stencil can
-             see compression there; the work of that stress would cool the separating pair) */
-          PetscReal dvA = 0.0;
-          for (PetscInt d = 0; d < dim; d++) dvA += (p->v[o * dim + d] - p->v[a * dim + d]) * A[d];
-          if (dvA > svph->visc_opening * fs.cf * Amag) {
+             see compression there; the work of that stress would cool the separating pair). The threshold has
+             a round-off margin: on a face that symmetry holds at (v_b - v_a).n = 0 (the diagonal of a lattice)
+             the computed value is round-off whose sign depends on the order of the sums (the rank count),
+             and with eps = 0 the switch would turn q_f on and off with it */
+          PetscReal dvA = 0.0, vA = 0.0;
+          for (PetscInt d = 0; d < dim; d++) {
+            dvA += (p->v[o * dim + d] - p->v[a * dim + d]) * A[d];
+            vA += (PetscAbsReal(p->v[o * dim + d]) + PetscAbsReal(p->v[a * dim + d])) * PetscAbsReal(A[d]);
+          }
+          if (dvA > svph->visc_opening * fs.cf * Amag + SVPH_OPENING_ROUNDOFF * (fs.cf * Amag + vA)) {
             qf = 0.0;
             if (tensor) {
               for (PetscInt d = 0; d < dd; d++) Q[d] = 0.0;
@@ -793,6 +803,8 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    density sum of its state, so the stencils are searched once per state instead of twice; ~1 kB more per
    particle in 2D; the results are bit-identical either way)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
+   (0 is SPH's pair rule: 10-18 % lower L1 on the 2D lattice Noh, Sedov and blast scenes, whose files set it; 0.1 keeps
+   the shear flows, Gresho and Kelvin-Helmholtz, which lose 56-73 % and a third of the mode with 0; docs/stiff.md 3.3)
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D and 3D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
