@@ -62,8 +62,9 @@ struct Kernel : K {
     static int Pairs(double a, double b, double c, double d) { return (a == b) + (a == c) + (a == d) + (b == c) + (b == d) + (c == d); }
     result_type operator()(const K::Point_2 &p, const K::Point_2 &q, const K::Point_2 &r, const K::Point_2 &t) const
     {
-      /* exactly two equal pairs among four values: the pattern {a, a, b, b} (one pair is {a, a, a, b}'s
-         three or {a, a, b, c}'s one); with four distinct points both patterns make the four corners */
+      /* exactly two equal pairs among four values is the pattern {a, a, b, b} with a != b ({a, a, a, b} has
+         three, {a, a, b, c} one, {a, a, a, a} six); with four distinct points the two patterns are the four
+         corners (a, c), (a, d), (b, c), (b, d) */
       if (Pairs(p.x(), q.x(), r.x(), t.x()) == 2 && Pairs(p.y(), q.y(), r.y(), t.y()) == 2) return CGAL::ON_ORIENTED_BOUNDARY;
       return K().side_of_oriented_circle_2_object()(p, q, r, t);
     }
