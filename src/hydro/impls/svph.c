@@ -804,7 +804,7 @@ static PetscErrorCode SVPHMethodDestroy_SVPH(SVPHMethod m)
    particle in 2D; the results are bit-identical either way)
 .  -svph_visc_opening <0.1> - no viscous stress on a face whose two particles separate, (v_b - v_a).n > eps c_f
    (0 is SPH's pair rule: 10-18 % lower L1 on the 2D lattice Noh, Sedov and blast scenes, whose files set it; 0.1 keeps
-   the shear flows, Gresho and Kelvin-Helmholtz, which lose 56-73 % and a third of the mode with 0; docs/stiff.md 3.3)
+   the shear flows, Gresho and Kelvin-Helmholtz, which lose 56-73 % in L1(v) and 38 % of the mode with 0; docs/stiff.md 3.3)
 .  -svph_svph_hupdate <scalar> - mesh ideal H (2.5): scalar h = n_h V^{1/nu}, or tensor (ASPH variant, 2D and 3D;
    1D: the scalar one): Psi_i = (1/N_v) sum_p (x_p - c_i)(x_p - c_i)^T over the cell's vertices about its
    centroid c_i, H^{-1} = 2 n_h Psi^{1/2} (h = n_h dx on a square cell), eigenvalues of H^{-1} limited to
