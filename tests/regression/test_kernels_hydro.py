@@ -10,6 +10,10 @@ n_h = n_h(scene) kappa(scene) / kappa(kernel):
     sod-1d.opts, sod-2d.opts           quintic 1.0        3.0       1.5     1.0       1.5
     noh-planar-1d, noh-cyl-2d-lattice  cubic 1.25         2.5       1.25    0.8333    1.25
 
+The lattice file itself runs the cubic at n_h 1.0 (support 2; docs/noh-cylindrical.md), but this test keeps
+its support at 2.5: the quintic at support 2 has h = 2/3 spacing, so the void generators' gap threshold
+|H r| > 2 is 1.33 spacings and fires inside the lattice (20 rings: plateau 36.6, L1(rho) 9.4).
+
 This works because every length the methods build from H (the viscosities' eta = H r, the void
 generators' gap threshold |H r| > 2, the h bounds) is written for the cubic B-spline's convention,
 h about half the support. The Wendland C4 kernel used to have support 1 (Spheral's convention, where
@@ -29,12 +33,12 @@ from svph import runner
 
 KERNELS = svph.registered("kernel")
 
-# scene: options file, quick-resolution arguments
+# scene: options file, quick-resolution arguments[, the support radius in spacings if not the file's]
 SCENES = {
     "sod1d": ("sod-1d.opts", ()),
     "noh1d": ("noh-planar-1d.opts", ()),
     "sod2d": ("sod-2d.opts", ("-svph_riemann_nx", 100, "-svph_riemann_ny", 4, "-svph_riemann_equal_mass", "false")),
-    "noh2d": ("noh-cyl-2d-lattice.opts", ("-svph_noh_nr", 20)),
+    "noh2d": ("noh-cyl-2d-lattice.opts", ("-svph_noh_nr", 20), 2.5),
 }
 
 # Measured at the support-matched n_h (L1 of rho; Noh: plateau_mean, shock position or radius).
@@ -52,6 +56,8 @@ NOH = {"noh1d": {"plateau": 4.0, "shock": 0.2, "std": 0.01}, "noh2d": {"plateau"
 
 
 def _scene_support(scene):
+    if len(SCENES[scene]) > 2:
+        return SCENES[scene][2]
     opts = svph.parse_options_file(runner.ROOT / "options" / SCENES[scene][0])
     with svph.kernel(opts["svph_kernel_type"]) as k:
         return float(opts["svph_nperh"]) * k.kappa
@@ -92,7 +98,7 @@ def check(scene, m, rep):
 
 
 def _run(module_runs, kernel, scene, *extra):
-    opts, args = SCENES[scene]
+    opts, args = SCENES[scene][:2]
     return module_runs(*args, "-svph_kernel_type", kernel, "-svph_nperh", nperh(kernel, scene), *extra, options_file=opts)
 
 

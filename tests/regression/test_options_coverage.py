@@ -118,7 +118,10 @@ def test_tensor_viscosity_refused(run_svph, method):
 
 
 def _tensor_lattice(runs, *extra):
-    return runs(*NR20, "-svph_visc_type", "tensor", *extra, options_file=NOH_LATTICE).report["diagnostics"]
+    """The lattice Noh at nr 20 with the tensor viscosity, at n_h 1.25: the tests below were measured there. The
+    file now runs n_h 1.0, where both effects keep their sign but shrink (Balsara: plateau 12.79 -> 13.04, shock
+    0.2173 -> 0.2147, spread 0.0055 -> 0.0065; the clip: plateau 12.792 -> 12.797)."""
+    return runs(*NR20, "-svph_nperh", 1.25, "-svph_visc_type", "tensor", *extra, options_file=NOH_LATTICE).report["diagnostics"]
 
 
 def test_tensor_balsara(module_runs):

@@ -4,7 +4,8 @@ rank's). Measured: Sod 1D 767 B/particle at 1e4 particles, 755 at 1e5; the 2D No
 7857, 2289 at 31 417 (2 ranks: 2721, the halo's share); 2522 B at 7857 since the void rule serves 2D and
 3D (issue 12: its face list, 150 B, and the plex orientations, 30 B, are kept across steps); 3082 B since
 the face-stencil cache is on by default (+1030 B: the density sum's stencils, kept for the rates) and the 2D
-plex is built only on demand (-540 B: no step reads it)."""
+plex is built only on demand (-540 B: no step reads it); 3133 B with the file's n_h 1.0 (3143 at 1.25, the
+buffers' growth steps: the smaller stencils do not show)."""
 import pytest
 
 from svph import runner
