@@ -221,6 +221,10 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
   }
   {
     PetscInt tl[7] = {svph->tess.ncell, 0, 0, 0, 0, svph->tess.nvoid, 0}, tg[7];
+    /* the points the last build triangulated: 2D the locals, the ghosts without a reflection and the voids; 3D the
+       generators within reach and the voids; 1D the cells */
+    tl[6] = dim == 2 ? svph->tess.ngen2 + svph->tess.nvoid : (dim == 3 ? svph->tess.ntgen + svph->tess.nvoid : svph->tess.ncell);
+    if (!svph->tess.ncell) tl[6] = 0;
     PetscReal V = 0.0, Vg;
     if (svph->tess.ncell) { /* the final tessellation (SVPH tessellates every step; SPH for scoring) */
       PetscCall(SVPHGetTessellationStats(svph, &tl[1], &tl[2], &tl[4], &V));
@@ -230,8 +234,9 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
        ranks' vertices (shared ones once per rank), merged edges; the volume; the voids (the same on every rank) */
     PetscCall(MPIU_Allreduce(tl, tg, 5, MPIU_INT, MPI_SUM, comm));
     PetscCall(MPIU_Allreduce(&tl[5], &tg[5], 1, MPIU_INT, MPI_MAX, comm)); /* every rank holds all the voids */
+    PetscCall(MPIU_Allreduce(&tl[6], &tg[6], 1, MPIU_INT, MPI_SUM, comm)); /* voids counted on every rank */
     PetscCall(MPIU_Allreduce(&V, &Vg, 1, MPIU_REAL, MPIU_SUM, comm));
-    if (tg[0]) PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"volume\": %.17g}", tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], (double)Vg));
+    if (tg[0]) PetscCall(Append(&buf, &len, &cap, ", \"tessellation\": {\"n_cells\": %" PetscInt_FMT ", \"n_faces\": %" PetscInt_FMT ", \"n_open_faces\": %" PetscInt_FMT ", \"n_vertices\": %" PetscInt_FMT ", \"n_merged_edges\": %" PetscInt_FMT ", \"n_voids\": %" PetscInt_FMT ", \"n_generators\": %" PetscInt_FMT ", \"volume\": %.17g}", tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], tg[6], (double)Vg));
   }
   { /* memory: the process's peak resident set, and the heap in use now (everything the scene holds:
        fields, ghosts, tessellation, TS vectors, interactions) less the heap in use before the set-up,

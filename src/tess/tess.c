@@ -165,6 +165,28 @@ PetscErrorCode SVPHTessGrow(void **a, PetscInt *cap, PetscInt n, size_t sz)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Room for m generators of dimension dim in t->xgen / t->ggen (the tessellators' generator lists, kept
+   across steps), keeping the first keep */
+PetscErrorCode SVPHTessReserveGenerators(SVPHTess *t, PetscInt dim, PetscInt m, PetscInt keep)
+{
+  PetscFunctionBeginUser;
+  if (dim * m > t->gen_alloc) {
+    const PetscInt cap = dim * m + dim * (m / 4) + 64;
+    PetscReal     *x;
+    PetscInt      *g;
+    PetscCall(PetscMalloc2(cap, &x, cap / dim, &g));
+    if (keep) {
+      PetscCall(PetscArraycpy(x, t->xgen, dim * keep));
+      PetscCall(PetscArraycpy(g, t->ggen, keep));
+    }
+    PetscCall(PetscFree2(t->xgen, t->ggen));
+    t->xgen      = x;
+    t->ggen      = g;
+    t->gen_alloc = cap;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* The arrays of an SVPHTessCellFaces of nl cells and m faces in dimension dim, kept across steps:
    start [nl + 1] and nbr [m]; with lists (N ranks: the void rule reads the faces' vertices) vstart
    [m + 1] and vert [nv], else NULL; xf [dim m]. start[0] and vstart[0] are set to 0. */
@@ -481,6 +503,9 @@ PetscErrorCode SVPHTessDestroy(SVPHTess *t)
   PetscCall(PetscFree2(t->xgen, t->ggen));
   PetscCall(PetscFree2(t->treach, t->treach_id));
   PetscCall(PetscFree(t->r1));
+  PetscCall(PetscFree(t->gmap2));
+  PetscCall(PetscFree(t->wimg2));
+  PetscCall(PetscFree(t->eb2));
   PetscCall(PetscFree(t->vx));
   PetscCall(PetscFree(t->cvoff));
   PetscCall(PetscFree(t->cvert));

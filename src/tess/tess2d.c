@@ -37,6 +37,92 @@ PetscErrorCode SVPHTessPlex_2D(SVPH svph)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The generators of the 2D tessellation, into t->xgen / t->ggen (t->ngen2 of them, t->gmap2[k] the particle
+   of generator k): the locals and every ghost without a reflection (periodic images, halo copies). A
+   mirror image x_j' of x_j across a wall shapes no local cell: every point y of the domain lies on x_j's
+   side of the wall, so |y - x_j'| >= |y - x_j|, and y is nearer x_i than x_j' wherever it is nearer x_i
+   than x_j; an image with two reflections is the mirror of an image across the other (perpendicular)
+   wall, and a translated image the mirror of a periodic image, so the same holds (the 3D rule of
+   GeneratorsWithin(), src/tess/tess3d.c). The clipping at the wall closes the cells instead, and
+   WallPartners2D() gives each edge on a wall the partner the face list expects: the particle's own mirror
+   across it. Leaving the images out changes no cell, only how the vertices on a wall are computed (a clip
+   point instead of the circumcentre of a co-circular quadruple of two points and their mirrors: round-off).
+   With walls most ghosts are images (Sedov 50 x 50: up to 9341 of 11 841 generators), so CGAL and the cell
+   loops see a fraction of the points. Also fills t->wimg2, the own mirror of each local across each wall. */
+static PetscErrorCode Generators2D(SVPH svph)
+{
+  SVPHParticles  p  = svph->p;
+  SVPHTess      *t  = &svph->tess;
+  const PetscInt nl = p->nlocal, n = nl + p->nghost;
+  const PetscReal *lo, *hi;
+  PetscInt        k = nl;
+
+  PetscFunctionBeginUser;
+  PetscCall(SVPHTessReserveGenerators(t, 2, n, 0));
+  PetscCall(SVPHTessGrow((void **)&t->gmap2, &t->gmap2_alloc, n, sizeof(PetscInt)));
+  PetscCall(SVPHTessGrow((void **)&t->wimg2, &t->wimg2_alloc, 4 * nl, sizeof(PetscInt)));
+  PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
+  PetscCall(PetscArraycpy(t->xgen, p->x, 2 * nl));
+  PetscCall(PetscArraycpy(t->ggen, p->id, nl));
+  for (PetscInt i = 0; i < nl; i++) t->gmap2[i] = i;
+  for (PetscInt q = 0; q < 4 * nl; q++) t->wimg2[q] = -1;
+  for (PetscInt g = nl; g < n; g++) {
+    const PetscInt *sg = &p->sgn[2 * (g - nl)];
+    if (sg[0] > 0 && sg[1] > 0) { /* no reflection: a generator */
+      t->xgen[2 * k]     = p->x[2 * g];
+      t->xgen[2 * k + 1] = p->x[2 * g + 1];
+      t->ggen[k]         = p->id[g];
+      t->gmap2[k++]      = g;
+    } else if (g - nl < p->nimage && (sg[0] > 0) != (sg[1] > 0)) { /* a local's mirror across one wall */
+      const PetscInt   d = sg[0] < 0 ? 0 : 1, o = 1 - d;
+      const PetscReal *off = &p->off[2 * (g - nl)];
+      if (off[o] == 0.0 && (off[d] == 2.0 * lo[d] || off[d] == 2.0 * hi[d])) t->wimg2[4 * p->src[g - nl] + 2 * d + (off[d] == 2.0 * hi[d] && off[d] != 2.0 * lo[d])] = g;
+    }
+  }
+  t->ngen2 = k;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The cells' partners in particle numbering, into t->eb2 (vc->eb then points there): generator k of the
+   build is particle t->gmap2[k], void v (generator ngen2 + v) is n + v as before, and an edge on a clip side
+   that is a wall gets its cell's own mirror across that wall (t->wimg2), where the ghosts hold one: the
+   partner it had when the images were triangulated (a cell reaches a wall only within its ghost reach). */
+static PetscErrorCode WallPartners2D(SVPH svph, SVPHVoronoi2DCells *vc, PetscInt nclip, const SVPHDomainSide *side)
+{
+  SVPHParticles    p = svph->p;
+  SVPHTess        *t = &svph->tess;
+  const PetscInt   nl = p->nlocal, n = nl + p->nghost, ng = t->ngen2;
+  const PetscReal *lo, *hi;
+  PetscBool        iswall[4];
+
+  PetscFunctionBeginUser;
+  PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
+  for (PetscInt w = 0; w < 4; w++) {
+    SVPHBoundaryType bc;
+    PetscCall(SVPHDomainGetBoundary(svph->domain, w / 2, w % 2, &bc));
+    iswall[w] = (PetscBool)(bc == SVPH_BC_WALL);
+  }
+  PetscCall(SVPHTessGrow((void **)&t->eb2, &t->eb2_alloc, vc->nedge, sizeof(PetscInt)));
+  for (PetscInt e = 0; e < vc->nedge; e++) {
+    const PetscInt b = vc->eb[e];
+    if (b >= 0) t->eb2[e] = b < ng ? t->gmap2[b] : n + (b - ng);
+    else { /* on clip side s: a wall if the side lies on x_d = lo_d (w = 2 d) or hi_d (w = 2 d + 1) of a wall */
+      const PetscInt   s = -1 - b;
+      const PetscReal *a = side[s].a, *ev = side[s].e;
+      PetscInt         w = -1;
+      PetscCheck(s < nclip, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Edge %" PetscInt_FMT " on clip side %" PetscInt_FMT " of %" PetscInt_FMT, e, s, nclip);
+      for (PetscInt d = 0; d < 2 && w < 0; d++) {
+        if (ev[d] != 0.0) continue;
+        if (a[d] == lo[d] && iswall[2 * d]) w = 2 * d;
+        else if (a[d] == hi[d] && iswall[2 * d + 1]) w = 2 * d + 1;
+      }
+      t->eb2[e] = w >= 0 && t->wimg2[4 * vc->ea[e] + w] >= 0 ? t->wimg2[4 * vc->ea[e] + w] : b;
+    }
+  }
+  vc->eb = t->eb2;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* The void generators of the first-pass cells vc of the n generators (SVPHTessVoidGenerators(), method.md
    3.2), from the edges of the local cells (their midpoints as face points). The second pass takes
    t->xgen = the n generators, then the voids, with the ids t->ggen. */
@@ -72,15 +158,10 @@ static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, 
   cf = (SVPHTessCellFaces){.nclip = nclip, .start = start, .nbr = nbr, .vstart = vstart, .vert = vert, .xf = xf, .vx = vc->vx};
   PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
   if (!t->nvoid) PetscFunctionReturn(PETSC_SUCCESS);
-  if (2 * (n + t->nvoid) > t->gen_alloc) {
-    PetscCall(PetscFree2(t->xgen, t->ggen));
-    t->gen_alloc = 2 * (n + t->nvoid) + n / 4 + 64;
-    PetscCall(PetscMalloc2(t->gen_alloc, &t->xgen, t->gen_alloc / 2, &t->ggen));
-  }
-  PetscCall(PetscArraycpy(t->xgen, p->x, 2 * n));
-  PetscCall(PetscArraycpy(t->xgen + 2 * n, t->xvoid, 2 * t->nvoid));
-  PetscCall(PetscArraycpy(t->ggen, p->id, n));
-  for (PetscInt v = 0; v < t->nvoid; v++) t->ggen[n + v] = t->void_id0 + v;
+  PetscCall(SVPHTessReserveGenerators(t, 2, t->ngen2 + t->nvoid, t->ngen2));
+  PetscCall(PetscArraycpy(t->xgen + 2 * t->ngen2, t->xvoid, 2 * t->nvoid));
+  for (PetscInt v = 0; v < t->nvoid; v++) t->ggen[t->ngen2 + v] = t->void_id0 + v;
+  (void)n;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -122,7 +203,11 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   }
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
-  if (nl) PetscCall(SVPHVoronoi2DCompute(t->vor, n, nl, p->x, p->id, svph->domain, tol, &vc));
+  PetscCall(Generators2D(svph));
+  if (nl) {
+    PetscCall(SVPHVoronoi2DCompute(t->vor, t->ngen2, nl, t->xgen, t->ggen, svph->domain, tol, &vc));
+    PetscCall(WallPartners2D(svph, &vc, nclip, side));
+  }
   else { /* a rank without particles (N ranks): no cells, but it takes part in the gathering of the voids */
     static const PetscInt zero = 0;
     PetscCall(PetscMemzero(&vc, sizeof(vc)));
@@ -131,7 +216,10 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   t->nvoid = 0;
   if (svph->voids) {
     PetscCall(VoidGenerators2D(svph, &vc, nclip, tol));
-    if (t->nvoid && nl) PetscCall(SVPHVoronoi2DComputeAppend(t->vor, n + t->nvoid, nl, n, t->xgen, t->ggen, svph->domain, tol, &vc)); /* insert the voids only */
+    if (t->nvoid && nl) { /* insert the voids only */
+      PetscCall(SVPHVoronoi2DComputeAppend(t->vor, t->ngen2 + t->nvoid, nl, t->ngen2, t->xgen, t->ggen, svph->domain, tol, &vc));
+      PetscCall(WallPartners2D(svph, &vc, nclip, side));
+    }
   }
 #else
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "The 2D tessellation needs CGAL");

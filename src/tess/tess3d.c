@@ -189,11 +189,7 @@ static PetscErrorCode GeneratorsWithin(SVPH svph, PetscInt *ng)
   PetscBool      all  = PETSC_FALSE;
 
   PetscFunctionBeginUser;
-  if (3 * n > t->gen_alloc) {
-    PetscCall(PetscFree2(t->xgen, t->ggen));
-    t->gen_alloc = 3 * n + 3 * (n / 4) + 64;
-    PetscCall(PetscMalloc2(t->gen_alloc, &t->xgen, t->gen_alloc / 3, &t->ggen));
-  }
+  PetscCall(SVPHTessReserveGenerators(t, 3, n, 0));
   PetscCall(SVPHTessReserveScratch(t, 2 * n, 0));
   mark = t->iscratch;
   kind = t->iscratch + n;
@@ -258,18 +254,7 @@ static PetscErrorCode VoidGenerators3D(SVPH svph, const SVPHVoronoi3DCells *vc, 
   PetscCall(SVPHTessVoidGenerators(svph, &cf, tol));
   nv = t->nvoid;
   if (!nv) PetscFunctionReturn(PETSC_SUCCESS);
-  if (3 * (ng + nv) > t->gen_alloc) { /* grow, keeping the generators */
-    PetscReal *x;
-    PetscInt  *g;
-    PetscInt   cap = 3 * (ng + nv) + 3 * (ng / 4) + 64;
-    PetscCall(PetscMalloc2(cap, &x, cap / 3, &g));
-    PetscCall(PetscArraycpy(x, t->xgen, 3 * ng));
-    PetscCall(PetscArraycpy(g, t->ggen, ng));
-    PetscCall(PetscFree2(t->xgen, t->ggen));
-    t->xgen      = x;
-    t->ggen      = g;
-    t->gen_alloc = cap;
-  }
+  PetscCall(SVPHTessReserveGenerators(t, 3, ng + nv, ng)); /* grow, keeping the generators */
   if (ng + nv > t->perm_alloc) {
     PetscInt  *pm;
     PetscReal *key;

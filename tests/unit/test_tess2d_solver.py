@@ -135,6 +135,24 @@ def test_mirror_faces_on_the_wall():
             assert np.abs(A).sum() == pytest.approx(4.0, rel=1e-12)
 
 
+@pytest.mark.parametrize("opts,args,walls,periodic", [
+    ("sedov-cyl-2d.opts", ("-svph_sedov_nx", 20, "-ts_max_steps", 5), True, False),
+    ("sod-2d.opts", ("-svph_riemann_nx", 100, "-svph_riemann_ny", 4, "-ts_max_steps", 3), True, True),
+    ("gresho-2d.opts", ("-svph_gresho_nx", 20, "-ts_max_steps", 3), False, True),
+])
+def test_wall_images_not_triangulated(run_svph, opts, args, walls, periodic):
+    """The mirror images at walls shape no cell (src/tess/tess2d.c, Generators2D()): the 2D tessellator
+    triangulates the particles and their periodic images only, and the faces on a wall still have the
+    particle's own image as partner (no open face in a closed box). Sedov's walls: the generators are the
+    particles; Sod 2D (walls in x, periodic in y) and Gresho (periodic) add their periodic images."""
+    r = run_svph(opts, *args)
+    t, n = r.report["tessellation"], r.report["n_particles"]
+    assert t["n_open_faces"] == 0 and t["n_voids"] == 0
+    assert t["n_generators"] > n if periodic else t["n_generators"] == n, (t, n)
+    if opts != "sod-2d.opts":  # the unit box
+        assert t["volume"] == pytest.approx(1.0, rel=1e-11)
+
+
 @pytest.mark.parametrize("n", [10, 1000, 100000])
 def test_box_volumes_many_sizes(n):
     with scene(problem_n=n, points_bc="wall") as s:

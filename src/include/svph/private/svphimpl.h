@@ -242,6 +242,10 @@ typedef struct {
   PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
   PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
   PetscReal *r1;                   /* [nlocal] N ranks, 2D voids: the largest vertex distance of each first-pass cell */
+  PetscInt   ngen2;                /* 2D: generators of the last build before its voids (locals, then the ghosts without a reflection) */
+  PetscInt  *gmap2, gmap2_alloc;   /* 2D: [ngen2] the particle of each generator */
+  PetscInt  *wimg2, wimg2_alloc;   /* 2D: [4 nlocal] the mirror image of local i across wall 2 d + (hi side), or -1 */
+  PetscInt  *eb2, eb2_alloc;       /* 2D: [nedge] the cells' eb in particle numbering (SVPHVoronoi2DCells.eb points here) */
   PetscInt   r1_alloc;
   /* 3D: the tessellator (src/tess/voronoi3d.cxx), the cone orientations of a plex build, and the
      geometry of every plex face (periodic copies too; owned by the tessellator, valid until the next build) */
@@ -754,6 +758,7 @@ PETSC_EXTERN PetscBool      SVPHTessPeriodicKeep(const struct _p_SVPHParticles *
 PETSC_EXTERN PetscErrorCode SVPHTessVoidGenerators(SVPH, const SVPHTessCellFaces *, PetscReal);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveCellFaces(SVPHTess *, PetscInt, PetscInt, PetscBool, PetscInt, PetscInt, PetscInt **, PetscInt **, PetscInt **, PetscInt **, PetscReal **);
 PETSC_EXTERN PetscErrorCode SVPHTessGrow(void **, PetscInt *, PetscInt, size_t);
+PETSC_EXTERN PetscErrorCode SVPHTessReserveGenerators(SVPHTess *, PetscInt, PetscInt, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHTessCellPolyhedra(SVPH, const PetscInt **, const PetscInt **, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SVPHTessPlexSetCoordinates(SVPHTess *, PetscInt, PetscInt, PetscInt, const PetscReal[], PetscBool);
 PETSC_EXTERN PetscErrorCode SVPHTessReserveFaces(SVPHTess *, PetscInt);
