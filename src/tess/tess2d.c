@@ -76,7 +76,7 @@ static PetscErrorCode Generators2D(SVPH svph)
     } else if (g - nl < p->nimage && (sg[0] > 0) != (sg[1] > 0)) { /* a local's mirror across one wall */
       const PetscInt   d = sg[0] < 0 ? 0 : 1, o = 1 - d;
       const PetscReal *off = &p->off[2 * (g - nl)];
-      if (off[o] == 0.0 && (off[d] == 2.0 * lo[d] || off[d] == 2.0 * hi[d])) t->wimg2[4 * p->src[g - nl] + 2 * d + (off[d] == 2.0 * hi[d] && off[d] != 2.0 * lo[d])] = g;
+      if (off[o] == 0.0 && (off[d] == 2.0 * lo[d] || off[d] == 2.0 * hi[d])) t->wimg2[4 * p->src[g - nl] + 2 * d + (off[d] == 2.0 * hi[d])] = g;
     }
   }
   t->ngen2 = k;
@@ -125,12 +125,12 @@ static PetscErrorCode WallPartners2D(SVPH svph, SVPHVoronoi2DCells *vc, PetscInt
 
 /* The void generators of the first-pass cells vc of the n generators (SVPHTessVoidGenerators(), method.md
    3.2), from the edges of the local cells (their midpoints as face points). The second pass takes
-   t->xgen = the n generators, then the voids, with the ids t->ggen. */
+   t->xgen = the ngen2 generators of the first (Generators2D()), then the voids, with the ids t->ggen. */
 static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, PetscInt nclip, PetscReal tol)
 {
   SVPHParticles     p = svph->p;
   SVPHTess         *t = &svph->tess;
-  const PetscInt    nl = p->nlocal, n = nl + p->nghost, m = vc->cstart[nl];
+  const PetscInt    nl = p->nlocal, m = vc->cstart[nl];
   PetscInt         *start, *nbr, *vstart, *vert;
   PetscReal        *xf;
   PetscMPIInt       size;
@@ -161,7 +161,6 @@ static PetscErrorCode VoidGenerators2D(SVPH svph, const SVPHVoronoi2DCells *vc, 
   PetscCall(SVPHTessReserveGenerators(t, 2, t->ngen2 + t->nvoid, t->ngen2));
   PetscCall(PetscArraycpy(t->xgen + 2 * t->ngen2, t->xvoid, 2 * t->nvoid));
   for (PetscInt v = 0; v < t->nvoid; v++) t->ggen[t->ngen2 + v] = t->void_id0 + v;
-  (void)n;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

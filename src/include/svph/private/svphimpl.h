@@ -239,8 +239,8 @@ typedef struct {
   /* 2D void generators (method.md 3.2): the generator set of the second pass, n + nvoid points;
      3D: the generators within reach (xgen, ggen as ids), perm maps them to particles */
   PetscInt   nvoid, gen_alloc;
-  PetscReal *xgen;                 /* [2 (n + nvoid)] locals, ghosts, voids */
-  PetscInt  *ggen;                 /* [n + nvoid] their ids (voids: n_global + k) */
+  PetscReal *xgen;                 /* 2D: [2 (ngen2 + nvoid)] locals, the ghosts without a reflection, voids */
+  PetscInt  *ggen;                 /* [ngen2 + nvoid] their ids (voids: n_global + k) */
   PetscReal *r1;                   /* [nlocal] N ranks, 2D voids: the largest vertex distance of each first-pass cell */
   PetscInt   ngen2;                /* 2D: generators of the last build before its voids (locals, then the ghosts without a reflection) */
   PetscInt  *gmap2, gmap2_alloc;   /* 2D: [ngen2] the particle of each generator */
