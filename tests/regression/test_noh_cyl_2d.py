@@ -92,9 +92,10 @@ def test_problem_n_is_nr(runs):
 
 # ---------------------------------------------------------------- quick runs: nr = 20, t = 0.6
 # measured at nr 20 (method, seeding): L1(rho), plateau mean, shock radius
+# the lattice rows at its file's n_h 1.0 (68995c1; at 1.25: svph 1.752, 12.28, 0.2201; sph 1.964, 13.06, 0.2295)
 QUICK_MEASURED = {
-    ("svph", "paved"): (1.590, 12.01, 0.2181), ("svph", "lattice"): (1.876, 12.04, 0.2227),
-    ("sph", "paved"): (2.198, 13.03, 0.2332), ("sph", "lattice"): (1.964, 13.06, 0.2295),
+    ("svph", "paved"): (1.590, 12.01, 0.2181), ("svph", "lattice"): (1.161, 13.88, 0.2095),
+    ("sph", "paved"): (2.198, 13.03, 0.2332), ("sph", "lattice"): (1.591, 14.19, 0.2188),
 }
 
 
@@ -114,6 +115,16 @@ def test_quick_run(runs, method, seeding):
     assert 0.9 * plateau < g["plateau_mean"] < 16.0 * 1.1, g
     assert all(r > 0 for r in g["shock_radius_sectors"]), g
     assert rep["errors"]["rho"]["L1"] < 1.3 * l1, rep["errors"]["rho"]
+
+
+def test_quick_lattice_nperh(runs):
+    """The lattice file's n_h 1.0 (a support of two spacings) against the 1.25 it had: SVPH's shock is sharper
+    with it at nr 20 (L1(rho) 1.161 against 1.752, plateau 13.88 against 12.28, shock radius 0.2095 against
+    0.2201; docs/studies.md has 25-100 rings). The paved file keeps 1.25, where 1.0 loses."""
+    new, old = runs("svph", "lattice", NR_QUICK), runs("svph", "lattice", NR_QUICK, "-svph_nperh", 1.25)
+    assert new["errors"]["rho"]["L1"] < 0.8 * old["errors"]["rho"]["L1"], (new["errors"]["rho"], old["errors"]["rho"])
+    assert new["diagnostics"]["plateau_mean"] > old["diagnostics"]["plateau_mean"] + 1.0
+    assert abs(new["diagnostics"]["shock_radius"] - RS_EXACT) < abs(old["diagnostics"]["shock_radius"] - RS_EXACT)
 
 
 def test_quick_svph_beats_sph_paved(runs):
