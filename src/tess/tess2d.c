@@ -48,8 +48,12 @@ PetscErrorCode SVPHTessPlex_2D(SVPH svph)
    across it. Leaving the images out changes no cell, only how the vertices on a wall are computed (a clip
    point instead of the circumcentre of a co-circular quadruple of two points and their mirrors: round-off).
    With walls most ghosts are images (Sedov 50 x 50: up to 9341 of 11 841 generators), so CGAL and the cell
-   loops see a fraction of the points. Also fills t->wimg2, the own mirror of each local across each wall. */
-static PetscErrorCode Generators2D(SVPH svph)
+   loops see a fraction of the points. Also fills t->wimg2, the own mirror of each local across each wall.
+   Of the generators outside the domain box (periodic images) only those less than R beyond it are taken: one
+   farther than R from the box is farther than R from every point of a cell, so it cuts no cell whose vertices
+   lie within R of its generator (SVPHTessBuild_2D() checks that, and takes every image if a cell outgrew R).
+   *nleft counts the generators left out by R. */
+static PetscErrorCode Generators2D(SVPH svph, PetscReal R, PetscInt *nleft)
 {
   SVPHParticles  p  = svph->p;
   SVPHTess      *t  = &svph->tess;
@@ -58,6 +62,7 @@ static PetscErrorCode Generators2D(SVPH svph)
   PetscInt        k = nl;
 
   PetscFunctionBeginUser;
+  *nleft = 0;
   PetscCall(SVPHTessReserveGenerators(t, 2, n, 0));
   PetscCall(SVPHTessGrow((void **)&t->gmap2, &t->gmap2_alloc, n, sizeof(PetscInt)));
   PetscCall(SVPHTessGrow((void **)&t->wimg2, &t->wimg2_alloc, 4 * nl, sizeof(PetscInt)));
@@ -68,7 +73,13 @@ static PetscErrorCode Generators2D(SVPH svph)
   for (PetscInt q = 0; q < 4 * nl; q++) t->wimg2[q] = -1;
   for (PetscInt g = nl; g < n; g++) {
     const PetscInt *sg = &p->sgn[2 * (g - nl)];
-    if (sg[0] > 0 && sg[1] > 0) { /* no reflection: a generator */
+    if (sg[0] > 0 && sg[1] > 0) { /* no reflection: a generator, if within R of the box */
+      const PetscReal *xg = &p->x[2 * g];
+      const PetscReal  out = PetscMax(PetscMax(lo[0] - xg[0], xg[0] - hi[0]), PetscMax(lo[1] - xg[1], xg[1] - hi[1]));
+      if (!(out < R)) {
+        (*nleft)++;
+        continue;
+      }
       t->xgen[2 * k]     = p->x[2 * g];
       t->xgen[2 * k + 1] = p->x[2 * g + 1];
       t->ggen[k]         = p->id[g];
@@ -202,13 +213,36 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
   }
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
-  PetscCall(Generators2D(svph));
   if (nl) {
-    PetscCall(SVPHVoronoi2DCompute(t->vor, t->ngen2, nl, t->xgen, t->ggen, svph->domain, tol, &vc));
+    /* the periodic images within R = 2 max_i h_i / n_h of the box (about three cell radii); all of them if a
+       cell outgrew R (its largest vertex distance r_i >= R: an image left out could cut it) */
+    PetscReal R = 0.0;
+    for (PetscInt i = 0; i < nl; i++) R = PetscMax(R, p->h[i]);
+    R *= 2.0 / svph->nperh;
+    for (PetscInt it = 0;; it++) {
+      PetscInt  nleft;
+      PetscReal r2 = 0.0;
+      PetscCall(Generators2D(svph, it ? PETSC_MAX_REAL : R, &nleft));
+      PetscCall(SVPHVoronoi2DCompute(t->vor, t->ngen2, nl, t->xgen, t->ggen, svph->domain, tol, &vc));
+      if (!nleft) break;
+      for (PetscInt c = 0; c < nl; c++) {
+        const PetscInt   k = vc.cslot[c];
+        const PetscReal *xc = &p->x[2 * c];
+        for (PetscInt q = vc.cstart[k]; q < vc.cstart[k + 1]; q++)
+          for (PetscInt end = 0; end < 2; end++) {
+            const PetscReal *w = &vc.vx[2 * vc.ev[2 * vc.cedge[q] + end]];
+            r2 = PetscMax(r2, PetscSqr(w[0] - xc[0]) + PetscSqr(w[1] - xc[1]));
+          }
+      }
+      if (PetscSqrtReal(r2) < R) break;
+      PetscCall(PetscInfo(svph, "2D tessellation: a cell reaches %g, beyond the image depth %g: every periodic image\n", (double)PetscSqrtReal(r2), (double)R));
+    }
     PetscCall(WallPartners2D(svph, &vc, nclip, side));
   }
   else { /* a rank without particles (N ranks): no cells, but it takes part in the gathering of the voids */
     static const PetscInt zero = 0;
+    PetscInt              nleft;
+    PetscCall(Generators2D(svph, PETSC_MAX_REAL, &nleft));
     PetscCall(PetscMemzero(&vc, sizeof(vc)));
     vc.cstart = &zero;
   }

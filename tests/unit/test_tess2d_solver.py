@@ -144,11 +144,14 @@ def test_wall_images_not_triangulated(run_svph, opts, args, walls, periodic):
     """The mirror images at walls shape no cell (src/tess/tess2d.c, Generators2D()): the 2D tessellator
     triangulates the particles and their periodic images only, and the faces on a wall still have the
     particle's own image as partner (no open face in a closed box). Sedov's walls: the generators are the
-    particles; Sod 2D (walls in x, periodic in y) and Gresho (periodic) add their periodic images."""
+    particles; Sod 2D (walls in x, periodic in y) and Gresho (periodic) add their periodic images, only those
+    within 2 max h / n_h of the box (Gresho 20 x 20: 576 generators, 1024 with every periodic ghost)."""
     r = run_svph(opts, *args)
     t, n = r.report["tessellation"], r.report["n_particles"]
     assert t["n_open_faces"] == 0 and t["n_voids"] == 0
     assert t["n_generators"] > n if periodic else t["n_generators"] == n, (t, n)
+    if opts == "gresho-2d.opts":  # 20 x 20: the images of two rows of the box's frame at most, not the ghosts' four or more
+        assert t["n_generators"] <= n + 2 * 4 * (20 + 2), (t, n)
     if opts != "sod-2d.opts":  # the unit box
         assert t["volume"] == pytest.approx(1.0, rel=1e-11)
 
