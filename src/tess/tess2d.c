@@ -50,8 +50,9 @@ PetscErrorCode SVPHTessPlex_2D(SVPH svph)
    With walls most ghosts are images (Sedov 50 x 50: up to 9341 of 11 841 generators), so CGAL and the cell
    loops see a fraction of the points. Also fills t->wimg2, the own mirror of each local across each wall.
    Of the generators outside the domain box (periodic images) only those less than R beyond it are taken: one
-   farther than R from the box is farther than R from every point of a cell, so it cuts no cell whose vertices
-   lie within R of its generator (SVPHTessBuild_2D() checks that, and takes every image if a cell outgrew R).
+   that far lies at least R from every local generator x_i, so at least R - r_i from every point of a cell whose
+   vertices lie within r_i of x_i (the cells beyond a periodic side are not clipped), and it cuts no cell with
+   2 r_i < R (SVPHTessBuild_2D() checks that, and takes every image if a cell outgrew R / 2).
    *nleft counts the generators left out by R. */
 static PetscErrorCode Generators2D(SVPH svph, PetscReal R, PetscInt *nleft)
 {
@@ -214,11 +215,11 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
 #if defined(SVPH_HAVE_CGAL)
   if (!t->vor) PetscCall(SVPHVoronoi2DCreate(&t->vor));
   if (nl) {
-    /* the periodic images within R = 2 max_i h_i / n_h of the box (about three cell radii); all of them if a
-       cell outgrew R (its largest vertex distance r_i >= R: an image left out could cut it) */
+    /* the periodic images within R = 3 max_i h_i / n_h of the box (about four cell radii of the largest cell);
+       all of them if a cell outgrew R / 2 (its largest vertex distance r_i: an image left out could cut it) */
     PetscReal R = 0.0;
     for (PetscInt i = 0; i < nl; i++) R = PetscMax(R, p->h[i]);
-    R *= 2.0 / svph->nperh;
+    R *= 3.0 / svph->nperh;
     for (PetscInt it = 0;; it++) {
       PetscInt  nleft;
       PetscReal r2 = 0.0;
@@ -234,8 +235,8 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
             r2 = PetscMax(r2, PetscSqr(w[0] - xc[0]) + PetscSqr(w[1] - xc[1]));
           }
       }
-      if (PetscSqrtReal(r2) < R) break;
-      PetscCall(PetscInfo(svph, "2D tessellation: a cell reaches %g, beyond the image depth %g: every periodic image\n", (double)PetscSqrtReal(r2), (double)R));
+      if (2.0 * PetscSqrtReal(r2) < R) break;
+      PetscCall(PetscInfo(svph, "2D tessellation: a cell reaches %g, beyond half the image depth %g: every periodic image\n", (double)PetscSqrtReal(r2), (double)R));
     }
     PetscCall(WallPartners2D(svph, &vc, nclip, side));
   }

@@ -145,15 +145,28 @@ def test_wall_images_not_triangulated(run_svph, opts, args, walls, periodic):
     triangulates the particles and their periodic images only, and the faces on a wall still have the
     particle's own image as partner (no open face in a closed box). Sedov's walls: the generators are the
     particles; Sod 2D (walls in x, periodic in y) and Gresho (periodic) add their periodic images, only those
-    within 2 max h / n_h of the box (Gresho 20 x 20: 576 generators, 1024 with every periodic ghost)."""
+    within 3 max h / n_h of the box (Gresho 20 x 20: 676 generators, 1024 with every periodic ghost)."""
     r = run_svph(opts, *args)
     t, n = r.report["tessellation"], r.report["n_particles"]
     assert t["n_open_faces"] == 0 and t["n_voids"] == 0
     assert t["n_generators"] > n if periodic else t["n_generators"] == n, (t, n)
-    if opts == "gresho-2d.opts":  # 20 x 20: the images of two rows of the box's frame at most, not the ghosts' four or more
-        assert t["n_generators"] <= n + 2 * 4 * (20 + 2), (t, n)
+    if opts == "gresho-2d.opts":  # 20 x 20: the images of three rows about the box at most, not the ghosts' five
+        assert t["n_generators"] <= n + 3 * 4 * (20 + 3), (t, n)
     if opts != "sod-2d.opts":  # the unit box
         assert t["volume"] == pytest.approx(1.0, rel=1e-11)
+
+
+def test_periodic_images_fallback():
+    """The periodic images beyond 3 max h / n_h of the box are left out only while every cell stays within half
+    that depth of its generator: with h held at a fifth of the spacing (-svph_hmax) the first pass leaves nearly
+    every image out, its cells at the periodic sides outgrow the bound, and the build takes every image (900
+    generators for 100 points). The cells are the default run's (its depth keeps 3 rows of images), volume for
+    volume; without the fallback the cells at the sides reach across the box (1.46 against 0.1)."""
+    with scene(problem_n=100, points_bc="periodic") as a, scene(problem_n=100, points_bc="periodic", hmax=0.02) as b:
+        va, _ = a.cell_geometry()
+        vb, _ = b.cell_geometry()
+        assert np.allclose(va, vb, rtol=1e-12, atol=0)
+        assert abs(vb.sum() - 1.0) <= 1e-12
 
 
 @pytest.mark.parametrize("n", [10, 1000, 100000])
