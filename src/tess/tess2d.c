@@ -95,6 +95,22 @@ static PetscErrorCode Generators2D(SVPH svph, PetscReal R, PetscInt *nleft)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The largest distance of a cell vertex from its generator x[2 c], over the local cells of vc */
+static PetscReal LargestCellReach2D(const SVPHVoronoi2DCells *vc, const PetscReal x[])
+{
+  PetscReal r2 = 0.0;
+  for (PetscInt c = 0; c < vc->ncell; c++) {
+    const PetscInt   k = vc->cslot[c];
+    const PetscReal *xc = &x[2 * c];
+    for (PetscInt q = vc->cstart[k]; q < vc->cstart[k + 1]; q++)
+      for (PetscInt end = 0; end < 2; end++) {
+        const PetscReal *w = &vc->vx[2 * vc->ev[2 * vc->cedge[q] + end]];
+        r2 = PetscMax(r2, PetscSqr(w[0] - xc[0]) + PetscSqr(w[1] - xc[1]));
+      }
+  }
+  return PetscSqrtReal(r2);
+}
+
 /* The cells' partners in particle numbering, into t->eb2 (vc->eb then points there): generator k of the
    build is particle t->gmap2[k], void v (generator ngen2 + v) is n + v as before, and an edge on a clip side
    that is a wall gets its cell's own mirror across that wall (t->wimg2), where the ghosts hold one: the
@@ -222,21 +238,13 @@ PetscErrorCode SVPHTessBuild_2D(SVPH svph)
     R *= 3.0 / svph->nperh;
     for (PetscInt it = 0;; it++) {
       PetscInt  nleft;
-      PetscReal r2 = 0.0;
+      PetscReal r;
       PetscCall(Generators2D(svph, it ? PETSC_MAX_REAL : R, &nleft));
       PetscCall(SVPHVoronoi2DCompute(t->vor, t->ngen2, nl, t->xgen, t->ggen, svph->domain, tol, &vc));
       if (!nleft) break;
-      for (PetscInt c = 0; c < nl; c++) {
-        const PetscInt   k = vc.cslot[c];
-        const PetscReal *xc = &p->x[2 * c];
-        for (PetscInt q = vc.cstart[k]; q < vc.cstart[k + 1]; q++)
-          for (PetscInt end = 0; end < 2; end++) {
-            const PetscReal *w = &vc.vx[2 * vc.ev[2 * vc.cedge[q] + end]];
-            r2 = PetscMax(r2, PetscSqr(w[0] - xc[0]) + PetscSqr(w[1] - xc[1]));
-          }
-      }
-      if (2.0 * PetscSqrtReal(r2) < R) break;
-      PetscCall(PetscInfo(svph, "2D tessellation: a cell reaches %g, beyond half the image depth %g: every periodic image\n", (double)PetscSqrtReal(r2), (double)R));
+      r = LargestCellReach2D(&vc, p->x);
+      if (2.0 * r < R) break;
+      PetscCall(PetscInfo(svph, "2D tessellation: a cell reaches %g, beyond half the image depth %g: every periodic image\n", (double)r, (double)R));
     }
     PetscCall(WallPartners2D(svph, &vc, nclip, side));
   }

@@ -150,7 +150,7 @@ def test_wall_images_not_triangulated(run_svph, opts, args, walls, periodic):
     t, n = r.report["tessellation"], r.report["n_particles"]
     assert t["n_open_faces"] == 0 and t["n_voids"] == 0
     assert t["n_generators"] > n if periodic else t["n_generators"] == n, (t, n)
-    if opts == "gresho-2d.opts":  # 20 x 20: the images of three rows about the box at most, not the ghosts' five
+    if opts == "gresho-2d.opts":  # 20 x 20: the images of three rows about the box at most (676), not every ghost (1024)
         assert t["n_generators"] <= n + 3 * 4 * (20 + 3), (t, n)
     if opts != "sod-2d.opts":  # the unit box
         assert t["volume"] == pytest.approx(1.0, rel=1e-11)
