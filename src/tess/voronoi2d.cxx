@@ -6,7 +6,10 @@
 
    Construction
    1. The generators (local particles, then ghosts) and four far "frame" points are triangulated; the
-      frame makes every real cell bounded and collinear generator sets two-dimensional.
+      frame makes every real cell bounded and collinear generator sets two-dimensional. The frame is
+      inserted first, then the generators along one Hilbert curve (Triangulate()), so that CGAL's
+      storage, and with it every loop below, follows the curve. Steps 2-5 walk flat arrays of the
+      faces' generators and neighbours (by face number), not CGAL's pointers.
    2. A Voronoi vertex is the circumcentre of a Delaunay face, computed from the face's three
       points taken in lexicographic order, so that its bits do not depend on the input order, and
       relative to the vertex opposite the longest side (accurate for near-coincident pairs).
@@ -28,6 +31,9 @@
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/property_map.h>
 
 #include <algorithm>
 #include <cmath>
@@ -125,9 +131,11 @@ struct KeyHash {
 struct Vor2D {
   DT                                     dt;
   std::vector<std::pair<Point, PetscInt>> pts;
-  std::vector<DT::Face_handle>           faces;
   std::vector<Pt>                        cc;      /* per face: circumcentre, then the merged-group point (NaN: no local generator) */
   std::vector<std::array<PetscInt, 3>>   fverts;  /* per face: its generators (vertex infos), in CGAL's order */
+  std::vector<std::array<PetscInt, 3>>   fnbr;    /* per face: the number of the face across from each vertex (-1: infinite) */
+  std::vector<PetscInt>                  vface;   /* per local generator: a face of its star */
+  double                                 frame[4][2]; /* the frame points (infos FRAME ... FRAME - 3) */
   std::vector<Pt>                        cc0;     /* the circumcentres of the previous compute, */
   std::vector<std::array<PetscInt, 3>>   fverts0; /* and its faces' generators (the append reuses them) */
   std::vector<std::pair<PetscInt, Pt>>   ccraw;   /* the circumcentres that merged-group points replaced in cc */
@@ -143,6 +151,9 @@ struct Vor2D {
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
   PetscInt               ntri    = 0; /* generators in dt (the frame not counted) */
+
+  /* the coordinates of the generator with info g (a frame point for g <= FRAME) */
+  const double *Coord(const PetscReal x[], PetscInt g) const { return g >= 0 ? &x[2 * g] : frame[FRAME - g]; }
 
   PetscInt Find(PetscInt f)
   {
@@ -295,8 +306,26 @@ void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, cons
   V.pts[n + 1] = std::make_pair(Point(cx + R, cy - R), FRAME - 1);
   V.pts[n + 2] = std::make_pair(Point(cx + R, cy + R), FRAME - 2);
   V.pts[n + 3] = std::make_pair(Point(cx - R, cy + R), FRAME - 3);
+  for (int k = 0; k < 4; k++) {
+    V.frame[k][0] = V.pts[n + k].first.x();
+    V.frame[k][1] = V.pts[n + k].first.y();
+  }
   V.dt.clear();
-  V.dt.insert(V.pts.begin(), V.pts.end());
+  /* the frame first (every generator then falls inside the triangulation), then the generators along
+     one Hilbert curve, each located from the last one's face. Not CGAL's range insertion, whose
+     spatial sort inserts in rounds of growing density (BRIO): the vertices and faces are stored in
+     insertion order, and the cells, built in that order, then sweep the box several times. One sweep
+     keeps the cells, their faces and the face sums local (a fifth of a 2D run at 4e4-1e5 particles);
+     the degeneracy rule makes the cells independent of the order (a co-circular set's diagonals) */
+  for (PetscInt k = 0; k < 4; k++) V.dt.insert(V.pts[n + k].first)->info() = V.pts[n + k].second;
+  typedef CGAL::First_of_pair_property_map<std::pair<Point, PetscInt>> PointOf;
+  CGAL::hilbert_sort(V.pts.begin(), V.pts.begin() + n, CGAL::Spatial_sort_traits_adapter_2<K, PointOf>(PointOf()), CGAL::Hilbert_sort_median_policy());
+  DT::Face_handle hint;
+  for (PetscInt q = 0; q < n; q++) {
+    const DT::Vertex_handle v = V.dt.insert(V.pts[q].first, hint);
+    v->info()                 = V.pts[q].second; /* a duplicate point: the count check below names it */
+    hint                      = v->face();
+  }
 }
 
 PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], const PetscInt gid[], SVPHDomain dom, PetscReal tol, PetscInt nkeep, SVPHVoronoi2DCells *out)
@@ -346,9 +375,10 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     V.cc0.clear();
     V.fverts0.clear();
   }
-  V.faces.resize(nf);
   V.cc.resize(nf);
   V.fverts.resize(nf);
+  V.fnbr.resize(nf);
+  V.vface.resize(nl);
   V.parent.resize(nf);
   {
     const PetscInt nf0 = (PetscInt)V.cc0.size();
@@ -358,9 +388,10 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       const PetscInt                k0 = f->info().k;
       const std::array<PetscInt, 3> g{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
       f->info().k = k;
-      V.faces[k]  = f;
       V.parent[k] = k;
       V.fverts[k] = g;
+      for (int e = 0; e < 3; e++)
+        if (g[e] >= 0 && g[e] < nl) V.vface[g[e]] = k;
       if (!((g[0] >= 0 && g[0] < nl) || (g[1] >= 0 && g[1] < nl) || (g[2] >= 0 && g[2] < nl))) V.cc[k] = Pt{nan, nan};
       else if (k0 >= 0 && k0 < nf0 && V.fverts0[k0] == g && !std::isnan(V.cc0[k0].x)) V.cc[k] = V.cc0[k0];
       else {
@@ -368,6 +399,15 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
         V.cc[k]        = Circumcentre(Pt{a.x(), a.y()}, Pt{b.x(), b.y()}, Pt{c.x(), c.y()});
       }
     }
+    /* the faces' adjacency by number: the degeneracy rule and the cells below walk these flat arrays
+       instead of CGAL's faces and vertices (a third of the memory per face, in one place; at 1e5
+       generators the pointer chase was a quarter of a 2D run) */
+    k = 0;
+    for (auto f = V.dt.finite_faces_begin(); f != V.dt.finite_faces_end(); ++f, ++k)
+      for (int e = 0; e < 3; e++) {
+        const DT::Face_handle gh = f->neighbor(e);
+        V.fnbr[k][e]             = V.dt.is_infinite(gh) ? -1 : gh->info().k;
+      }
   }
   V.nlcc = nl;
   /* 3. degeneracy rule: collapse the short Voronoi edges around local generators */
@@ -375,16 +415,13 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
   std::vector<PetscInt> &merged = V.merged; /* faces whose group has more than one member (with repeats) */
   merged.clear();
   for (PetscInt f = 0; f < nf; f++) {
-    DT::Face_handle fh = V.faces[f];
     for (int e = 0; e < 3; e++) {
-      DT::Face_handle gh = fh->neighbor(e);
-      if (V.dt.is_infinite(gh)) continue;
-      const PetscInt g = gh->info().k;
-      if (g < f) continue;
-      const PetscInt i = fh->vertex(DT::cw(e))->info(), j = fh->vertex(DT::ccw(e))->info();
+      const PetscInt g = V.fnbr[f][e];
+      if (g < f) continue; /* an infinite neighbour (-1) too */
+      const PetscInt i = V.fverts[f][DT::cw(e)], j = V.fverts[f][DT::ccw(e)];
       if (!((i >= 0 && i < nl) || (j >= 0 && j < nl))) continue;
-      const Point &pi = fh->vertex(DT::cw(e))->point(), &pj = fh->vertex(DT::ccw(e))->point();
-      const double lx = V.cc[f].x - V.cc[g].x, ly = V.cc[f].y - V.cc[g].y, dx = pi.x() - pj.x(), dy = pi.y() - pj.y();
+      const double *pi = V.Coord(x, i), *pj = V.Coord(x, j);
+      const double  lx = V.cc[f].x - V.cc[g].x, ly = V.cc[f].y - V.cc[g].y, dx = pi[0] - pj[0], dy = pi[1] - pj[1];
       if (lx * lx + ly * ly <= SVPH_VOR_MERGE * SVPH_VOR_MERGE * (dx * dx + dy * dy)) {
         const PetscInt rf = V.Find(f), rg = V.Find(g);
         V.nmerged++;
@@ -414,8 +451,8 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
       int nb = 0;
       for (PetscInt q = head[r]; q >= 0; q = next[q]) {
         for (int k = 0; k < 3; k++) {
-          const Point &pq = V.faces[merged[q]]->vertex(k)->point();
-          const Pt     u{pq.x(), pq.y()};
+          const double *pq = V.Coord(x, V.fverts[merged[q]][k]);
+          const Pt      u{pq[0], pq[1]};
           int          at = nb;
           bool         dup = false;
           for (int m = 0; m < nb; m++) {
@@ -472,15 +509,20 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     if (i < 0 || i >= nl) continue;
     /* the merged Voronoi vertices around i, counter-clockwise, and the neighbour across each edge */
     V.poly.clear();
-    DT::Face_circulator fc = V.dt.incident_faces(vh), done = fc;
+    /* counter-clockwise, as CGAL's face circulator: across the edge at ccw(k) of the face where i is
+       vertex k (from the last face numbered with i: the cycle is rotated to its smallest vertex below) */
+    const PetscInt f0 = V.vface[i];
+    PetscInt       f  = f0;
     do {
-      DT::Face_handle  f   = fc;
-      const int        k   = f->index(vh);
-      const PetscInt   nbr = f->vertex(DT::cw(k))->info(); /* shared with the next face counter-clockwise */
-      const PetscInt   r   = V.Find(f->info().k);
+      const std::array<PetscInt, 3> &fv  = V.fverts[f];
+      const int                      k   = fv[0] == i ? 0 : (fv[1] == i ? 1 : 2);
+      const PetscInt                 nbr = fv[DT::cw(k)]; /* shared with the next face counter-clockwise */
+      const PetscInt                 r   = V.Find(f);
       if (!V.poly.empty() && V.poly.back().a == r) V.poly.back().label = nbr;
       else V.poly.push_back(PV{V.cc[r], 0, r, 0, 0, nbr});
-    } while (++fc != done);
+      f = V.fnbr[f][DT::ccw(k)];
+      PetscCheck(f >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The Delaunay star of particle %" PetscInt_FMT " at (%g, %g) reaches the infinite vertex", gid[i], (double)x[2 * i], (double)x[2 * i + 1]);
+    } while (f != f0);
     while (V.poly.size() > 1 && V.poly.back().a == V.poly.front().a) V.poly.pop_back(); /* a run across the start */
     PetscCheck(V.poly.size() >= 3, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Voronoi cell of particle %" PetscInt_FMT " at (%g, %g) has %d vertices", gid[i], (double)x[2 * i], (double)x[2 * i + 1], (int)V.poly.size());
     ClipCell(V, i, clip, side, nclip, grid, tol, x);
