@@ -105,8 +105,8 @@ def test_point_spike_sedov_2d(run_svph):
 def test_visc_opening_shocks_against_shear(run_svph):
     """The opening threshold trades the 2D shock scenes against the shear flows (docs/stiff.md 3.3): the
     lattice Noh at 25 rings is better with no viscous stress on any separating face (the file's 0: L1(rho)
-    0.836, measured at the file's n_h 1.0; 0.954 with 0.1; at n_h 1.25 1.219 and 1.352), the Gresho vortex at 20 x 20 with the code's default 0.1 (L1(v) 0.0918;
-    0.1347 with 0). Both run to their final time with energy to round-off."""
+    0.836, measured at the file's n_h 1.0; 0.954 with 0.1; at n_h 1.25 1.219 and 1.352), the Gresho vortex at 20 x 20 with the code's default 0.1 (L1(v) 0.0722;
+    0.1256 with 0; with the file's m/V density and no relaxation before 2026-12-25 0.0918 and 0.1347). Both run to their final time with energy to round-off."""
     noh = {e: run_svph("noh-cyl-2d-lattice.opts", "-svph_noh_nr", 25, "-svph_visc_opening", e) for e in (0, 0.1)}
     gre = {e: run_svph("gresho-2d.opts", "-svph_gresho_nx", 20, "-svph_visc_opening", e) for e in (0, 0.1)}
     for r in (*noh.values(), *gre.values()):
