@@ -31,6 +31,7 @@ PetscErrorCode SVPHCreate(MPI_Comm comm, SVPH *svph)
   s->migrate_fraction    = 0.005;
   s->halo_skin           = 0.25;
   s->state_reuse         = PETSC_TRUE;
+  s->wall_images_needed  = PETSC_TRUE;
   s->nperh          = 2.01;
   s->cfl            = 0.5;
   s->hmin           = 1.0e-20;
@@ -214,6 +215,7 @@ PetscErrorCode SVPHSetFromOptions(SVPH svph)
   PetscCall(PetscOptionsBool("-svph_state_reuse", "Rates asked at the state the last state update ended on (the midpoint predictor's t^n, after the end-of-step update) skip the update: no second tessellation of the same positions (results unchanged; off: always update)", "SVPHEvaluateRates", svph->state_reuse, &svph->state_reuse, NULL));
   PetscCall(PetscOptionsReal("-svph_halo_skin", "N ranks, sph/asph: build the ghost list with (1 + skin) times the ghost reach and keep it while no particle moved skin/2 of it (0: rebuild at every state update)", "SVPHStateUpdate", svph->halo_skin, &svph->halo_skin, NULL));
   PetscCheck(svph->halo_skin >= 0.0 && svph->halo_skin <= 4.0, PetscObjectComm((PetscObject)svph), PETSC_ERR_ARG_OUTOFRANGE, "-svph_halo_skin %g must be in [0, 4]", (double)svph->halo_skin);
+  PetscCall(PetscOptionsBool("-svph_wall_images_needed", "One rank, 2D SVPH without void generators: image each particle across a wall only where its kernel support or its cell reaches the wall (results the same to round-off; false: every particle within the ghost reach, as on N ranks)", "SVPHWallReachActive", svph->wall_images_needed, &svph->wall_images_needed, NULL));
   PetscCall(PetscOptionsEnum("-svph_partition", "How N ranks share the particles: morton (contiguous ranges of the space-filling curve) or random (a test of every halo path: particles scattered over the ranks)", "SVPHPartitionInitial", SVPHPartitionTypes, (PetscEnum)svph->partition, (PetscEnum *)&svph->partition, NULL));
   PetscCall(PetscOptionsBool("-svph_mass_from_volume", "Set every mass to rho V with the initial density and the first tessellation's cell volume (a uniform state is then exactly uniform on any point set)", "SVPHSetFromOptions", svph->mass_from_volume, &svph->mass_from_volume, NULL));
   PetscCall(PetscOptionsReal("-svph_visc_opening", "SVPH: a face whose two particles separate, (v_b - v_a).n > eps c_f, carries no viscous stress (the stencil can see compression there, and the work of that stress cools the pair); eps >= 0, < 0: off; 0 (SPH's pair rule) suits strong shocks in 2D, 0.1 shear flows (docs/stiff.md 3.3)", "SVPHSetFromOptions", svph->visc_opening, &svph->visc_opening, NULL));
@@ -942,6 +944,7 @@ PetscErrorCode SVPHDestroy(SVPH *svph)
   PetscCall(VecDestroy(&s->X));
   PetscCall(PetscFree(s->split));
   PetscCall(PetscFree(s->preach));
+  PetscCall(PetscFree(s->wreach));
   PetscCall(PetscFree(s->xbuilt));
   PetscCall(SVPHCustomDestroy(&s->custom));
   PetscCall(PetscFree(s->hsave));

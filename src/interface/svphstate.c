@@ -42,6 +42,20 @@ static PetscErrorCode ScratchReserve(SVPH svph)
     svph->preach       = r;
     svph->preach_alloc = na;
   }
+  {
+    PetscBool wall;
+    PetscCall(SVPHWallReachActive(svph, &wall));
+    if (wall && svph->p->nlocal > svph->wreach_alloc) { /* one rank, 2D: the wall-image reach of each particle, kept */
+      const PetscInt na = svph->p->nlocal + svph->p->nlocal / 4 + 16;
+      PetscReal     *r;
+      PetscCall(PetscMalloc1(na, &r));
+      for (PetscInt i = 0; i < na; i++) r[i] = PETSC_MAX_REAL; /* the ghost reach, until the first check sets it */
+      if (svph->wreach_alloc) PetscCall(PetscArraycpy(r, svph->wreach, svph->wreach_alloc));
+      PetscCall(PetscFree(svph->wreach));
+      svph->wreach       = r;
+      svph->wreach_alloc = na;
+    }
+  }
   if (need > svph->work_alloc) {
     PetscCall(PetscFree(svph->work));
     PetscCall(PetscMalloc1(need, &svph->work));
@@ -156,6 +170,82 @@ static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
   /* the boundary images of every rank reach as far as its farthest-reaching particle */
   for (PetscInt i = 0; i < nl; i++) lr = PetscMax(lr, svph->preach[i]);
   PetscCall(MPIU_Allreduce(&lr, &svph->ghost_reach, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
+   SVPHWallReachActive - whether each local particle is mirrored across a wall only as far as it needs
+   (SVPHGhostsBuild() with svph->wreach), instead of within the ghost reach R of every particle
+
+   Notes:
+   On one rank with the 2D tessellation, which takes no wall image into the triangulation
+   (docs/tessellation.md), a wall image of x_j is read by a face stencil only (method.md 4.1: every
+   member j with |H_j (x_f - x_j)| < kappa, so within kappa h_j of a face point x_f, which lies in the
+   domain, at least the distance d_j of x_j from the wall away from its image) and as the wall partner of
+   x_j's own cell (which touches the wall only if d_j <= r_j, its largest vertex distance). So the image is
+   needed only if d_j < max(kappa h_j, r_j); R is kappa max h + 2 max cell, which the hot centre of a Sedov
+   blast stretches over most of the box. The void generators (which read the first pass's faces) and N
+   ranks (the halo) keep R.
+
+   Not Collective
+
+   Level: developer
+@*/
+PetscErrorCode SVPHWallReachActive(SVPH svph, PetscBool *active)
+{
+  PetscMPIInt size;
+  PetscBool   wall;
+
+  PetscFunctionBeginUser;
+  *active = PETSC_FALSE;
+  if (!svph->wall_images_needed || svph->dim != 2 || !svph->method || !svph->method->needs_tess || svph->voids || !svph->domain) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
+  if (size > 1) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(SVPHDomainHasBoundary(svph->domain, SVPH_BC_WALL, &wall));
+  *active = wall;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* SVPHWallReachActive(): every local particle has the wall images its support and its cell need (the
+   rule of SVPHWallReachActive(), with the smoothing scales and cells of this update); *redo if one of
+   them was not built. Each particle's reach becomes 1.25 max(kappa h_i, 2 r_i) for the next build. */
+static PetscErrorCode WallReachCheck(SVPH svph, PetscBool *redo)
+{
+  SVPHParticles    p   = svph->p;
+  SVPHTess        *t   = &svph->tess;
+  const PetscInt   dim = svph->dim;
+  const PetscReal *lo, *hi, kappa = svph->kernel->kappa;
+  PetscBool        wall[SVPH_MAX_DIM][2];
+
+  PetscFunctionBeginUser;
+  *redo = PETSC_FALSE;
+  PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
+  for (PetscInt d = 0; d < dim; d++)
+    for (PetscInt e = 0; e < 2; e++) {
+      SVPHBoundaryType bc;
+      PetscCall(SVPHDomainGetBoundary(svph->domain, d, e, &bc));
+      wall[d][e] = (PetscBool)(bc == SVPH_BC_WALL);
+    }
+  PetscCheck(t->ncell == p->nlocal, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " cells for %" PetscInt_FMT " local particles", t->ncell, p->nlocal);
+  for (PetscInt k = 0; k < t->ncell; k++) {
+    const PetscInt   i  = t->cellgen[k];
+    const PetscReal *xi = &p->x[i * dim], built = PetscMin(svph->ghost_reach, svph->wreach[i]);
+    PetscReal        r2 = 0.0, r, need;
+    for (PetscInt c = t->cvoff[k]; c < t->cvoff[k + 1]; c++) { /* the vertex cycle */
+      const PetscReal *w  = &t->vx[t->cvert[c] * dim];
+      PetscReal        d2 = 0.0;
+      for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(w[d] - xi[d]);
+      r2 = PetscMax(r2, d2);
+    }
+    r    = PetscSqrtReal(r2);
+    need = PetscMax(kappa * p->h[i], r);
+    for (PetscInt d = 0; d < dim; d++) {
+      const PetscReal dlo = xi[d] - lo[d], dhi = hi[d] - xi[d];
+      if (wall[d][0] && dlo > 0.0 && dlo < need && !(dlo < built)) *redo = PETSC_TRUE;
+      if (wall[d][1] && dhi > 0.0 && dhi < need && !(dhi < built)) *redo = PETSC_TRUE;
+    }
+    svph->wreach[i] = 1.25 * PetscMax(kappa * p->h[i], 2.0 * r);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -345,6 +435,7 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
 {
   PetscMPIInt     size;
   const PetscBool keepH = SVPHVoidsReadSmoothing(svph);
+  PetscBool       wall;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_StateUpdate, 0, 0, 0, 0));
@@ -353,9 +444,10 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
   PetscCall(GhostReachInitial(svph));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)svph), &size));
   if (keepH) PetscCall(SmoothingSave(svph, PETSC_TRUE));
+  PetscCall(SVPHWallReachActive(svph, &wall));
   for (PetscInt it = 0;; it++) {
     PetscReal need = 0.0;
-    PetscBool redo;
+    PetscBool redo, wredo = PETSC_FALSE;
     if (keepH && it > 0) PetscCall(SmoothingSave(svph, PETSC_FALSE)); /* a rebuild places the voids as the first build did */
     PetscCall(GhostsUpdate(svph));
     PetscCall(SVPHGhostsRefresh(svph));
@@ -368,16 +460,18 @@ PetscErrorCode SVPHStateUpdate(SVPH svph, Vec X)
       if (!redo) break;
       continue;
     }
+    if (wall) PetscCall(WallReachCheck(svph, &wredo));
     PetscCall(GhostReach(svph, &need));
-    if (need <= svph->ghost_reach || it == 3) {
+    if ((need <= svph->ghost_reach && !wredo) || it == 3) {
       PetscCheck(need <= svph->ghost_reach, PetscObjectComm((PetscObject)svph), PETSC_ERR_PLIB, "Ghost reach did not settle (%g > %g)", (double)need, (double)svph->ghost_reach);
+      PetscCheck(!wredo, PetscObjectComm((PetscObject)svph), PETSC_ERR_PLIB, "The wall images did not settle in %" PetscInt_FMT " builds", it + 1);
       /* the layer follows a need that fell well below it (for the next update): the first cells of a
          free surface, before its void generators exist, are cut by the far box and set a reach of the
          box's size, which would image every particle across every wall for the whole run */
       if (svph->ghost_reach > GHOST_SHRINK * need) svph->ghost_reach = 1.25 * need;
       break;
     }
-    svph->ghost_reach = 1.25 * need; /* smoothing scales grew: widen the ghost layer and redo */
+    if (need > svph->ghost_reach) svph->ghost_reach = 1.25 * need; /* smoothing scales grew: widen the ghost layer and redo */
   }
   PetscCall(EOSUpdate(svph));
   PetscCall(SVPHGhostsRefresh(svph));

@@ -21,7 +21,7 @@
 /* The contents of a checkpoint, as written (rank 0 holds the arrays when writing) or as read (every
    rank holds them when restoring). Arrays in id order: one per checkpointed field of SVPHFieldTable
    (bs reals per particle; integers as reals, exact below 2^53), the rank and local index each particle
-   had, its halo reach (N ranks; 0 otherwise) and its history record (SVPHHistoryPack()). */
+   had, its halo reach (N ranks), its wall-image reach (one rank, 2D SVPH; else 0) and its history record (SVPHHistoryPack()). */
 struct _n_SVPHCheckpoint {
   char       file[PETSC_MAX_PATH_LEN];
   char       format[CKPT_NAME], version[CKPT_NAME], problem[CKPT_NAME], method[CKPT_NAME], kernel[CKPT_NAME], eos[CKPT_NAME], visc[CKPT_NAME], tstype[CKPT_NAME];
@@ -257,7 +257,7 @@ static PetscErrorCode HeaderFromSolver(SVPH svph, SVPHCheckpoint ck)
    Notes:
    Layout (docs/checkpoint.md): /particles/<field> for every field of SVPHFieldTable marked checkpoint,
    in id order ([n] or [n, bs]), /particles/rank and /particles/local (where each particle was),
-   /particles/reach (its halo reach on N ranks), /particles/history (the TS svph predictor rates, the
+   /particles/reach (its halo reach on N ranks, its wall-image reach on one rank), /particles/history (the TS svph predictor rates, the
    rates of the next CFL vote, the method's history: SVPHHistoryPack()); /svph/ranks (each rank's booked
    boundary work and impulse, h-bound and wall-reflection counts), /svph/split (the partition's
    splitters), /svph/vtu_time and /svph/vtu_step (the VTU series); the scalars as attributes of /svph:
@@ -320,7 +320,7 @@ PetscErrorCode SVPHCheckpointWrite(SVPH svph, const char file[])
     }
     r[crank]  = rank;
     r[clocal] = i;
-    r[creach] = svph->preach ? svph->preach[i] : 0.0;
+    r[creach] = svph->preach ? svph->preach[i] : svph->wreach ? svph->wreach[i] : 0.0; /* the halo reach (N ranks) or the wall-image reach (one rank) */
     if (ck->ghost_built > 0.0) {
       PetscCheck(svph->nbuilt == nl, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The kept ghost list was built for %" PetscInt_FMT " particles, the rank has %" PetscInt_FMT, svph->nbuilt, nl);
       for (PetscInt d = 0; d < dim; d++) r[cbuilt + d] = svph->xbuilt[i * dim + d];
@@ -1067,6 +1067,9 @@ PetscErrorCode SVPHCheckpointRestore(SVPH svph)
     svph->ghost_reach = ck->ghost_reach;
     if (svph->preach)
       for (PetscInt i = 0; i < nl; i++) svph->preach[i] = ck->reach[row[i]];
+    PetscCall(SVPHStateReserve(svph));
+    if (svph->wreach) /* the wall images of the next update are those the uninterrupted run builds (SVPHWallReachActive()) */
+      for (PetscInt i = 0; i < nl; i++) svph->wreach[i] = ck->reach[row[i]] > 0.0 ? ck->reach[row[i]] : PETSC_MAX_REAL;
   }
   svph->M0 = ck->M0;
   svph->E0 = ck->E0;

@@ -257,7 +257,14 @@ PetscErrorCode SVPHReportBuild(SVPH svph)
     PetscCall(MPIU_Allreduce(s2, gsum, 2, MPIU_INT, MPI_SUM, comm));
     PetscCall(Append(&buf, &len, &cap, ", \"parallel\": {\"n_ranks\": %d, \"partition\": \"%s\", \"particles_per_rank\": {\"min\": %" PetscInt_FMT ", \"mean\": %.6g, \"max\": %" PetscInt_FMT "}, \"halo_per_rank\": {\"min\": %" PetscInt_FMT ", \"mean\": %.6g, \"max\": %" PetscInt_FMT "}, \"halo_fraction\": %.6g", (int)size, SVPHPartitionTypes[svph->partition], -gmax[1], (double)gsum[0] / size, gmax[0], -gmax[3], (double)gsum[1] / size, gmax[2], gsum[0] ? (double)gsum[1] / gsum[0] : 0.0));
     PetscCall(Append(&buf, &len, &cap, ", \"migrations\": %" PetscInt_FMT ", \"migrated_particles\": %" PetscInt_FMT ", \"rebalances\": %" PetscInt_FMT ", \"rebalance_threshold\": %.6g, \"imbalance\": %.6g, \"imbalance_max\": %.6g", svph->migrations, svph->migrated, svph->rebalances, (double)svph->rebalance_threshold, gsum[0] ? (double)gmax[0] * size / gsum[0] - 1.0 : 0.0, (double)svph->imbalance_max));
-    PetscCall(Append(&buf, &len, &cap, ", \"halo_skin\": %.6g, \"ghost_builds\": %" PetscInt_FMT ", \"ghost_reuses\": %" PetscInt_FMT "}", (double)svph->halo_skin, svph->ghost_builds, svph->ghost_reuses));
+    PetscCall(Append(&buf, &len, &cap, ", \"halo_skin\": %.6g, \"ghost_builds\": %" PetscInt_FMT ", \"ghost_reuses\": %" PetscInt_FMT, (double)svph->halo_skin, svph->ghost_builds, svph->ghost_reuses));
+    { /* the boundary images of the last ghost build (wall mirrors and periodic translates), and their rule */
+      PetscInt  ni = p->nimage, nig;
+      PetscBool wall;
+      PetscCall(MPIU_Allreduce(&ni, &nig, 1, MPIU_INT, MPI_SUM, comm));
+      PetscCall(SVPHWallReachActive(svph, &wall));
+      PetscCall(Append(&buf, &len, &cap, ", \"n_images\": %" PetscInt_FMT ", \"wall_images\": \"%s\"}", nig, wall ? "needed" : "reach"));
+    }
   }
   {
     char frag[2048];

@@ -285,7 +285,9 @@ static PetscErrorCode GhostAppend(SVPHParticles p, PetscInt j, PetscInt d, Petsc
    Notes:
    The ghost reach (kappa * max h, with a margin, plus one cell) covers every kernel support and one layer
    of Voronoi neighbours. Fields are filled by SVPHGhostsRefresh(). A particle exactly on a wall gets
-   no image there (it would coincide with itself): its cell is clipped by the wall instead.
+   no image there (it would coincide with itself): its cell is clipped by the wall instead. Where
+   SVPHWallReachActive() holds, a local particle i (and its periodic images) is mirrored across a wall only
+   within min(R, svph->wreach[i]) of it (the need of its own support and cell, SVPHStateUpdate()).
 
    Level: developer
 @*/
@@ -293,11 +295,14 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph, PetscReal R)
 {
   SVPHParticles   p   = svph->p;
   const PetscInt  dim = svph->dim, nl = p->nlocal;
-  const PetscReal *blo, *bhi;
+  const PetscReal *blo, *bhi, *wr = NULL;
   PetscInt        ng;
+  PetscBool       wall;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(SVPH_Ghosts, 0, 0, 0, 0));
+  PetscCall(SVPHWallReachActive(svph, &wall));
+  if (wall) wr = svph->wreach;
   PetscCall(SVPHParticlesOpen(p));
   PetscCall(SVPHDomainGetBox(svph->domain, &blo, &bhi));
   ng        = p->nghost; /* the swarm's current ghost slots; the list is rebuilt in the metadata */
@@ -310,8 +315,9 @@ PetscErrorCode SVPHGhostsBuild(SVPH svph, PetscReal R)
     PetscCall(SVPHDomainGetBoundary(svph->domain, d, 1, &bc1));
     for (PetscInt j = 0; j < n0; j++) {
       const PetscReal xd = j < nl ? p->x[j * dim + d] : p->gx[(j - nl) * dim + d];
-      if (bc0 == SVPH_BC_WALL && xd - lo < R && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
-      if (bc1 == SVPH_BC_WALL && hi - xd < R && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
+      const PetscReal Rw = wr ? PetscMin(R, wr[j < nl ? j : p->src[j - nl]]) : R; /* the reach of its wall images */
+      if (bc0 == SVPH_BC_WALL && xd - lo < Rw && xd > lo) PetscCall(GhostAppend(p, j, d, -1, 2.0 * lo, PETSC_FALSE));
+      if (bc1 == SVPH_BC_WALL && hi - xd < Rw && xd < hi) PetscCall(GhostAppend(p, j, d, -1, 2.0 * hi, PETSC_FALSE));
       if (bc0 == SVPH_BC_PERIODIC) {
         if (hi - xd < R) PetscCall(GhostAppend(p, j, d, 1, -L, PETSC_TRUE));
         if (xd - lo < R) PetscCall(GhostAppend(p, j, d, 1, L, PETSC_TRUE));

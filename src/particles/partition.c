@@ -326,6 +326,8 @@ static PetscErrorCode Migrate(SVPH svph, const PetscInt dest[])
   /* the reaches of the new order: the largest for all, until the next completeness test sets each */
   if (svph->preach)
     for (PetscInt i = 0; i < nl; i++) svph->preach[i] = svph->ghost_reach;
+  if (svph->wreach)
+    for (PetscInt i = 0; i < PetscMin(nl, svph->wreach_alloc); i++) svph->wreach[i] = PETSC_MAX_REAL;
   PetscCall(TSReset(svph->ts));
   PetscCall(TSSetSolution(svph->ts, X));
   PetscCall(TSSetUp(svph->ts));

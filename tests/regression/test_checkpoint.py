@@ -10,7 +10,9 @@ What the bitwise check needs (measured by dropping one piece from the restore, t
 against the uninterrupted one, max relative difference of the particle fields): without TS svph's
 previous mid-step rates (the cheap predictor of svph) 7.7e-7 on Sod 1D and 1.3e-3 on the cylindrical
 Noh lattice; without the committed ideal H of SPH (-svph_sph_hupdate idealh) 2.6e-5 / 6.7e-3, of ASPH
-2.6e-5 / 0.1. Each of those scenes is below, so each piece is checked. The runs are small (Sod 1D 200,
+2.6e-5 / 0.1. Each of those scenes is below, so each piece is checked. Without the wall-image reach of
+each particle (one rank, 2D SVPH: SVPHWallReachActive()) the first update after the restart images more
+particles, which changes the order of the sums (round-off, the Sedov scene). The runs are small (Sod 1D 200,
 Sod 2D 100 x 4 to t 0.03, Noh lattice nr 10 to t 0.2)."""
 import os
 import pathlib
@@ -28,6 +30,7 @@ IDEALH = ("-svph_method_type", "sph", "-svph_sph_hupdate", "idealh")
 N200 = ("-svph_problem_n", 200)
 SOD2D = ("-svph_riemann_nx", 100, "-svph_riemann_ny", 4, "-ts_max_time", 0.03)
 NOH = ("-svph_noh_nr", 10, "-ts_max_time", 0.2)
+SEDOV = ("-svph_sedov_nx", 16, "-ts_max_steps", 50)
 # scene: (options file, extra options, K: checkpoint interval; the restart is from step K)
 SCENES = {
     "sod1d-svph": ("sod-1d.opts", N200, 150),
@@ -36,6 +39,7 @@ SCENES = {
     "sod2d-svph": ("sod-2d.opts", SOD2D, 10),
     "sod2d-sph": ("sod-2d.opts", SOD2D + IDEALH, 6),
     "noh-svph": ("noh-cyl-2d-lattice.opts", NOH, 7),
+    "sedov-svph": ("sedov-cyl-2d.opts", SEDOV, 25),  # the wall-image reach of each particle (one rank)
     "noh-sph": ("noh-cyl-2d-lattice.opts", NOH + IDEALH, 7),
     "noh-asph": ("noh-cyl-2d-lattice.opts", NOH + ("-svph_method_type", "asph"), 7),
 }

@@ -428,45 +428,43 @@ static PetscErrorCode SVPHMethodRHS_SVPH(SVPH svph, PetscReal tau)
         }
       }
       if (visc) {
-        SVPHFaceState fs;
-        fs.dim    = dim;
-        fs.kernel = svph->kernel;
-        fs.xf     = xf;
-        fs.vf     = vf;
-        fs.xa     = &p->x[a * dim];
-        fs.va     = &p->v[a * dim];
-        fs.xb     = open ? NULL : &p->x[b * dim];
-        fs.vb     = open ? NULL : &p->v[b * dim];
-        fs.rhof   = 0.5 * (p->rho[a] + p->rho[o]);
-        fs.cf     = 0.5 * (p->cs[a] + p->cs[o]);
-        if (svph->visc->ops.facetensor) {
-          /* h_f = tr((H_a^-1 + H_o^-1)/2)/nu (method.md 6.3 step 1) */
-          fs.hf = 0.0;
-          for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * (s->hdiag[a * dim + d] + s->hdiag[o * dim + d]) / dim;
-          svph->visc->ops.facetensor(svph->visc, &fs, p, n, idx, Q);
-          SVPHMatVec(dim, Q, A, QA);
-          tensor = PETSC_TRUE;
-        } else {
-          fs.hf = 0.5 * (p->h[a] + p->h[o]);
-          qf    = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
-        }
+        const PetscReal cf      = 0.5 * (p->cs[a] + p->cs[o]);
+        PetscBool       opening = PETSC_FALSE;
         if (svph->visc_opening >= 0.0 && !open) {
           /* a face whose two particles separate faster than eps c_f carries no viscous stress (the stencil can
-             see compression there; the work of that stress would cool the separating pair). The threshold has
-             a round-off margin: on a face that symmetry holds at (v_b - v_a).n = 0 (the diagonal of a lattice)
-             the computed value is round-off whose sign depends on the order of the sums (the rank count),
-             and with eps = 0 the switch would turn q_f on and off with it */
+             see compression there; the work of that stress would cool the separating pair), so its viscosity
+             is not computed. The threshold has a round-off margin: on a face that symmetry holds at
+             (v_b - v_a).n = 0 (the diagonal of a lattice) the computed value is round-off whose sign depends on
+             the order of the sums (the rank count), and with eps = 0 the switch would turn q_f on and off with it */
           PetscReal dvA = 0.0, vA = 0.0;
           for (PetscInt d = 0; d < dim; d++) {
             dvA += (p->v[o * dim + d] - p->v[a * dim + d]) * A[d];
             vA += (PetscAbsReal(p->v[o * dim + d]) + PetscAbsReal(p->v[a * dim + d])) * PetscAbsReal(A[d]);
           }
-          if (dvA > svph->visc_opening * fs.cf * Amag + SVPH_OPENING_ROUNDOFF * (fs.cf * Amag + vA)) {
-            qf = 0.0;
-            if (tensor) {
-              for (PetscInt d = 0; d < dd; d++) Q[d] = 0.0;
-              for (PetscInt d = 0; d < dim; d++) QA[d] = 0.0;
-            }
+          opening = (PetscBool)(dvA > svph->visc_opening * cf * Amag + SVPH_OPENING_ROUNDOFF * (cf * Amag + vA));
+        }
+        if (!opening) {
+          SVPHFaceState fs;
+          fs.dim    = dim;
+          fs.kernel = svph->kernel;
+          fs.xf     = xf;
+          fs.vf     = vf;
+          fs.xa     = &p->x[a * dim];
+          fs.va     = &p->v[a * dim];
+          fs.xb     = open ? NULL : &p->x[b * dim];
+          fs.vb     = open ? NULL : &p->v[b * dim];
+          fs.rhof   = 0.5 * (p->rho[a] + p->rho[o]);
+          fs.cf     = cf;
+          if (svph->visc->ops.facetensor) {
+            /* h_f = tr((H_a^-1 + H_o^-1)/2)/nu (method.md 6.3 step 1) */
+            fs.hf = 0.0;
+            for (PetscInt d = 0; d < dim; d++) fs.hf += 0.5 * (s->hdiag[a * dim + d] + s->hdiag[o * dim + d]) / dim;
+            svph->visc->ops.facetensor(svph->visc, &fs, p, n, idx, Q);
+            SVPHMatVec(dim, Q, A, QA);
+            tensor = PETSC_TRUE;
+          } else {
+            fs.hf = 0.5 * (p->h[a] + p->h[o]);
+            qf    = svph->visc->ops.face(svph->visc, &fs, p, n, idx, s->w);
           }
         }
       }

@@ -43,12 +43,14 @@ static inline PetscReal FaceTalk(PetscInt dim, const SVPHFaceState *fs, SVPHVisc
   PetscReal q = 0.0;
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt j = idx[k];
-    PetscReal      eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], mu;
+    PetscReal      eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], num, mu;
     for (PetscInt d = 0; d < dim; d++) {
       eta[d] = (fs->xf[d] - p->x[j * dim + d]) / fs->hf;
       dv[d]  = fs->vf[d] - p->v[j * dim + d];
     }
-    mu = SVPHDot(dim, dv, eta) / (SVPHDot(dim, eta, eta) + visc->eps2);
+    num = SVPHDot(dim, dv, eta);
+    if (!(num < 0.0)) continue; /* mu >= 0: e_j = 0 */
+    mu = num / (SVPHDot(dim, eta, eta) + visc->eps2);
     q += w[k] * fs->rhof * ViscE(visc, fs->cf, mu);
   }
   return q;
@@ -65,13 +67,15 @@ static inline PetscReal FaceMG(PetscInt dim, const SVPHFaceState *fs, SVPHViscos
   PetscReal q = 0.0;
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt j = idx[k];
-    PetscReal      r[SVPH_MAX_DIM], eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], mu;
+    PetscReal      r[SVPH_MAX_DIM], eta[SVPH_MAX_DIM], dv[SVPH_MAX_DIM], num, mu;
     for (PetscInt d = 0; d < dim; d++) {
       r[d]  = fs->xf[d] - p->x[j * dim + d];
       dv[d] = fs->vf[d] - p->v[j * dim + d];
     }
     SVPHMatVec(dim, &p->H[j * dim * dim], r, eta);
-    mu = SVPHDot(dim, dv, eta) / (SVPHDot(dim, eta, eta) + visc->eps2);
+    num = SVPHDot(dim, dv, eta);
+    if (!(num < 0.0)) continue; /* mu >= 0: e_j = 0 (a member at rest or in expansion relative to the face) */
+    mu = num / (SVPHDot(dim, eta, eta) + visc->eps2);
     q += w[k] * p->rho[j] * ViscE(visc, p->cs[j], mu);
   }
   return q;

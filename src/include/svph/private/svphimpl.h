@@ -601,6 +601,9 @@ struct _p_SVPH {
   PetscReal        ghost_reach;
   PetscReal       *preach;       /* [nlocal] N ranks: the halo reach each local particle needs (SVPHHaloBuild()) */
   PetscInt         preach_alloc;
+  PetscReal       *wreach;       /* [nlocal] one rank, 2D tessellation: how far from a wall each local particle is imaged (SVPHWallReachActive()) */
+  PetscInt         wreach_alloc;
+  PetscBool        wall_images_needed; /* -svph_wall_images_needed: SVPHWallReachActive() may hold */
   PetscReal        halo_skin;     /* -svph_halo_skin: N ranks, a method that does not tessellate: the ghost list is built with (1 + skin) R and kept while no particle moved skin R / 2 */
   PetscReal        ghost_built;   /* the reach the current ghost list was built with (0: no list to keep, e.g. after a migration) */
   PetscReal       *xbuilt;        /* [nbuilt dim] the local positions at that build */
@@ -708,6 +711,7 @@ PETSC_EXTERN PetscErrorCode SVPHParticlesFindField(const char[], PetscInt *);
 PETSC_EXTERN PetscInt       SVPHFieldBlockSize(const SVPHFieldInfo *, PetscInt);
 PETSC_EXTERN void          *SVPHParticlesFieldArray(SVPHParticles, PetscInt);
 PETSC_EXTERN PetscErrorCode SVPHGhostsBuild(SVPH, PetscReal);
+PETSC_EXTERN PetscErrorCode SVPHWallReachActive(SVPH, PetscBool *);
 PETSC_EXTERN PetscErrorCode SVPHGhostsRefresh(SVPH);
 PETSC_EXTERN PetscErrorCode SVPHGhostsScatter(SVPHParticles, PetscInt, SVPHGhostRule, PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHGhostsScatterInt(SVPHParticles, PetscInt[]);
