@@ -151,6 +151,7 @@ struct Vor2D {
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
   PetscInt               ntri    = 0; /* generators in dt (the frame not counted) */
+  bool                   sorted  = false; /* the last Triangulate() sorted the generators along a Hilbert curve */
 
   /* the coordinates of the generator with info g (a frame point for g <= FRAME) */
   const double *Coord(const PetscReal x[], PetscInt g) const { return g >= 0 ? &x[2 * g] : frame[FRAME - g]; }
@@ -286,6 +287,26 @@ void ClipCell(Vor2D &V, PetscInt i, const PetscReal *clip, const SVPHDomainSide 
   }
 }
 
+/* Whether the n points x[] are in an order that sweeps the plane locally: the mean distance between
+   consecutive points at most INPUT_ORDER_LOCAL mean spacings (sqrt of the box area per point). The rows of
+   a lattice give about 2 (a spacing along a row, a row's length at each of its ends), a Hilbert curve 1-2,
+   a random order about 0.5 sqrt(n). Inserted in such an order (each from the last one's face) the points
+   cost CGAL no more than along a Hilbert curve (the Sedov lattice less: 1.71 against 2.13 s of CGAL per
+   run at 60 x 60), the curve's sort (a tenth of the tessellation) is saved, and the cells come out in the
+   particles' own order. */
+#define INPUT_ORDER_LOCAL 4.0
+static bool InputOrderIsLocal(PetscInt n, const PetscReal x[], const double lo[], const double hi[])
+{
+  const double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+  double       s    = 0.0;
+  if (n < 2 || !(area > 0.0)) return true;
+  for (PetscInt i = 1; i < n; i++) {
+    const double dx = x[2 * i] - x[2 * i - 2], dy = x[2 * i + 1] - x[2 * i - 1];
+    s += std::sqrt(dx * dx + dy * dy);
+  }
+  return s / (n - 1) <= INPUT_ORDER_LOCAL * std::sqrt(area / n);
+}
+
 /* Triangulate the n generators and the four frame points: a square 4x the half-size of the box
    around the generators and the clip polygon, so that no frame point shapes a cell inside it. */
 void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, const PetscReal clip[])
@@ -311,15 +332,20 @@ void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, cons
     V.frame[k][1] = V.pts[n + k].first.y();
   }
   V.dt.clear();
-  /* the frame first (every generator then falls inside the triangulation), then the generators along
-     one Hilbert curve, each located from the last one's face. Not CGAL's range insertion, whose
-     spatial sort inserts in rounds of growing density (BRIO): the vertices and faces are stored in
-     insertion order, and the cells, built in that order, then sweep the box several times. One sweep
-     keeps the cells, their faces and the face sums local (a fifth of a 2D run at 4e4-1e5 particles);
-     the degeneracy rule makes the cells independent of the order (a co-circular set's diagonals) */
+  /* the frame first (every generator then falls inside the triangulation), then the generators in one
+     sweep, each located from the last one's face. Not CGAL's range insertion, whose spatial sort inserts
+     in rounds of growing density (BRIO): the vertices and faces are stored in insertion order, and the
+     cells, built in that order, then sweep the box several times. One sweep keeps the cells, their faces
+     and the face sums local (a fifth of a 2D run at 4e4-1e5 particles); the degeneracy rule makes the
+     cells independent of the order (a co-circular set's diagonals). The sweep is the generators' own
+     order if it is already local (InputOrderIsLocal(): a lattice's rows, as every scene starts), so that
+     the cells, faces and sums follow the particle arrays too; else one Hilbert curve */
   for (PetscInt k = 0; k < 4; k++) V.dt.insert(V.pts[n + k].first)->info() = V.pts[n + k].second;
-  typedef CGAL::First_of_pair_property_map<std::pair<Point, PetscInt>> PointOf;
-  CGAL::hilbert_sort(V.pts.begin(), V.pts.begin() + n, CGAL::Spatial_sort_traits_adapter_2<K, PointOf>(PointOf()), CGAL::Hilbert_sort_median_policy());
+  V.sorted = !InputOrderIsLocal(n, x, lo, hi);
+  if (V.sorted) {
+    typedef CGAL::First_of_pair_property_map<std::pair<Point, PetscInt>> PointOf;
+    CGAL::hilbert_sort(V.pts.begin(), V.pts.begin() + n, CGAL::Spatial_sort_traits_adapter_2<K, PointOf>(PointOf()), CGAL::Hilbert_sort_median_policy());
+  }
   DT::Face_handle hint;
   for (PetscInt q = 0; q < n; q++) {
     const DT::Vertex_handle v = V.dt.insert(V.pts[q].first, hint);
@@ -499,8 +525,9 @@ PetscErrorCode Compute(Vor2D &V, PetscInt n, PetscInt nl, const PetscReal x[], c
     }
     return *slot;
   };
-  /* cells in the triangulation's storage order (CGAL inserts along a Hilbert curve), which keeps
-     the face and cell accesses local whatever the order of the particles */
+  /* cells in the triangulation's storage order (the insertion order: the particles' own if it is local,
+     else a Hilbert curve, Triangulate()), which keeps the face and cell accesses local whatever the order
+     of the particles */
   V.cslot.assign(nl, -1);
   PetscInt nslot = 0;
   std::vector<PetscInt> cvid;

@@ -31,7 +31,7 @@ MEASURED = {
     "leblanc-em-1d": (5.263e-3, 4.132e-3),
     "sedov-planar-point-1d": (2.578e-2, 2.036e-1),
     "noh-planar-1000-1d": (5.695e-3, 7.225e-2),
-    "sedov-cyl-point-2d": (1.897e-1, 1.950e-1),  # the file's -svph_visc_opening 0 (docs/stiff.md 3.3; svph 1.966e-1 with 0.1); 1.894e-1 / 1.897e-1 as the 2D tessellator and the wall images changed (round-off, amplified by its domain retries)
+    "sedov-cyl-point-2d": (1.892e-1, 1.950e-1),  # the file's -svph_visc_opening 0 (docs/stiff.md 3.3; svph 1.966e-1 with 0.1); 1.894e-1 / 1.897e-1 / 1.892e-1 as the 2D tessellator's order and the wall images changed (round-off, amplified by its domain retries)
     "blast-2d": (1.575e-1, 2.011e-1),  # the same (svph 1.852e-1 with 0.1)
 }
 SLOW = {("leblanc-1d", "sph"), ("noh-planar-1000-1d", "svph"), ("noh-planar-1000-1d", "sph"),

@@ -200,7 +200,9 @@ def test_points_on_the_boundary():
 
 def test_order_independent():
     """The same points in any order give the same tessellation: for each point the same neighbours,
-    the same cell vertices and the same area, bit for bit (lattice: degenerate; random: generic)."""
+    the same cell vertices and the same area, bit for bit (lattice: degenerate; random: generic). The
+    lattices in row order are inserted in their own order, their permutations along a Hilbert curve
+    (voronoi2d.cxx, InputOrderIsLocal()): both insertion paths give the same cells."""
     for x in (lattice(12), random_in(UNIT, 500, seed=9), lattice(15, jitter=0.2, seed=4)):
         v0 = svph.voronoi2d(x)
         perm = np.random.default_rng(1).permutation(len(x))
