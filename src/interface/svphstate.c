@@ -127,6 +127,23 @@ static PetscErrorCode GhostReach(SVPH svph, PetscReal *reach)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The largest distance of plex cell k's vertices from its generator (1D: the cell's length, an upper bound) */
+static PetscReal CellReach(SVPH svph, PetscInt k)
+{
+  const SVPHTess  *t   = &svph->tess;
+  const PetscInt   dim = svph->dim, i = t->cellgen[k];
+  const PetscReal *xi  = &svph->p->x[i * dim];
+  PetscReal        r2  = 0.0;
+  if (dim == 1) return svph->p->vol[i]; /* the cell [a, b] holds its generator: r <= b - a */
+  for (PetscInt c = t->cvoff[k]; c < t->cvoff[k + 1]; c++) { /* the vertex cycle */
+    const PetscReal *w  = &t->vx[t->cvert[c] * dim];
+    PetscReal        d2 = 0.0;
+    for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(w[d] - xi[d]);
+    r2 = PetscMax(r2, d2);
+  }
+  return PetscSqrtReal(r2);
+}
+
 /* N ranks, a tessellating method: the completeness test of every local cell (architecture.md 5).
    The disk about a vertex w of the cell of x_i through x_i holds no other generator (the Voronoi
    property), and lies within 2 r_i of x_i, r_i the largest vertex distance of the cell; a rank knows
@@ -147,20 +164,9 @@ static PetscErrorCode HaloReachCheck(SVPH svph, PetscBool *redo)
   for (PetscInt i = 0; i < nl; i++) hmax = PetscMax(hmax, p->h[i]);
   PetscCall(MPIU_Allreduce(&hmax, &hg, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)svph)));
   for (PetscInt k = 0; k < t->ncell; k++) {
-    const PetscInt   i  = t->cellgen[k];
-    const PetscReal *xi = &p->x[i * dim];
-    PetscReal        r = 0.0, need;
-    if (dim == 1) r = p->vol[i]; /* the cell [a, b] holds its generator: r <= b - a */
-    else {
-      for (PetscInt c = t->cvoff[k]; c < t->cvoff[k + 1]; c++) { /* the vertex cycle */
-        const PetscReal *w  = &t->vx[t->cvert[c] * dim];
-        PetscReal        d2 = 0.0;
-        for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(w[d] - xi[d]);
-        r = PetscMax(r, d2);
-      }
-      r = PetscSqrtReal(r);
-    }
-    need = PetscMax(svph->kernel->kappa * hg + r, 2.0 * r);
+    const PetscInt  i = t->cellgen[k];
+    const PetscReal r = CellReach(svph, k);
+    PetscReal       need = PetscMax(svph->kernel->kappa * hg + r, 2.0 * r);
     if (dim >= 2 && svph->voids) need = PetscMax(need, 2.0 * t->r1[i]);
     if (need > svph->preach[i]) ok = PETSC_FALSE;
     svph->preach[i] = 1.25 * need;
@@ -229,16 +235,8 @@ static PetscErrorCode WallReachCheck(SVPH svph, PetscBool *redo)
   PetscCheck(t->ncell == p->nlocal, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " cells for %" PetscInt_FMT " local particles", t->ncell, p->nlocal);
   for (PetscInt k = 0; k < t->ncell; k++) {
     const PetscInt   i  = t->cellgen[k];
-    const PetscReal *xi = &p->x[i * dim], built = PetscMin(svph->ghost_reach, svph->wreach[i]);
-    PetscReal        r2 = 0.0, r, need;
-    for (PetscInt c = t->cvoff[k]; c < t->cvoff[k + 1]; c++) { /* the vertex cycle */
-      const PetscReal *w  = &t->vx[t->cvert[c] * dim];
-      PetscReal        d2 = 0.0;
-      for (PetscInt d = 0; d < dim; d++) d2 += PetscSqr(w[d] - xi[d]);
-      r2 = PetscMax(r2, d2);
-    }
-    r    = PetscSqrtReal(r2);
-    need = PetscMax(kappa * p->h[i], r);
+    const PetscReal *xi = &p->x[i * dim], built = PetscMin(svph->ghost_reach, svph->wreach[i]), r = CellReach(svph, k);
+    const PetscReal  need = PetscMax(kappa * p->h[i], r);
     for (PetscInt d = 0; d < dim; d++) {
       const PetscReal dlo = xi[d] - lo[d], dhi = hi[d] - xi[d];
       if (wall[d][0] && dlo > 0.0 && dlo < need && !(dlo < built)) *redo = PETSC_TRUE;
