@@ -136,6 +136,7 @@ PETSC_EXTERN PetscErrorCode SVPHDomainGetBox(SVPHDomain, const PetscReal **, con
 PETSC_EXTERN PetscErrorCode SVPHDomainSetBoundary(SVPHDomain, PetscInt, PetscInt, SVPHBoundaryType);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetBoundary(SVPHDomain, PetscInt, PetscInt, SVPHBoundaryType *);
 PETSC_EXTERN PetscErrorCode SVPHDomainHasBoundary(SVPHDomain, SVPHBoundaryType, PetscBool *);
+PETSC_EXTERN PetscErrorCode SVPHDomainGetWalls(SVPHDomain, PetscBool[][2]);
 PETSC_EXTERN PetscErrorCode SVPHDomainSetTessellationBox(SVPHDomain, const PetscReal[], const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHDomainSetPeriodicBox(SVPHDomain, const PetscReal[], const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SVPHDomainGetTessellationBox(SVPHDomain, const PetscReal **, const PetscReal **);

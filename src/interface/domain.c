@@ -409,6 +409,31 @@ PetscErrorCode SVPHDomainHasBoundary(SVPHDomain dom, SVPHBoundaryType kind, Pets
 }
 
 /*@C
+   SVPHDomainGetWalls - which sides of the box are reflecting walls
+
+   Not Collective
+
+   Input Parameter:
+.  dom - the domain
+
+   Output Parameter:
+.  wall - wall[d][s] is `PETSC_TRUE` if side s (0 low, 1 high) of axis d < dim is a wall (an array of
+          at least dim rows)
+
+   Level: developer
+
+.seealso: `SVPHDomainGetBoundary()`, `SVPHDomainHasBoundary()`
+@*/
+PetscErrorCode SVPHDomainGetWalls(SVPHDomain dom, PetscBool wall[][2])
+{
+  PetscFunctionBeginUser;
+  PetscValidPointer(dom, 1);
+  for (PetscInt d = 0; d < dom->dim; d++)
+    for (PetscInt s = 0; s < 2; s++) wall[d][s] = (PetscBool)(dom->bc[d][s] == SVPH_BC_WALL);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/*@C
    SVPHDomainSetTessellationBox - sets the box the tessellation covers (the clip region in 2D when
    there is no polygon; the ends of the outermost 1D cells)
 

@@ -360,12 +360,7 @@ static PetscErrorCode SVPHReflectWalls(SVPH svph, Vec X)
   PetscCall(SVPHDomainHasBoundary(svph->domain, SVPH_BC_WALL, &any));
   if (!any) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(SVPHDomainGetBox(svph->domain, &blo, &bhi));
-  for (PetscInt d = 0; d < dim; d++)
-    for (PetscInt side = 0; side < 2; side++) {
-      SVPHBoundaryType bc;
-      PetscCall(SVPHDomainGetBoundary(svph->domain, d, side, &bc));
-      wall[d][side] = (PetscBool)(bc == SVPH_BC_WALL);
-    }
+  PetscCall(SVPHDomainGetWalls(svph->domain, wall));
   PetscCall(VecGetLocalSize(X, &n));
   PetscCall(VecGetArray(X, &x));
   for (PetscInt i = 0; i < n / bs; i++)

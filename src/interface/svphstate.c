@@ -226,12 +226,7 @@ static PetscErrorCode WallReachCheck(SVPH svph, PetscBool *redo)
   PetscFunctionBeginUser;
   *redo = PETSC_FALSE;
   PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
-  for (PetscInt d = 0; d < dim; d++)
-    for (PetscInt e = 0; e < 2; e++) {
-      SVPHBoundaryType bc;
-      PetscCall(SVPHDomainGetBoundary(svph->domain, d, e, &bc));
-      wall[d][e] = (PetscBool)(bc == SVPH_BC_WALL);
-    }
+  PetscCall(SVPHDomainGetWalls(svph->domain, wall));
   PetscCheck(t->ncell == p->nlocal, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%" PetscInt_FMT " cells for %" PetscInt_FMT " local particles", t->ncell, p->nlocal);
   for (PetscInt k = 0; k < t->ncell; k++) {
     const PetscInt   i  = t->cellgen[k];

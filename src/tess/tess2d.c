@@ -121,15 +121,11 @@ static PetscErrorCode WallPartners2D(SVPH svph, SVPHVoronoi2DCells *vc, PetscInt
   SVPHTess        *t = &svph->tess;
   const PetscInt   nl = p->nlocal, n = nl + p->nghost, ng = t->ngen2;
   const PetscReal *lo, *hi;
-  PetscBool        iswall[4];
+  PetscBool        iswall[2][2];
 
   PetscFunctionBeginUser;
   PetscCall(SVPHDomainGetBox(svph->domain, &lo, &hi));
-  for (PetscInt w = 0; w < 4; w++) {
-    SVPHBoundaryType bc;
-    PetscCall(SVPHDomainGetBoundary(svph->domain, w / 2, w % 2, &bc));
-    iswall[w] = (PetscBool)(bc == SVPH_BC_WALL);
-  }
+  PetscCall(SVPHDomainGetWalls(svph->domain, iswall));
   PetscCall(SVPHTessGrow((void **)&t->eb2, &t->eb2_alloc, vc->nedge, sizeof(PetscInt)));
   for (PetscInt e = 0; e < vc->nedge; e++) {
     const PetscInt b = vc->eb[e];
@@ -141,8 +137,8 @@ static PetscErrorCode WallPartners2D(SVPH svph, SVPHVoronoi2DCells *vc, PetscInt
       PetscCheck(s < nclip, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Edge %" PetscInt_FMT " on clip side %" PetscInt_FMT " of %" PetscInt_FMT, e, s, nclip);
       for (PetscInt d = 0; d < 2 && w < 0; d++) {
         if (ev[d] != 0.0) continue;
-        if (a[d] == lo[d] && iswall[2 * d]) w = 2 * d;
-        else if (a[d] == hi[d] && iswall[2 * d + 1]) w = 2 * d + 1;
+        if (a[d] == lo[d] && iswall[d][0]) w = 2 * d;
+        else if (a[d] == hi[d] && iswall[d][1]) w = 2 * d + 1;
       }
       t->eb2[e] = w >= 0 && t->wimg2[4 * vc->ea[e] + w] >= 0 ? t->wimg2[4 * vc->ea[e] + w] : b;
     }

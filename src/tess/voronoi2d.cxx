@@ -151,7 +151,6 @@ struct Vor2D {
   std::vector<PetscReal> vx;
   PetscInt               nmerged = 0;
   PetscInt               ntri    = 0; /* generators in dt (the frame not counted) */
-  bool                   sorted  = false; /* the last Triangulate() sorted the generators along a Hilbert curve */
 
   /* the coordinates of the generator with info g (a frame point for g <= FRAME) */
   const double *Coord(const PetscReal x[], PetscInt g) const { return g >= 0 ? &x[2 * g] : frame[FRAME - g]; }
@@ -341,8 +340,7 @@ void Triangulate(Vor2D &V, PetscInt n, const PetscReal x[], PetscInt nclip, cons
      order if it is already local (InputOrderIsLocal(): a lattice's rows, as every scene starts), so that
      the cells, faces and sums follow the particle arrays too; else one Hilbert curve */
   for (PetscInt k = 0; k < 4; k++) V.dt.insert(V.pts[n + k].first)->info() = V.pts[n + k].second;
-  V.sorted = !InputOrderIsLocal(n, x, lo, hi);
-  if (V.sorted) {
+  if (!InputOrderIsLocal(n, x, lo, hi)) {
     typedef CGAL::First_of_pair_property_map<std::pair<Point, PetscInt>> PointOf;
     CGAL::hilbert_sort(V.pts.begin(), V.pts.begin() + n, CGAL::Spatial_sort_traits_adapter_2<K, PointOf>(PointOf()), CGAL::Hilbert_sort_median_policy());
   }

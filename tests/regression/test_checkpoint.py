@@ -12,7 +12,7 @@ previous mid-step rates (the cheap predictor of svph) 7.7e-7 on Sod 1D and 1.3e-
 Noh lattice; without the committed ideal H of SPH (-svph_sph_hupdate idealh) 2.6e-5 / 6.7e-3, of ASPH
 2.6e-5 / 0.1. Each of those scenes is below, so each piece is checked. Without the wall-image reach of
 each particle (one rank, 2D SVPH: SVPHWallReachActive()) the first update after the restart images more
-particles, which changes the order of the sums (round-off, the Sedov scene). The runs are small (Sod 1D 200,
+particles, which changes the order of the sums (round-off: the Sod 2D and Sedov scenes fail). The runs are small (Sod 1D 200,
 Sod 2D 100 x 4 to t 0.03, Noh lattice nr 10 to t 0.2)."""
 import os
 import pathlib
